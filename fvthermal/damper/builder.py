@@ -658,7 +658,10 @@ class _Builder:
         # power: F(v, T_upstream) v, deposited by the rule of MODEL.md §5
         reb = v >= 0
         T_up = np.where(reb, Tch[0], Tch[1])
-        F = self.force.force(v, T_up)
+        if getattr(self.ex, "has_force", False):  # a prescribed force history (recorded, or from a vehicle model)
+            F = np.asarray(self.ex.force(ta), dtype=float).reshape(v.shape)
+        else:
+            F = self.force.force(v, T_up)
         if self.includes_gas:
             V = G.A_res * kin["L_air"]
             F = F - (m_gas * R * Tg / V - 101325.0) * G.A_r

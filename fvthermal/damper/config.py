@@ -145,6 +145,7 @@ SCHEMA: dict = {
     "probes": {
         "mode": (str, "interpolated", ("interpolated", "volume"), "interpolate at the position or read the volume there"),
     },
+    "limits": "free",  # [limits.<name>] temperature limits of parts and fluids (fvthermal.studies.limits)
     "probe": "list",  # [[probe]] name, part (reserve_tube|rod), position_m
     "clamp": "list",  # [[clamp]] see clamping.clamp_from_dict
 }

@@ -89,6 +89,17 @@ class DamperModel:
             z, names = segs.centres, list(segs.names)
         return z, np.asarray([T_row[idx[n]] for n in names]), names
 
+    @property
+    def parts(self) -> list:
+        """Names of the segmented parts (``rod``, ``pressure_tube``, ``reserve_tube``, ``rod_guide``...)."""
+        return list(self.segments)
+
+    def part_volumes(self, part: str) -> list:
+        """Names of the volumes of ``part`` (e.g. ``"rod"`` -> ``["r1", "r2", "r3"]``)."""
+        if part not in self.segments:
+            raise ConfigError(f"part {part!r}: no such part; parts: {', '.join(self.parts)}")
+        return self.part_profile(part, np.zeros(len(self.volume_names)))[2]
+
     def probe_volume(self, probe: Probe) -> str:
         z, _, names = self.part_profile(probe.part, np.zeros(len(self.volume_names)))
         if probe.part == "reserve_tube":
