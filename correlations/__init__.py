@@ -7,7 +7,7 @@ correlation's validity range (the module-level ``VALIDITY`` dicts, merged in
 :data:`VALIDITY` here) issues :class:`CorrelationRangeWarning`; the time loop
 calls them with check=False.
 
-Which correlation serves which pair of the model: MODEL.md §7;
+Which correlation serves which pair of the model: docs/model.md §7;
 :mod:`correlations.registry` picks one by name.
 
 Modules: :mod:`~correlations.dimensionless`, :mod:`~correlations.properties`,
@@ -15,7 +15,8 @@ Modules: :mod:`~correlations.dimensionless`, :mod:`~correlations.properties`,
 free-convection floor), :mod:`~correlations.internal`,
 :mod:`~correlations.external`, :mod:`~correlations.disc`,
 :mod:`~correlations.free`, :mod:`~correlations.enclosure`,
-:mod:`~correlations.radiation`, :mod:`~correlations.registry`.
+:mod:`~correlations.radiation`, :mod:`~correlations.registry`,
+:mod:`~correlations.validity` (the fraction of a run outside a range).
 
 Examples
 --------
@@ -26,7 +27,13 @@ Examples
 """
 
 from .dimensionless import STANDARD_GRAVITY, grashof, nusselt_to_h, prandtl, rayleigh, reynolds
-from .disc import nusselt_disc_in_uniform_stream, nusselt_impinging_jet_martin
+from .disc import (
+    SIBULKIN_DISC_CONSTANT,
+    nusselt_disc_in_uniform_stream,
+    nusselt_disc_regime,
+    nusselt_disc_stagnation_laminar,
+    nusselt_impinging_jet_martin,
+)
 from .enclosure import (
     RAITHBY_HOLLANDS_RA_CONDUCTION,
     conductance_cylindrical_gap,
@@ -55,7 +62,10 @@ from .internal import (
     ANNULUS_TABLE_DIAMETER_RATIO,
     ANNULUS_TABLE_NU_INNER,
     ANNULUS_TABLE_NU_OUTER,
+    RE_LAMINAR_LIMIT,
+    RE_TURBULENT_ONSET,
     friction_factor_smooth_petukhov,
+    nusselt_internal_regime,
     nusselt_laminar_annulus,
     nusselt_laminar_entry_baehr_stephan,
     nusselt_laminar_entry_hausen,
@@ -105,6 +115,7 @@ from .registry import (
     register_correlation,
     unregister_correlation,
 )
+from .validity import fraction_outside_validity, outside_validity, validity_range
 from . import disc as _disc
 from . import enclosure as _enclosure
 from . import external as _external
@@ -178,9 +189,19 @@ __all__ = [
     "nusselt_turbulent_gnielinski",
     "friction_factor_smooth_petukhov",
     "nusselt_laminar_annulus",
+    "nusselt_internal_regime",
+    "RE_LAMINAR_LIMIT",
+    "RE_TURBULENT_ONSET",
     # disc
     "nusselt_impinging_jet_martin",
     "nusselt_disc_in_uniform_stream",
+    "nusselt_disc_stagnation_laminar",
+    "nusselt_disc_regime",
+    "SIBULKIN_DISC_CONSTANT",
+    # validity over a run
+    "validity_range",
+    "outside_validity",
+    "fraction_outside_validity",
     # external forced
     "HILPERT_TABLE",
     "nusselt_cylinder_churchill_bernstein",

@@ -1,7 +1,7 @@
 """Dimensionless groups of convective heat transfer.
 
 Definitions (Incropera, DeWitt, Bergman & Lavine, *Fundamentals of Heat and
-Mass Transfer*, 6th ed., Wiley 2007, ch. 6 and 9; physics-data.md §1):
+Mass Transfer*, 6th ed., Wiley 2007, ch. 6 and 9; docs/data.md §1):
 
     Re = V L / nu,   Pr = c_p mu / k,   Gr = g beta |dT| L^3 / nu^2,
     Ra = Gr Pr,      Nu = h L / k.
@@ -96,7 +96,7 @@ def prandtl(cp: ArrayLike, mu: ArrayLike, k: ArrayLike, *, check: bool = True) -
 
     Examples
     --------
-    Air at 300 K (physics-data.md §3, CoolProp): c_p = 1006.4, mu = 185.4e-7,
+    Air at 300 K (docs/data.md §3, CoolProp): c_p = 1006.4, mu = 185.4e-7,
     k = 26.38e-3 gives Pr = 0.707.
 
     >>> round(float(prandtl(1006.4, 185.4e-7, 26.38e-3)), 3)
@@ -150,7 +150,7 @@ def grashof(
 
     Examples
     --------
-    The reference damper's reserve tube (physics-data.md §1.6 [C]):
+    The reference damper's reserve tube (docs/data.md §1.6 [C]):
     T_s = 80 °C, T_inf = 25 °C, L = 0.38 m, air at T_f = 325.65 K with
     nu = 18.13e-6 m²/s gives Gr = 2.7e8 (2.76e8 before rounding down).
 

@@ -1,9 +1,9 @@
 """Enclosures: the gas gap between the pressure tube and the reserve tube.
 
-MODEL.md §7: air–pt and air–rt exchange heat by free convection in an
+docs/model.md §7: air–pt and air–rt exchange heat by free convection in an
 enclosure; the narrow gas gap (the reference damper: N₂ at 6 bar, 80 °C,
 L_c = 5.5 mm, ΔT = 2–10 K gives Ra_c* = 35–174) is close to pure conduction,
-k_eff/k ≈ 1 (physics-data.md §1.7 [C]). The heat flow per unit length is
+k_eff/k ≈ 1 (docs/data.md §1.7 [C]). The heat flow per unit length is
 q' = 2π k_eff (T_i - T_o) / ln(D_o/D_i), i.e. the conductance of
 :func:`conductance_cylindrical_gap` with k replaced by k_eff.
 """
@@ -93,7 +93,7 @@ def conductivity_ratio_concentric_annulus_raithby_hollands(
     Ra_c* = 100 (k_eff/k = 0.999 at Pr = 0.7, Ra_c* = 100). The correlation
     is for a *horizontal* annulus; the damper's gas gap is vertical, and
     narrow enough to be close to pure conduction either way
-    (physics-data.md §1.7).
+    (docs/data.md §1.7).
 
     References
     ----------
@@ -104,7 +104,7 @@ def conductivity_ratio_concentric_annulus_raithby_hollands(
 
     Examples
     --------
-    physics-data.md §1.7 [C], the reference damper's gas gap (N₂ at 6 bar,
+    docs/data.md §1.7 [C], the reference damper's gas gap (N₂ at 6 bar,
     80 °C, Pr = 0.70, D_i = 35 mm, D_o = 46 mm): ΔT = 10 K gives
     Ra_L = 2606 (Ra_c* = 173) and k_eff/k = 1.15; ΔT = 2 K gives Ra_c* = 35,
     where physics-data quotes the raw fit 0.77 and the conduction floor

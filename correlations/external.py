@@ -3,14 +3,14 @@
 Cooling-fan or vehicle air flow across the reserve tube and the rod
 (cylinder in cross flow), and air flow along the tube axis as the tube
 moves in the test (flat plate, the paper's "external flow on an isothermal
-surface", MODEL.md §7). Properties at the film temperature T_f = (T_s +
-T_inf)/2 (physics-data.md §1).
+surface", docs/model.md §7). Properties at the film temperature T_f = (T_s +
+T_inf)/2 (docs/data.md §1).
 
 References
 ----------
 F. P. Incropera, D. P. DeWitt, T. L. Bergman, A. S. Lavine, *Fundamentals of
 Heat and Mass Transfer*, 6th ed., Wiley 2007, ch. 7 (equation and table
-numbers as quoted in physics-data.md §1.5, tag [S]/[T]: verify in your copy).
+numbers as quoted in docs/data.md §1.5, tag [S]/[T]: verify in your copy).
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ VALIDITY: dict[str, dict[str, tuple[float, float]]] = {
     "nusselt_flat_plate_churchill_ozoe": {"Re": (0.0, 5.0e5), "Re*Pr": (100.0, INF)},
 }
 
-#: Hilpert's constants, Incropera et al., 6th ed., Table 7.2 (physics-data.md
+#: Hilpert's constants, Incropera et al., 6th ed., Table 7.2 (docs/data.md
 #: §1.5 [S], "agree across 8 independent code files"):
 #: rows (Re_lo, Re_hi, C, m) of Nu_D = C Re_D^m Pr^(1/3).
 HILPERT_TABLE = np.array(

@@ -1,13 +1,13 @@
 """Free convection from immersed surfaces: horizontal plates, vertical plates and cylinders.
 
-MODEL.md §7: the base of the damper (rt1) and the outer face of the guide
+docs/model.md §7: the base of the damper (rt1) and the outer face of the guide
 (g2) to ambient, the gas to the guide (air–g2) and to the reserve oil surface
 (air–reco) use free convection on a horizontal surface, the form chosen by
 the sign of ΔT; the rod outside (fixed in the test) uses free convection on
 a vertical cylinder; the still-air reserve tube likewise.
 
 Properties at the film temperature T_f = (T_s + T_inf)/2, beta = 1/T_f for
-gases (physics-data.md §1). Ra = g beta |T_s - T_inf| L^3 / (nu alpha) with
+gases (docs/data.md §1). Ra = g beta |T_s - T_inf| L^3 / (nu alpha) with
 the characteristic length stated per function.
 
 References
@@ -15,7 +15,7 @@ References
 F. P. Incropera, D. P. DeWitt, T. L. Bergman, A. S. Lavine, *Fundamentals of
 Heat and Mass Transfer*, 6th ed., Wiley 2007, ch. 9 (7th ed. 2011 for the
 0.52 Ra^(1/5) lower-surface form). Equation numbers as quoted in
-physics-data.md §1.4 and §1.6, tag [S]/[T]: verify in your copy.
+docs/data.md §1.4 and §1.6, tag [S]/[T]: verify in your copy.
 """
 
 from __future__ import annotations
@@ -169,7 +169,7 @@ def nusselt_horizontal_plate_lower_hot(
 
     Notes
     -----
-    Validity as above (physics-data.md §1.4 [S ✓ht]). ``ht``'s
+    Validity as above (docs/data.md §1.4 [S ✓ht]). ``ht``'s
     ``Nu_horizontal_plate_McAdams(buoyancy=False)`` switches to
     0.15 Ra^(1/3) above Ra = 10^10, which is not textbook; this function
     does not.
@@ -211,7 +211,7 @@ def nusselt_horizontal_plate(
     A hot surface facing up and a cold surface facing down drive the same
     (unstable, plume-forming) flow: :func:`nusselt_horizontal_plate_upper_hot`.
     A hot surface facing down and a cold surface facing up give the weak
-    (stable) flow: :func:`nusselt_horizontal_plate_lower_hot`. MODEL.md §7:
+    (stable) flow: :func:`nusselt_horizontal_plate_lower_hot`. docs/model.md §7:
     the base of the damper faces down, the guide top faces up; the gas–guide
     and gas–oil-surface pairs are chosen the same way.
 
@@ -243,7 +243,7 @@ def nusselt_horizontal_plate(
 
     References
     ----------
-    Incropera et al., 6th ed., §9.6.2, eqs. 9.30–9.32; physics-data.md §1.4.
+    Incropera et al., 6th ed., §9.6.2, eqs. 9.30–9.32; docs/data.md §1.4.
 
     Examples
     --------
@@ -444,7 +444,7 @@ def nusselt_vertical_cylinder_popiel_churchill(
     >>> round(float(Nu), 3)
     228.898
 
-    physics-data.md §1.6 [C], the reference damper's reserve tube (T_s =
+    docs/data.md §1.6 [C], the reference damper's reserve tube (T_s =
     80 °C, T_inf = 25 °C, L = 0.38 m, D = 0.051 m) in still air: h = 6.1 W/m²K.
 
     >>> from correlations.properties import air_kinematic_viscosity, air_prandtl, air_conductivity
@@ -499,11 +499,11 @@ def nusselt_vertical_cylinder_mcadams(Ra: ArrayLike, *, check: bool = True) -> A
     References
     ----------
     W. H. McAdams, *Heat Transmission*, 3rd ed., McGraw-Hill 1954, as given in
-    Incropera et al., 6th ed., Table 9.1 (physics-data.md §1.6).
+    Incropera et al., 6th ed., Table 9.1 (docs/data.md §1.6).
 
     Examples
     --------
-    physics-data.md §1.6 [C], the reference damper's reserve tube in still
+    docs/data.md §1.6 [C], the reference damper's reserve tube in still
     air (Ra_L = 1.94e8, k = 0.0282 W/m K, L = 0.38 m): h = 5.2 W/m²K.
 
     >>> round(float(nusselt_vertical_cylinder_mcadams(1.94e8) * 0.0282 / 0.38), 1)

@@ -1,6 +1,6 @@
 """Generic forms: the fitted power law of Ramos et al. (2005) and the free-convection floor.
 
-MODEL.md §7: every forced-convection pair of the paper uses
+docs/model.md §7: every forced-convection pair of the paper uses
 Nu = C Re^m Pr^(1/3) with C and m fitted to the measurements (internal oil
 flow in the bores and annuli, external air flow along the moving reserve
 tube), and at the stroke's turning points (|ẋ| -> 0) forced convection is
@@ -40,7 +40,7 @@ def nusselt_fitted_power_law(
     The form Ramos et al. (2005) adjust to their measurements for the
     internal oil flows (rebound chamber, bump chamber, reserve annulus) and the
     external air flow along the moving reserve tube, with n = 1/3 and C, m
-    fitted (MODEL.md §7). C and m are not published: they are data.
+    fitted (docs/model.md §7). C and m are not published: they are data.
 
     Parameters
     ----------
@@ -97,7 +97,7 @@ def nusselt_fitted_power_law(
 def nusselt_with_floor(nu_forced: ArrayLike, nu_free: ArrayLike, *, check: bool = True) -> Any:
     r"""Forced convection with a free-convection floor, :math:`\max(Nu_{forced}, Nu_{free})`.
 
-    MODEL.md §7: at the stroke's turning points |ẋ| -> 0 and a forced
+    docs/model.md §7: at the stroke's turning points |ẋ| -> 0 and a forced
     correlation gives Nu -> 0; the free-convection value is the floor.
 
     Parameters
@@ -118,7 +118,7 @@ def nusselt_with_floor(nu_forced: ArrayLike, nu_free: ArrayLike, *, check: bool 
 
     References
     ----------
-    MODEL.md §7 (choice of the fvthermal model); a simple form of the
+    docs/model.md §7 (choice of the fvthermal model); a simple form of the
     combined-convection rule Nu^n = Nu_F^n + Nu_N^n of Incropera et al., 6th
     ed., eq. 9.64, in the limit n -> infinity.
 

@@ -2,20 +2,20 @@
 
 Used for the oil in the pressure-tube bore (bump chamber, D = D_pt,i), in the
 rebound-chamber annulus around the rod and in the reserve annulus (D_h =
-D_o - D_i), MODEL.md §7. The damper's oil flow is laminar or transitional
-(Re ≲ 2000) with Pr = 50–1000 (physics-data.md §1.2), so the laminar-entry
+D_o - D_i), docs/model.md §7. The damper's oil flow is laminar or transitional
+(Re ≲ 2000) with Pr = 50–1000 (docs/data.md §1.2), so the laminar-entry
 forms matter most; the turbulent ones serve the cross-checks.
 
 All Nusselt numbers are averages over the tube length L, based on the
 (hydraulic) diameter, with properties at the bulk mean temperature (the
-viscosity ratio of Sieder–Tate at the wall), physics-data.md §1.
+viscosity ratio of Sieder–Tate at the wall), docs/data.md §1.
 
 References
 ----------
 F. P. Incropera, D. P. DeWitt, T. L. Bergman, A. S. Lavine, *Fundamentals of
 Heat and Mass Transfer*, 6th ed., Wiley 2007, ch. 8 (7th ed. 2011 for
 Baehr–Stephan). Equation and table numbers are those of the 6th edition as
-quoted in physics-data.md §1.1–1.2, tag [T]: verify them in your copy.
+quoted in docs/data.md §1.1–1.2, tag [T]: verify them in your copy.
 The ``ht`` library (C. Bell, 1.2.0) implements the same formulas and is the
 test oracle (individual functions, never its ``Nu_conv_internal`` dispatcher,
 whose laminar-entry names point at the wrong functions).
@@ -28,6 +28,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .free import nusselt_vertical_plate_churchill_chu
 from ._checks import (
     INF,
     as_array,
@@ -54,6 +55,9 @@ __all__ = [
     "nusselt_turbulent_gnielinski",
     "friction_factor_smooth_petukhov",
     "nusselt_laminar_annulus",
+    "nusselt_internal_regime",
+    "RE_LAMINAR_LIMIT",
+    "RE_TURBULENT_ONSET",
 ]
 
 #: Validity ranges {function: {variable: (lo, hi)}}, closed intervals; a value
@@ -76,9 +80,16 @@ VALIDITY: dict[str, dict[str, tuple[float, float]]] = {
     "friction_factor_smooth_petukhov": {"Re": (3000.0, 5.0e6)},
     # the outer-wall column is tabulated over the whole domain [0, 1]
     "nusselt_laminar_annulus": {"diameter_ratio (wall='inner')": (0.05, 1.0)},
+    # laminar branch: all Pr (Baehr-Stephan); turbulent branch: Gnielinski's Pr range and Re <= 5e6
+    "nusselt_internal_regime": {"Re": (0.0, 5.0e6), "Pr": (0.5, 2000.0)},
 }
 
-#: Incropera et al., 6th ed., Table 8.2 (also physics-data.md §1.2 [S]):
+#: Upper end of the laminar branch of :func:`nusselt_internal_regime` [-].
+RE_LAMINAR_LIMIT = 2300.0
+#: Lower end of the fully turbulent branch of :func:`nusselt_internal_regime` [-].
+RE_TURBULENT_ONSET = 1.0e4
+
+#: Incropera et al., 6th ed., Table 8.2 (also docs/data.md §1.2 [S]):
 #: fully developed laminar flow in a concentric annulus, one surface
 #: insulated and the other at constant temperature; Nu based on D_h = D_o - D_i.
 ANNULUS_TABLE_DIAMETER_RATIO = np.array([0.0, 0.05, 0.10, 0.25, 0.50, 1.00])
@@ -259,7 +270,7 @@ def nusselt_laminar_entry_sieder_tate(
 
     Notes
     -----
-    Validity (physics-data.md §1.1, Incropera 6th ed.): Re_D <= 2300,
+    Validity (docs/data.md §1.1, Incropera 6th ed.): Re_D <= 2300,
     0.48 < Pr < 16 700, 0.0044 < mu/mu_s < 9.75, and (Whitaker, as quoted by
     Incropera) Gz_D^(1/3) (mu/mu_s)^0.14 >= 2; below that the correlation
     falls under the fully developed value and Nu_D = 3.66 should be used.
@@ -381,7 +392,7 @@ def nusselt_turbulent_colburn(Re: ArrayLike, Pr: ArrayLike, *, check: bool = Tru
     Notes
     -----
     Validity: 10^4 < Re < 10^5, 0.5 < Pr < 3 (Rohsenow et al., Handbook of
-    Heat Transfer, 3rd ed., as quoted by ``ht``; physics-data.md §1.1 I6).
+    Heat Transfer, 3rd ed., as quoted by ``ht``; docs/data.md §1.1 I6).
     The "C Re^m Pr^(1/3)" form of Ramos et al. (2005) with C = 0.023,
     m = 0.8. Tag [T] ✓ht (``turbulent_Colburn``).
 
@@ -476,7 +487,7 @@ def friction_factor_smooth_petukhov(Re: ArrayLike, *, check: bool = True) -> Any
     Notes
     -----
     Validity: 3000 <= Re <= 5·10^6 (Incropera 6th ed.). Tag [T]
-    (physics-data.md §1.1 I8).
+    (docs/data.md §1.1 I8).
 
     References
     ----------
@@ -608,12 +619,12 @@ def nusselt_laminar_annulus(
     -----
     Both walls heated at once: superposition with the influence coefficients
     of Kays & Crawford (not implemented). For turbulent flow use the tube
-    correlations with D_h (physics-data.md §1.2). Tag [S].
+    correlations with D_h (docs/data.md §1.2). Tag [S].
 
     References
     ----------
     Incropera et al., 6th ed., Table 8.2 (from W. M. Kays, H. C. Perkins,
-    in *Handbook of Heat Transfer*, McGraw-Hill 1972); physics-data.md §1.2.
+    in *Handbook of Heat Transfer*, McGraw-Hill 1972); docs/data.md §1.2.
 
     Examples
     --------
@@ -638,3 +649,125 @@ def nusselt_laminar_annulus(
     else:
         out = np.interp(ratio, ANNULUS_TABLE_DIAMETER_RATIO, ANNULUS_TABLE_NU_OUTER)
     return result(out)
+
+
+def _gnielinski_developing(Re: np.ndarray, Pr: np.ndarray, D_L: np.ndarray) -> np.ndarray:
+    f8 = (0.790 * np.log(Re) - 1.64) ** -2 / 8.0
+    nu = f8 * (Re - 1000.0) * Pr / (1.0 + 12.7 * np.sqrt(f8) * (Pr ** (2.0 / 3.0) - 1.0))
+    return nu * (1.0 + D_L ** (2.0 / 3.0))
+
+
+def nusselt_internal_regime(
+    Re: ArrayLike,
+    Pr: ArrayLike,
+    L: ArrayLike,
+    D: ArrayLike,
+    Nu_fd: ArrayLike = 3.66,
+    Ra_L: ArrayLike | None = None,
+    *,
+    check: bool = True,
+) -> Any:
+    r"""Regime-aware internal flow: laminar (developing), transition, turbulent, with a free-convection floor.
+
+    .. math::
+        Nu_{lam} = \max\left(Nu_{fd},\ Nu_{Baehr-Stephan}(Re, Pr, L, D)\right), \qquad Re \le 2300
+
+        Nu_{turb} = Nu_{Gnielinski}(Re, Pr)\,\left[1 + (D/L)^{2/3}\right], \qquad Re \ge 10^4
+
+        Nu = (1 - \gamma)\,Nu_{lam}(2300) + \gamma\,Nu_{turb}(10^4), \quad
+        \gamma = \frac{Re - 2300}{10^4 - 2300}, \qquad 2300 < Re < 10^4
+
+    and finally :math:`Nu = \max(Nu_{forced}, Nu_{free})` with the
+    free-convection floor of a vertical wall of height L (Churchill–Chu,
+    all Ra), :math:`Nu_{free} = Nu_{L}(Ra_L, Pr)\,D/L`, when ``Ra_L`` is given.
+
+    Parameters
+    ----------
+    Re : float or array_like
+        Reynolds number based on the (hydraulic) diameter D [-], >= 0 (0 at
+        the stroke's turning points).
+    Pr : float or array_like
+        Prandtl number [-], > 0.
+    L : float or array_like
+        Heated (wetted) length of the wall [m], > 0: the entry length of the
+        developing branches and the height of the free-convection floor.
+    D : float or array_like
+        (Hydraulic) diameter [m], > 0; D_h = D_o - D_i for an annulus.
+    Nu_fd : float or array_like
+        Fully developed laminar Nu of the geometry, based on D [-], > 0:
+        3.66 for a tube at uniform wall temperature (default);
+        :func:`nusselt_laminar_annulus` for an annulus wall.
+    Ra_L : float or array_like, optional
+        Rayleigh number g β |T_s - T_m| L³ Pr / ν² of the wall [-], >= 0.
+        None: no free-convection floor.
+    check : bool
+        Raise ValueError for bad inputs and warn outside the validity range.
+
+    Returns
+    -------
+    float or ndarray
+        Average Nu based on D [-]; continuous in Re (the blend meets both
+        branches at its ends).
+
+    Notes
+    -----
+    Validity: the laminar branch (Baehr–Stephan, Incropera 7th ed. eq.
+    8.58) holds for all Pr at uniform wall temperature; the turbulent one
+    (Gnielinski, smooth tube, with the VDI entry factor [1 + (D/L)^(2/3)])
+    for 0.5 <= Pr <= 2000 and Re <= 5·10^6, so the function checks
+    0 <= Re <= 5·10^6 and 0.5 <= Pr <= 2000 (docs/data.md §1.1, I10). The
+    linear blend of the transition range is Gnielinski's (1995), adopted by
+    the VDI Heat Atlas (2010) G1 §4.2. For an annulus the tube correlations
+    are used with D_h (docs/data.md §1.2). The damper's oil flow oscillates;
+    the quasi-steady use of steady-flow correlations is the model's
+    assumption (docs/model.md §7). Tag [T].
+
+    References
+    ----------
+    V. Gnielinski, Forsch. Ingenieurwes. 61 (1995) 240–248; VDI Heat Atlas,
+    2nd ed., Springer 2010, G1; H. D. Baehr, K. Stephan, *Heat and Mass
+    Transfer*; Incropera et al., 7th ed., eqs. 8.58 and 8.62; S. W.
+    Churchill, H. H. S. Chu, Int. J. Heat Mass Transfer 18 (1975) 1323.
+
+    Examples
+    --------
+    VDI G1's worked pattern: at Re = 2300 the laminar value, at 10^4 the
+    turbulent one, and the blend in between (water-like Pr = 5, L/D = 50):
+
+    >>> Nu = nusselt_internal_regime([1000.0, 2300.0, 6150.0, 1e4], 5.0, 0.5, 0.01)
+    >>> [round(float(x), 2) for x in Nu]
+    [7.97, 10.92, 42.99, 75.06]
+
+    The reference damper's rebound annulus at a turning point (Re = 0)
+    keeps the annulus value, or the free-convection floor when that is
+    larger:
+
+    >>> float(nusselt_internal_regime(0.0, 100.0, 0.2, 0.01, Nu_fd=5.4))
+    5.4
+    >>> round(float(nusselt_internal_regime(0.0, 100.0, 0.2, 0.01, Nu_fd=5.4, Ra_L=1e9)), 2)
+    8.3
+    """
+    Re, Pr, L, D, Nu_fd = as_array(Re), as_array(Pr), as_array(L), as_array(D), as_array(Nu_fd)
+    func = "nusselt_internal_regime"
+    if check:
+        _check_entry(func, Re, Pr, L, D)
+        require_positive(func, "Nu_fd", Nu_fd)
+        if Ra_L is not None:
+            require_nonnegative(func, "Ra_L", Ra_L)
+        check_validity(func, VALIDITY[func], {"Re": Re, "Pr": Pr})
+    D_L = D / L
+    lam_lim, turb_on = RE_LAMINAR_LIMIT, RE_TURBULENT_ONSET
+
+    def laminar(re):
+        return np.maximum(Nu_fd, nusselt_laminar_entry_baehr_stephan(re, Pr, L, D, check=False))
+
+    Re_t = np.maximum(Re, turb_on)  # keeps the turbulent branch finite where it is not used
+    nu_lam = laminar(np.minimum(Re, lam_lim))
+    nu_turb = _gnielinski_developing(Re_t, Pr, D_L)
+    gamma = np.clip((Re - lam_lim) / (turb_on - lam_lim), 0.0, 1.0)
+    nu_blend = (1.0 - gamma) * laminar(lam_lim) + gamma * _gnielinski_developing(turb_on, Pr, D_L)
+    nu = np.where(Re <= lam_lim, nu_lam, np.where(Re >= turb_on, nu_turb, nu_blend))
+    if Ra_L is not None:
+        nu_free = nusselt_vertical_plate_churchill_chu(as_array(Ra_L), Pr, check=False) * D_L
+        nu = np.maximum(nu, nu_free)
+    return result(nu)

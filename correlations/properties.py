@@ -3,7 +3,7 @@
 Temperatures in kelvin, SI units throughout (the oil viscosity laws work in
 cSt = mm²/s internally, as they are published, and return m²/s).
 
-Sources (physics-data.md §2–§3; provenance tags as there: [S] sourced,
+Sources (docs/data.md §2–§3; provenance tags as there: [S] sourced,
 [T] textbook-standard, [C] computed, [A] assumed, [U] unverified):
 
 * oil viscosity: Walther / ASTM D341 simple form [S], Vogel [T];
@@ -11,11 +11,11 @@ Sources (physics-data.md §2–§3; provenance tags as there: [S] sourced,
   engine oil, β = 0.70·10⁻³ 1/K) [S], ρ₁₅ = 870 kg/m³ [A];
 * oil c_p: Watson–Nelson / Cragoe (API Technical Data Book) [S];
 * oil k: 0.133 − 7·10⁻⁵ (T − 293.15) W/m K, ±10 % [A] (recommendation of
-  physics-data.md §2.4; the §2.5 table uses Cragoe's 1/SG form instead, which
+  docs/data.md §2.4; the §2.5 table uses Cragoe's 1/SG form instead, which
   differs by < 0.5 % over −30…120 °C);
 * air: Sutherland's laws [T] (F. M. White, *Viscous Fluid Flow*, 2nd ed.,
   McGraw-Hill 1991, Tables 1-2 and 1-3), ideal gas, linear c_p [T];
-  within 2 % of CoolProp 250–450 K (physics-data.md §3, tested);
+  within 2 % of CoolProp 250–450 K (docs/data.md §3, tested);
 * nitrogen: Sutherland's laws with White's N₂ constants [T/U], c_p = 1040
   J/kg K [C].
 """
@@ -66,24 +66,24 @@ BTU_PER_LB_F = 4186.8
 #: Standard atmosphere [Pa].
 STANDARD_ATMOSPHERE = 101325.0
 #: Specific gas constant of air [J/(kg K)], as used by Ramos et al. (2005),
-#: nomenclature "R air constant, = 287 J/kg K" (MODEL.md §5).
+#: nomenclature "R air constant, = 287 J/kg K" (docs/model.md §5).
 GAS_CONSTANT_AIR = 287.0
 #: Specific gas constant of dry air [J/(kg K)], 8.314462618 / 0.0289647,
-#: used by :func:`air_density` (physics-data.md §3).
+#: used by :func:`air_density` (docs/data.md §3).
 GAS_CONSTANT_AIR_DRY = 287.05
-#: Specific gas constant of N₂ [J/(kg K)], 8.314462618 / 0.0280134 (MODEL.md §5).
+#: Specific gas constant of N₂ [J/(kg K)], 8.314462618 / 0.0280134 (docs/model.md §5).
 GAS_CONSTANT_NITROGEN = 296.8
 
 #: Validity ranges {property: {variable: (lo, hi)}}, closed intervals, T in K.
 VALIDITY: dict[str, dict[str, tuple[float, float]]] = {
-    # Watson–Nelson: API 10–70, -18 to 260 °C (physics-data.md §2.4 [S]).
+    # Watson–Nelson: API 10–70, -18 to 260 °C (docs/data.md §2.4 [S]).
     "OilProperties.specific_heat": {"T": (255.15, 533.15)},
     # Sutherland's laws, White (1991) Tables 1-2/1-3: about ±2 % over these
     # ranges [U: ranges recalled, not retrieved]; checked against CoolProp
     # 250–450 K in the tests.
     "air_dynamic_viscosity": {"T": (170.0, 1900.0)},
     "air_conductivity": {"T": (170.0, 1700.0)},
-    # c_p = 1005 + 0.1 (T - 300): ±0.5 % over 250–450 K (physics-data.md §3).
+    # c_p = 1005 + 0.1 (T - 300): ±0.5 % over 250–450 K (docs/data.md §3).
     "air_specific_heat": {"T": (250.0, 450.0)},
     "nitrogen_dynamic_viscosity": {"T": (100.0, 1500.0)},
     "nitrogen_conductivity": {"T": (100.0, 1500.0)},
@@ -152,7 +152,7 @@ class OilProperties:
     Notes
     -----
     A two-point Walther fit of a polymer-thickened high-VI oil is poor at low
-    temperature (physics-data.md §2.2: the 5606 fit gives 201 cSt at −40 °C,
+    temperature (docs/data.md §2.2: the 5606 fit gives 201 cSt at −40 °C,
     the datasheet 495); fit Vogel to three points
     (:meth:`from_vogel_three_points`). The simple Walther form loses accuracy
     below ν ≈ 2 cSt (ASTM D341 full form).
@@ -161,11 +161,11 @@ class OilProperties:
     ----------
     ASTM D341 (Walther); H. Vogel, Phys. Z. 22 (1921) 645; K. M. Watson,
     E. F. Nelson, Ind. Eng. Chem. 25 (1933) 880 and API Technical Data Book
-    (c_p); physics-data.md §2.
+    (c_p); docs/data.md §2.
 
     Examples
     --------
-    The reference oil at 40 °C (physics-data.md §2.5: ν = 15.0 mm²/s,
+    The reference oil at 40 °C (docs/data.md §2.5: ν = 15.0 mm²/s,
     ρ = 855 kg/m³, c_p = 1952 J/kg K, Pr = 190):
 
     >>> T = 313.15
@@ -254,7 +254,7 @@ class OilProperties:
         r"""Walther (ASTM D341) fit through two viscosity points.
 
         B = [W(ν₁) − W(ν₂)] / [log10 T₂ − log10 T₁], A = W(ν₁) + B log10 T₁,
-        with W(ν) = log10(log10(ν + 0.7)) (physics-data.md §2.2 [S]).
+        with W(ν) = log10(log10(ν + 0.7)) (docs/data.md §2.2 [S]).
 
         Parameters
         ----------
@@ -278,7 +278,7 @@ class OilProperties:
 
         Examples
         --------
-        physics-data.md §2.2 [C]: the reference oil, 15.0 cSt at 40 °C and
+        docs/data.md §2.2 [C]: the reference oil, 15.0 cSt at 40 °C and
         3.6 cSt at 100 °C, gives A = 9.1246, B = 3.6249:
 
         >>> oil = OilProperties.from_two_points(15.0, 313.15, 3.6, 373.15)
@@ -346,7 +346,7 @@ class OilProperties:
 
         Examples
         --------
-        physics-data.md §2.2 [C]: the reference oil through its Walther values
+        docs/data.md §2.2 [C]: the reference oil through its Walther values
         at 0, 40 and 100 °C (91.06, 15.0, 3.6 cSt) gives a = −2.3265,
         b = 763.58, c = −111.67 °C:
 
@@ -416,7 +416,7 @@ class OilProperties:
 
         Examples
         --------
-        physics-data.md §2.5: 830 kg/m³ at 80 °C.
+        docs/data.md §2.5: 830 kg/m³ at 80 °C.
 
         >>> round(float(REFERENCE_OIL.density(353.15)))
         830
@@ -472,7 +472,7 @@ class OilProperties:
 
         Examples
         --------
-        physics-data.md §2.5: 91.1 cSt at 0 °C.
+        docs/data.md §2.5: 91.1 cSt at 0 °C.
 
         >>> round(float(REFERENCE_OIL.kinematic_viscosity_cSt(273.15)), 1)
         91.1
@@ -510,7 +510,7 @@ class OilProperties:
 
         Examples
         --------
-        physics-data.md §2.5: 5.2 mm²/s at 80 °C.
+        docs/data.md §2.5: 5.2 mm²/s at 80 °C.
 
         >>> round(float(REFERENCE_OIL.kinematic_viscosity(353.15)) * 1e6, 1)
         5.2
@@ -534,7 +534,7 @@ class OilProperties:
 
         Examples
         --------
-        physics-data.md §2.5: 28.1 mPa s at 20 °C.
+        docs/data.md §2.5: 28.1 mPa s at 20 °C.
 
         >>> round(float(REFERENCE_OIL.dynamic_viscosity(293.15)) * 1e3, 1)
         28.1
@@ -550,7 +550,7 @@ class OilProperties:
         Watson–Nelson is linear in T_F = 1.8 (T − 273.15) + 32:
         c0 = (0.388 + 0.00045·68)·4186.8/√SG, c1 = 0.00045·1.8·4186.8/√SG.
         Use it for the internal energy u(T) = ∫ c dT (never c(T)·T with T in
-        kelvin: MODEL.md §5).
+        kelvin: docs/model.md §5).
 
         Examples
         --------
@@ -582,11 +582,11 @@ class OilProperties:
         References
         ----------
         K. M. Watson, E. F. Nelson, Ind. Eng. Chem. 25 (1933) 880; API
-        Technical Data Book; physics-data.md §2.4 [S].
+        Technical Data Book; docs/data.md §2.4 [S].
 
         Examples
         --------
-        physics-data.md §2.4: 1879 J/kg K at 20 °C, 2170 at 100 °C (SG 0.87).
+        docs/data.md §2.4: 1879 J/kg K at 20 °C, 2170 at 100 °C (SG 0.87).
 
         >>> [round(float(c)) for c in REFERENCE_OIL.specific_heat([293.15, 373.15])]
         [1879, 2170]
@@ -603,7 +603,7 @@ class OilProperties:
         """Specific internal energy u(T) − u(293.15 K) = ∫ c_p dT [J/kg] (exact for the linear c_p).
 
         For a liquid c_v ≈ c_p; differences u(T_up) − u(T_i) are what the
-        oil-chamber energy balance advects (MODEL.md §5).
+        oil-chamber energy balance advects (docs/model.md §5).
 
         Parameters
         ----------
@@ -646,7 +646,7 @@ class OilProperties:
         Returns
         -------
         float or ndarray
-            k [W/(m K)]; ±10 % [A] (physics-data.md §2.4).
+            k [W/(m K)]; ±10 % [A] (docs/data.md §2.4).
 
         Examples
         --------
@@ -675,7 +675,7 @@ class OilProperties:
 
         Examples
         --------
-        physics-data.md §2.5: 71 at 80 °C.
+        docs/data.md §2.5: 71 at 80 °C.
 
         >>> round(float(REFERENCE_OIL.prandtl(353.15)))
         71
@@ -685,7 +685,7 @@ class OilProperties:
         return result(mu * cp / as_array(self.conductivity(T, check=False)))
 
 
-#: The reference damper oil, mineral ISO VG 15 class [A] (physics-data.md §2.2,
+#: The reference damper oil, mineral ISO VG 15 class [A] (docs/data.md §2.2,
 #: §2.5, §8): ν40 = 15.0, ν100 = 3.6 cSt, Walther A = 9.1246, B = 3.6249 (the
 #: rounded coefficients the §2.5 table was computed with; the exact two-point
 #: fit differs by < 0.1 %), ρ₁₅ = 870 kg/m³ [A], α = 7·10⁻⁴ 1/K [S], SG = 0.87;
@@ -705,7 +705,7 @@ REFERENCE_OIL = OilProperties(
 )
 
 #: MIL-H-5606 type hydraulic / damper fluid, Phillips 66 X/C 5606J datasheet
-#: [S] (physics-data.md §2.1): ν40 = 13.5, ν100 = 5.1 cSt (two-point Walther
+#: [S] (docs/data.md §2.1): ν40 = 13.5, ν100 = 5.1 cSt (two-point Walther
 #: fit, A = 5.9228, B = 2.3485 [C]), SG(60 °F) = 0.871, so ρ₁₅ = 0.871 × 999.0
 #: = 870.1 kg/m³ [C]; α = 7·10⁻⁴ 1/K [A]. The Walther fit underestimates the
 #: cold viscosity of this polymer-thickened oil (201 cSt at −40 °C against the
@@ -751,11 +751,11 @@ def air_density(T: ArrayLike, p: ArrayLike = STANDARD_ATMOSPHERE, *, check: bool
 
     References
     ----------
-    physics-data.md §3 [T]; within 0.1 % of CoolProp at 1 atm, 250–450 K.
+    docs/data.md §3 [T]; within 0.1 % of CoolProp at 1 atm, 250–450 K.
 
     Examples
     --------
-    physics-data.md §3 (CoolProp): 1.1770 kg/m³ at 300 K.
+    docs/data.md §3 (CoolProp): 1.1770 kg/m³ at 300 K.
 
     >>> round(float(air_density(300.0)), 3)
     1.177
@@ -787,12 +787,12 @@ def air_dynamic_viscosity(T: ArrayLike, *, check: bool = True) -> Any:
     References
     ----------
     W. Sutherland, Phil. Mag. 36 (1893) 507; F. M. White, *Viscous Fluid
-    Flow*, 2nd ed., 1991, Table 1-2 [T]; physics-data.md §3 (within 0.5 % of
+    Flow*, 2nd ed., 1991, Table 1-2 [T]; docs/data.md §3 (within 0.5 % of
     CoolProp 250–450 K).
 
     Examples
     --------
-    physics-data.md §3 [C]: 1.846·10⁻⁵ Pa s at 300 K.
+    docs/data.md §3 [C]: 1.846·10⁻⁵ Pa s at 300 K.
 
     >>> round(float(air_dynamic_viscosity(300.0)) * 1e5, 3)
     1.846
@@ -825,7 +825,7 @@ def air_kinematic_viscosity(
 
     Examples
     --------
-    physics-data.md §3 (CoolProp): 15.75·10⁻⁶ m²/s at 300 K.
+    docs/data.md §3 (CoolProp): 15.75·10⁻⁶ m²/s at 300 K.
 
     >>> round(float(air_kinematic_viscosity(300.0)) * 1e6, 2)
     15.69
@@ -853,11 +853,11 @@ def air_conductivity(T: ArrayLike, *, check: bool = True) -> Any:
     References
     ----------
     F. M. White, *Viscous Fluid Flow*, 2nd ed., 1991, Table 1-3 (k₀ = 0.0241,
-    S = 194 K) [T]; physics-data.md §3 (within 1.6 % of CoolProp 250–450 K).
+    S = 194 K) [T]; docs/data.md §3 (within 1.6 % of CoolProp 250–450 K).
 
     Examples
     --------
-    physics-data.md §3 (CoolProp): 26.38·10⁻³ W/m K at 300 K.
+    docs/data.md §3 (CoolProp): 26.38·10⁻³ W/m K at 300 K.
 
     >>> round(float(air_conductivity(300.0)) * 1e3, 2)
     26.23
@@ -882,15 +882,15 @@ def air_specific_heat(T: ArrayLike, *, check: bool = True) -> Any:
     Returns
     -------
     float or ndarray
-        c_p [J/(kg K)]; c_v = c_p − R for the gas equation (MODEL.md §5).
+        c_p [J/(kg K)]; c_v = c_p − R for the gas equation (docs/model.md §5).
 
     References
     ----------
-    physics-data.md §3 [T] (±0.5 % of CoolProp over 250–450 K).
+    docs/data.md §3 [T] (±0.5 % of CoolProp over 250–450 K).
 
     Examples
     --------
-    physics-data.md §3 (CoolProp): 1014.1 J/kg K at 400 K.
+    docs/data.md §3 (CoolProp): 1014.1 J/kg K at 400 K.
 
     >>> float(air_specific_heat(400.0))
     1015.0
@@ -919,7 +919,7 @@ def air_prandtl(T: ArrayLike, *, check: bool = True) -> Any:
 
     Examples
     --------
-    physics-data.md §3 (CoolProp): 0.707 at 300 K.
+    docs/data.md §3 (CoolProp): 0.707 at 300 K.
 
     >>> round(float(air_prandtl(300.0)), 3)
     0.707
@@ -977,7 +977,7 @@ def nitrogen_density(T: ArrayLike, p: ArrayLike, *, check: bool = True) -> Any:
 
     Examples
     --------
-    physics-data.md §3 [C] (CoolProp): 5.72 kg/m³ at 6 bar, 80 °C.
+    docs/data.md §3 [C] (CoolProp): 5.72 kg/m³ at 6 bar, 80 °C.
 
     >>> round(float(nitrogen_density(353.15, 6e5)), 2)
     5.72
@@ -1072,7 +1072,7 @@ def nitrogen_conductivity(T: ArrayLike, *, check: bool = True) -> Any:
     References
     ----------
     F. M. White, *Viscous Fluid Flow*, 2nd ed., 1991, Table 1-3 (N₂:
-    k₀ = 0.0242 W/m K at 273 K, S = 150 K) [T/U]. Check: physics-data.md §3
+    k₀ = 0.0242 W/m K at 273 K, S = 150 K) [T/U]. Check: docs/data.md §3
     [C] (CoolProp) gives 0.0298 W/m K at 6 bar, 80 °C, this fit 0.0299;
     Incropera Table A.4 gives 0.0293 at 350 K and 1 atm, this fit 0.0297.
 
@@ -1101,11 +1101,11 @@ def nitrogen_specific_heat(T: ArrayLike, *, check: bool = True) -> Any:
     Returns
     -------
     float or ndarray
-        c_p [J/(kg K)]; c_v = c_p − 296.8 for the gas equation (MODEL.md §5).
+        c_p [J/(kg K)]; c_v = c_p − 296.8 for the gas equation (docs/model.md §5).
 
     References
     ----------
-    physics-data.md §4.3 [C] (CoolProp); Incropera et al., Table A.4 gives
+    docs/data.md §4.3 [C] (CoolProp); Incropera et al., Table A.4 gives
     1041–1050 J/kg K over 300–450 K.
 
     Examples
@@ -1137,7 +1137,7 @@ def nitrogen_prandtl(T: ArrayLike, *, check: bool = True) -> Any:
 
     Examples
     --------
-    physics-data.md §3 [C] (CoolProp): 0.713 at 6 bar, 80 °C.
+    docs/data.md §3 [C] (CoolProp): 0.713 at 6 bar, 80 °C.
 
     >>> round(float(nitrogen_prandtl(353.15)), 3)
     0.702

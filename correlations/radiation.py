@@ -1,7 +1,7 @@
 """Thermal radiation between grey diffuse surfaces, linearised for a network.
 
 The paper has no radiation, but at 80–100 °C a painted tube radiates
-≈ 7 W/m²K, as much as still-air convection (MODEL.md §7, physics-data.md
+≈ 7 W/m²K, as much as still-air convection (docs/model.md §7, docs/data.md
 §1.6): if it is added, the fitted C and m of the external correlation must
 be refitted. The heat flow is Q = h_r A (T_s - T_inf) with
 h_r = F σ (T_s² + T_inf²)(T_s + T_inf) and F from the exchange factors below
@@ -124,7 +124,7 @@ def exchange_factor_to_large_enclosure(eps: ArrayLike, *, check: bool = True) ->
     Notes
     -----
     The outer surfaces of the damper seen by the test cell (the reserve tube,
-    ε = 0.85–0.95 painted; the chrome rod, ε = 0.05–0.10; physics-data.md
+    ε = 0.85–0.95 painted; the chrome rod, ε = 0.05–0.10; docs/data.md
     §4.3).
 
     References
@@ -174,7 +174,7 @@ def radiation_coefficient_linearized(
 
     Examples
     --------
-    physics-data.md §1.6 [C]: the reference damper at T_s = 80 °C in a room
+    docs/data.md §1.6 [C]: the reference damper at T_s = 80 °C in a room
     at 25 °C radiates h_r = 7.1 W/m²K painted (ε = 0.9), 0.6 W/m²K for the
     chrome rod (ε = 0.08):
 

@@ -4,7 +4,7 @@ Every correlation function of the package is registered under its own
 ``__name__``: the mapping name -> function is built from the functions
 themselves, so a name cannot point at another function (the ``ht`` library's
 ``Nu_conv_internal`` dispatcher has exactly that bug for its laminar-entry
-methods, physics-data.md §1.1 "Oracle pitfall"; a test guards against the
+methods, docs/data.md §1.1 "Oracle pitfall"; a test guards against the
 class of bug here).
 
 Users add their own with :func:`register_correlation`.
@@ -35,7 +35,7 @@ __all__ = [
     "unregister_correlation",
 ]
 
-#: The kinds of heat-exchange situation a correlation serves (MODEL.md §7).
+#: The kinds of heat-exchange situation a correlation serves (docs/model.md §7).
 KINDS: tuple[str, ...] = (
     "internal",  # forced flow in tubes and annuli (oil in the chambers)
     "external",  # forced flow across or along outer surfaces (air)
@@ -155,8 +155,11 @@ _BUILTIN: tuple[tuple[Callable[..., Any], str], ...] = (
     (internal.nusselt_turbulent_gnielinski, "internal"),
     (internal.friction_factor_smooth_petukhov, "internal"),
     (internal.nusselt_laminar_annulus, "internal"),
+    (internal.nusselt_internal_regime, "internal"),
     (disc.nusselt_impinging_jet_martin, "disc"),
     (disc.nusselt_disc_in_uniform_stream, "disc"),
+    (disc.nusselt_disc_stagnation_laminar, "disc"),
+    (disc.nusselt_disc_regime, "disc"),
     (external.nusselt_cylinder_churchill_bernstein, "external"),
     (external.nusselt_cylinder_hilpert, "external"),
     (external.nusselt_flat_plate_laminar, "external"),

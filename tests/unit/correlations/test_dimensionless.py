@@ -36,7 +36,7 @@ def test_grashof_uses_the_magnitude_of_dT_and_standard_gravity():
 
 
 def test_reference_damper_grashof_physics_data():
-    # physics-data.md §1.6 [C]: Gr = 2.7e8 for the reserve tube in still air
+    # docs/data.md §1.6 [C]: Gr = 2.7e8 for the reserve tube in still air
     assert grashof(1 / 325.65, 55.0, 0.38, 18.13e-6) == pytest.approx(2.7e8, rel=0.03)
 
 

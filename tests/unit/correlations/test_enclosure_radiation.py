@@ -35,7 +35,7 @@ def _raw_fit(Ra_c, Pr):
 
 
 class TestReferenceDamperGasGap:
-    """physics-data.md §1.7 [C]: N₂ at 6 bar, 80 °C, L_c = 5.5 mm, ΔT = 2–10 K.
+    """docs/data.md §1.7 [C]: N₂ at 6 bar, 80 °C, L_c = 5.5 mm, ΔT = 2–10 K.
 
     Published: Ra_c* = 35–174, k_eff/k = 0.77–1.15 by Raithby–Hollands
     (0.77 is the raw fit, below the conduction limit); model the gap as
@@ -143,7 +143,7 @@ def test_linearized_coefficient_is_exact():
 
 
 def test_radiation_at_100C_is_about_7_w_m2k():
-    # MODEL.md §7: "at 100 °C a painted tube radiates ≈ 7 W/m²K"
+    # docs/model.md §7: "at 100 °C a painted tube radiates ≈ 7 W/m²K"
     h_r = radiation_coefficient_linearized(373.15, 298.15, 0.9)
     assert 7.0 < h_r < 8.0
 

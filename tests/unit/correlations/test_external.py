@@ -50,7 +50,7 @@ def test_incropera_example_7_4():
     assert round(nu_h * 0.030 / 0.0127) == 88
 
 
-# Hilpert's table, Incropera et al., 6th ed., Table 7.2 (physics-data.md §1.5 [S]).
+# Hilpert's table, Incropera et al., 6th ed., Table 7.2 (docs/data.md §1.5 [S]).
 HILPERT = [
     (0.4, 4.0, 0.989, 0.330),
     (4.0, 40.0, 0.911, 0.385),
@@ -84,7 +84,7 @@ def test_hilpert_and_churchill_bernstein_agree_within_their_scatter():
     assert np.all(np.abs(ratio - 1.0) < 0.13)
 
 
-# physics-data.md §5.4 [C]: forced cross-flow h [W/m²K] on the reserve tube
+# docs/data.md §5.4 [C]: forced cross-flow h [W/m²K] on the reserve tube
 # (Ø51 mm; Churchill–Bernstein / Hilpert) and the rod (Ø22 mm, Churchill–
 # Bernstein) at V = 1, 2, 5, 10, 20 m/s. The table gives no film temperature;
 # these values reproduce it with air at T_f = (80 + 25)/2 °C = 325.65 K, the
@@ -144,7 +144,7 @@ def test_churchill_ozoe_tends_to_pohlhausen_at_large_pr():
 
 
 def test_martin_formula_and_physics_data_valve_jet_range():
-    """physics-data.md §1.3 [C]: 2 mm port, 20 m/s jet, r = 8 mm, H/D = 4 -> h ≈ 1.2–1.7e4 W/m²K."""
+    """docs/data.md §1.3 [C]: 2 mm port, 20 m/s jet, r = 8 mm, H/D = 4 -> h ≈ 1.2–1.7e4 W/m²K."""
     D, r, H, v = 0.002, 0.008, 0.008, 20.0
     T = np.array([293.15, 353.15])  # 20 °C and 80 °C reference oil
     nu = REFERENCE_OIL.kinematic_viscosity(T)

@@ -126,7 +126,7 @@ def test_mcadams_vertical_cylinder_matches_ht():
 
 
 class TestReferenceDamperStillAir:
-    """physics-data.md §1.6 [C]: reserve tube T_s = 80 °C, T_inf = 25 °C, L = 0.38 m, D = 51 mm.
+    """docs/data.md §1.6 [C]: reserve tube T_s = 80 °C, T_inf = 25 °C, L = 0.38 m, D = 51 mm.
 
     Published (computed with ht 1.2.0 and CoolProp): Gr = 2.7e8, the thin-
     cylinder criterion D/L = 0.134 < 35/Gr^(1/4) = 0.272 NOT met; h = 6.1
@@ -181,7 +181,7 @@ def test_horizontal_plate_upper_matches_ht_mcadams():
 
 def test_horizontal_plate_lower_mcadams_matches_ht_in_its_range():
     # ht (buoyancy=False) switches to 0.15 Ra^(1/3) above 1e10, not textbook
-    # (physics-data.md §1.4); within 1e5–1e10 both are 0.27 Ra^(1/4)
+    # (docs/data.md §1.4); within 1e5–1e10 both are 0.27 Ra^(1/4)
     Ra = np.array([1e5, 1e7, 1e9, 1e10])
     ref = [hcf.Nu_horizontal_plate_McAdams(0.7, ra / 0.7, buoyancy=False) for ra in Ra]
     np.testing.assert_allclose(nusselt_horizontal_plate_lower_hot(Ra), ref, rtol=1e-12)

@@ -2,7 +2,7 @@
 
 The oracle is ``ht`` 1.2.0 (C. Bell), its individual functions only: the
 dispatcher ``ht.conv_internal.Nu_conv_internal`` maps the names of the three
-laminar-entry methods to the wrong functions (physics-data.md §1.1).
+laminar-entry methods to the wrong functions (docs/data.md §1.1).
 """
 
 from __future__ import annotations
@@ -94,7 +94,7 @@ def test_laminar_entry_long_tube_limits():
 
 def test_laminar_entry_values_exceed_fully_developed_in_the_entry_region():
     # Reference damper bump chamber: D = 32 mm, L = 0.33 m, Re = 1000, Pr = 100
-    # (physics-data.md §1.2: laminar, Pr 50–1000): a strong entry effect.
+    # (docs/data.md §1.2: laminar, Pr 50–1000): a strong entry effect.
     args = (1000.0, 100.0, 0.33, 0.032)
     for f in (nusselt_laminar_entry_hausen, nusselt_laminar_entry_baehr_stephan):
         assert f(*args) > 10 * 3.66
@@ -130,7 +130,7 @@ def test_gnielinski_matches_ht_with_the_smooth_tube_friction_factor():
     grid = list(itertools.product([3.0e3, 1.0e4, 1.0e5, 1.0e6, 5.0e6], [0.5, 0.7, 7.0, 50.0, 2000.0]))
     Re, Pr = _grid(grid)
     ours = nusselt_turbulent_gnielinski(Re, Pr)
-    # physics-data.md §1.1 I8: f = (0.790 ln Re - 1.64)^-2 for smooth tubes
+    # docs/data.md §1.1 I8: f = (0.790 ln Re - 1.64)^-2 for smooth tubes
     ref = [hci.turbulent_Gnielinski(re, pr, (0.790 * np.log(re) - 1.64) ** -2) for re, pr in grid]
     np.testing.assert_allclose(ours, ref, rtol=1e-12)
 
@@ -156,7 +156,7 @@ def test_petukhov_friction_factor_against_colebrook_smooth():
 
 # ------------------------------------------------------------------ annulus
 
-# Incropera et al., 6th ed., Table 8.2 (physics-data.md §1.2 [S]).
+# Incropera et al., 6th ed., Table 8.2 (docs/data.md §1.2 [S]).
 TABLE_8_2 = [
     (0.05, 17.46, 4.06),
     (0.10, 11.56, 4.11),
@@ -189,9 +189,9 @@ def test_annulus_interpolates_linearly_and_is_vectorised():
 
 
 def test_annulus_reference_damper_reserve_annulus():
-    # physics-data.md §4.2: reserve annulus 35/46 mm, D_h = 11 mm. With
+    # docs/data.md §4.2: reserve annulus 35/46 mm, D_h = 11 mm. With
     # Nu ~ 4.5–5.1 and k_oil = 0.13, h = Nu k / D_h ~ 55–60 W/m²K, the order
-    # of physics-data.md §1.2's "h_oil ≈ 60 W/m²K in the annulus".
+    # of docs/data.md §1.2's "h_oil ≈ 60 W/m²K in the annulus".
     ratio = 35 / 46
     h_inner = nusselt_laminar_annulus(ratio, "inner") * 0.13 / 0.011
     h_outer = nusselt_laminar_annulus(ratio, "outer") * 0.13 / 0.011

@@ -1,4 +1,4 @@
-"""Fluid properties against physics-data.md §2 (oil) and §3 (air, CoolProp), with their sources."""
+"""Fluid properties against docs/data.md §2 (oil) and §3 (air, CoolProp), with their sources."""
 
 from __future__ import annotations
 
@@ -42,7 +42,7 @@ def _half_unit(printed: str) -> float:
 
 # --------------------------------------------------------------------------- oil
 
-# physics-data.md §2.5 [C]: reference oil table. Walther REF (A = 9.1246,
+# docs/data.md §2.5 [C]: reference oil table. Walther REF (A = 9.1246,
 # B = 3.6249) for nu, rho15 = 870 and alpha = 7e-4, Watson–Nelson c_p,
 # Cragoe (1/SG) k.
 #         T [°C]  nu [mm²/s] rho     mu [mPa s] c_p     k        Pr
@@ -88,7 +88,7 @@ def test_reference_oil_matches_physics_data_table_2_5(row):
 
 def test_table_2_5_conductivity_is_cragoe_one_over_sg():
     # k = 0.813/SG [1 - 0.0003 (t_F - 32)] BTU in/(h ft² °F) (NBS Misc. Publ. 97,
-    # physics-data.md §2.4 [U]); 1 BTU in/(h ft² °F) = 0.1442279 W/m K.
+    # docs/data.md §2.4 [U]); 1 BTU in/(h ft² °F) = 0.1442279 W/m K.
     for row in OIL_TABLE:
         t_F = float(row[0]) * 1.8 + 32
         k = 0.813 / 0.87 * (1 - 0.0003 * (t_F - 32)) * 0.1442279
@@ -96,7 +96,7 @@ def test_table_2_5_conductivity_is_cragoe_one_over_sg():
 
 
 def test_specific_heat_below_minus_18C_warns():
-    # Watson–Nelson is valid from -18 °C (physics-data.md §2.4): the -30 and
+    # Watson–Nelson is valid from -18 °C (docs/data.md §2.4): the -30 and
     # -20 °C rows of the table are extrapolations
     with pytest.warns(CorrelationRangeWarning, match=r"OilProperties.specific_heat: T = 243.15"):
         REFERENCE_OIL.specific_heat(243.15)
@@ -104,7 +104,7 @@ def test_specific_heat_below_minus_18C_warns():
         REFERENCE_OIL.prandtl(np.array([253.15, 293.15]))
 
 
-# physics-data.md §2.2 [C]: two-point Walther coefficients and nu [mm²/s] at
+# docs/data.md §2.2 [C]: two-point Walther coefficients and nu [mm²/s] at
 # -30, 0, 20, 40, 60, 80, 100, 120 °C.
 WALTHER_TABLE = [
     ("REF", (15.0, 3.6), ("9.1246", "3.6249"), ("982", "91.1", "32.3", "15.0", "8.3", "5.2", "3.6", "2.6")),
@@ -144,7 +144,7 @@ def test_mil_h_5606_is_the_two_point_walther_fit_of_the_datasheet():
     assert MIL_H_5606.walther_B == pytest.approx(fit.walther_B, rel=1e-14)
     assert MIL_H_5606.specific_gravity == 0.871
     assert MIL_H_5606.rho15 == pytest.approx(0.871 * 999.0, abs=0.05)
-    # physics-data.md §2.2 warning: the 2-point Walther fit gives 201 cSt at
+    # docs/data.md §2.2 warning: the 2-point Walther fit gives 201 cSt at
     # -40 °C where the datasheet says 495
     assert round(MIL_H_5606.kinematic_viscosity_cSt(233.15)) == 201
 
@@ -162,7 +162,7 @@ def test_mil_h_5606_vogel_fit_reproduces_the_datasheet_cold_points():
 
 
 def test_reference_oil_vogel_alternative_matches_physics_data():
-    # physics-data.md §2.2 [C]: nu = exp(-2.3265 + 763.58/(T[°C] + 111.67)) through 0, 40, 100 °C
+    # docs/data.md §2.2 [C]: nu = exp(-2.3265 + 763.58/(T[°C] + 111.67)) through 0, 40, 100 °C
     vogel = dataclasses.replace(REFERENCE_OIL, viscosity_model="vogel")
     T_C = np.array([0.0, 40.0, 100.0])
     np.testing.assert_allclose(
@@ -195,7 +195,7 @@ def test_density_law_and_expansion_coefficient():
     np.testing.assert_allclose(rho, 870.0 * (1 - 7e-4 * (T - 288.15)), rtol=1e-15)
     # beta = -(1/rho) d rho/dT, exactly, for the linear law
     np.testing.assert_allclose(REFERENCE_OIL.expansion_coefficient(T), 870.0 * 7e-4 / rho, rtol=1e-14)
-    # MODEL.md §3: 380 cm³ of oil heated by 80 K expands by ≈ 21 cm³, the
+    # docs/model.md §3: 380 cm³ of oil heated by 80 K expands by ≈ 21 cm³, the
     # first-order alpha V dT = 21.3 cm³; the exact volume change of the linear
     # density law from 20 to 100 °C is 22.6 cm³ (rho falls by 5.6 %).
     V0 = 380e-6
@@ -212,8 +212,8 @@ def test_specific_heat_linear_is_exactly_watson_nelson():
     watson_nelson = (0.388 + 0.00045 * T_F) / math.sqrt(0.87) * 4186.8
     np.testing.assert_allclose(c0 + c1 * (T - T0), watson_nelson, rtol=1e-14)
     np.testing.assert_allclose(REFERENCE_OIL.specific_heat(T), watson_nelson, rtol=1e-14)
-    # physics-data.md §2.4: 1879 J/kg K at 20 °C and 2170 at 100 °C for SG 0.87;
-    # MODEL.md §5: c(T) ≈ 2020 + 3.6 (T - T_0)
+    # docs/data.md §2.4: 1879 J/kg K at 20 °C and 2170 at 100 °C for SG 0.87;
+    # docs/model.md §5: c(T) ≈ 2020 + 3.6 (T - T_0)
     assert round(REFERENCE_OIL.specific_heat(293.15)) == 1879
     assert round(REFERENCE_OIL.specific_heat(373.15)) == 2170
     assert round(c1, 1) == 3.6
@@ -226,13 +226,13 @@ def test_specific_internal_energy_integrates_the_specific_heat():
     h = 1e-3
     du = (REFERENCE_OIL.specific_internal_energy(T + h) - REFERENCE_OIL.specific_internal_energy(T - h)) / (2 * h)
     np.testing.assert_allclose(du, REFERENCE_OIL.specific_heat(T), rtol=1e-8)
-    # MODEL.md §5: u(T) is not c(T)*T; from 20 to 100 °C it is c at 60 °C times 80 K
+    # docs/model.md §5: u(T) is not c(T)*T; from 20 to 100 °C it is c at 60 °C times 80 K
     assert u[-1] - REFERENCE_OIL.specific_internal_energy(293.15) > 0
     assert REFERENCE_OIL.specific_internal_energy(373.15) == pytest.approx(REFERENCE_OIL.specific_heat(333.15) * 80.0)
 
 
 def test_conductivity_recommendation():
-    # physics-data.md §2.4 [A]: k = 0.133 - 7e-5 (T - 20 °C) W/m K
+    # docs/data.md §2.4 [A]: k = 0.133 - 7e-5 (T - 20 °C) W/m K
     T = np.array([243.15, 293.15, 393.15])
     np.testing.assert_allclose(REFERENCE_OIL.conductivity(T), 0.133 - 7e-5 * (T - 293.15), rtol=1e-15)
 
@@ -309,7 +309,7 @@ def test_from_vogel_three_points_rejects_bad_points(nus, Ts, match):
 
 # --------------------------------------------------------------------------- air
 
-# physics-data.md §3 [C]: CoolProp 8.0.0 "Air" at 1 atm.
+# docs/data.md §3 [C]: CoolProp 8.0.0 "Air" at 1 atm.
 #        T [K]  rho     c_p     mu [1e-7] nu [1e-6] k [1e-3] Pr
 AIR_TABLE = [
     (250, 1.4133, 1005.5, 160.4, 11.35, 22.56, 0.715),
@@ -336,7 +336,7 @@ def test_air_closed_forms_within_2_percent_of_coolprop():
 
 
 def test_air_closed_forms_against_physics_data_accuracy_claims():
-    # physics-data.md §3 claims Sutherland mu "within 0.5 % of CoolProp", k
+    # docs/data.md §3 claims Sutherland mu "within 0.5 % of CoolProp", k
     # within 1.6 %, c_p ±0.5 %. Against its own CoolProp table mu is 0.3 % low
     # at 250 K but 1.1 % low at 450 K: the 0.5 % claim holds only up to 325 K.
     table = np.array(AIR_TABLE)
@@ -368,7 +368,7 @@ def test_gas_constants():
 
 
 def test_nitrogen_gas_charge_at_6_bar_80C():
-    # physics-data.md §3 [C] (CoolProp): rho = 5.72 kg/m³, k = 0.0298 W/m K, Pr = 0.713
+    # docs/data.md §3 [C] (CoolProp): rho = 5.72 kg/m³, k = 0.0298 W/m K, Pr = 0.713
     T, p = 353.15, 6.0e5
     assert round(nitrogen_density(T, p), 2) == 5.72
     assert nitrogen_conductivity(T) == pytest.approx(0.0298, rel=0.01)

@@ -1,7 +1,7 @@
 """The registry: every entry runs, is the function of its own name, and is vectorised.
 
 The ``ht`` library's dispatcher ``Nu_conv_internal`` maps its three laminar-entry
-method names to the wrong functions (physics-data.md §1.1 "Oracle pitfall"):
+method names to the wrong functions (docs/data.md §1.1 "Oracle pitfall"):
 these tests guard against that class of bug by checking that each registry
 name resolves to the function of the same name, and that calling the entry
 gives the same result as calling that function directly.
@@ -43,6 +43,9 @@ VALID_INPUTS: dict[str, dict] = {
     "nusselt_laminar_annulus": dict(diameter_ratio=0.76, wall="inner"),
     "nusselt_impinging_jet_martin": dict(Re=7692.0, Pr=71.0, D=0.002, r=0.008, H=0.008),
     "nusselt_disc_in_uniform_stream": dict(Re=1.0e4, Pr=0.7),
+    "nusselt_disc_stagnation_laminar": dict(Re=80.0, Pr=100.0),
+    "nusselt_disc_regime": dict(Re=80.0, Pr=100.0),
+    "nusselt_internal_regime": dict(Re=800.0, Pr=100.0, L=0.2, D=0.01, Nu_fd=5.4, Ra_L=1.0e8),
     "nusselt_cylinder_churchill_bernstein": dict(Re=14000.0, Pr=0.70),
     "nusselt_cylinder_hilpert": dict(Re=14000.0, Pr=0.70),
     "nusselt_flat_plate_laminar": dict(Re=2.0e4, Pr=0.70),
