@@ -48,7 +48,10 @@ __all__ = [
     "plot_profiles",
     "probes_figure",
     "profiles_figure",
+    "check_measured_csv",
     "read_measured_csv",
+    "refine_profiles_figure",
+    "save_figure",
     "write_plots",
 ]
 
@@ -166,6 +169,56 @@ def read_measured_csv(path) -> tuple:
         else:
             out[h] = data[:, j]
     return data[:, it].copy(), out
+
+
+def check_measured_csv(path, probes=None) -> tuple:
+    """:func:`read_measured_csv` plus the checks a run makes before it starts (``--measured``).
+
+    Refused, with the file, the line, the column, the value and what is allowed:
+    no data line, a duplicated column, a time that is not finite, negative or
+    not increasing, a temperature that is not finite or below absolute zero,
+    and (when ``probes`` names the run's probes) a column that is no probe.
+    Returns what :func:`read_measured_csv` returns.
+    """
+    p = Path(path)
+    t, temps = read_measured_csv(p)
+    with open(p, encoding="utf-8", newline="") as f:
+        rows = [(i + 1, [c.strip() for c in r]) for i, r in enumerate(csv.reader(f)) if r and not r[0].lstrip().startswith("#")]
+    header, data = rows[0][1], rows[1:]
+    if not data:
+        raise ValueError(f"measured data {p}: no data line after the header; allowed: one line per time, time_s first")
+    col_of, seen = {}, set()
+    for j, h in enumerate(header):
+        base = h[:-2] if h.endswith(("_C", "_K")) else h
+        if base in seen:
+            raise ValueError(f"measured data {p}: column {h!r} repeats {base!r}; allowed: one column per probe")
+        seen.add(base)
+        col_of[base] = j
+    for k, tk in enumerate(t):
+        line = data[k][0]
+        if not math.isfinite(tk) or tk < 0:
+            raise ValueError(f"measured data {p}:{line}: time_s = {tk!r}; allowed: a finite time >= 0 s")
+        if k and not tk > t[k - 1]:
+            raise ValueError(f"measured data {p}:{line}: time_s = {tk!r} after {t[k - 1]!r}; allowed: strictly increasing times")
+    for name, T_C in temps.items():
+        j = col_of[name]
+        col = header[j]
+        kelvin = col.endswith("_K")
+        for k, v in enumerate(T_C):
+            line, cells = data[k]
+            given = j < len(cells) and cells[j] != ""
+            if given and not (math.isfinite(v) and v > -_ZERO_C):
+                shown = float(cells[j])
+                raise ValueError(f"measured data {p}:{line}: {col} = {shown!r} {'K' if kelvin else '°C'}; allowed: a finite "
+                                 f"temperature > {'0 K' if kelvin else '-273.15 °C'} (columns <probe> and <probe>_C are °C, "
+                                 f"<probe>_K kelvin)")
+    if probes is not None:
+        probes = list(probes)
+        for name in temps:
+            if name not in probes:
+                raise ValueError(f"measured data {p}: column {header[col_of[name]]!r} is not a probe of this run; "
+                                 f"allowed: {', '.join(probes)} (each as <probe> or <probe>_C in °C, <probe>_K in K)")
+    return t, temps
 
 
 # ------------------------------------------------------------------------------ probes
@@ -371,6 +424,49 @@ def plot_ledger(loaded, out_png) -> Path:
         ``out_png``.
     """
     return _save(ledger_figure(loaded), out_png)
+
+
+# ------------------------------------------------------------------------------ refinement
+def refine_profiles_figure(report: dict):
+    """The rod's axial profile at the end of the test at each level of a refinement study (``fvthermal refine``).
+
+    Each level is drawn as its finite-volume steps (one temperature per segment,
+    over the segment) when the report has the segment edges, with the segment
+    centres marked on coarse levels; the probe positions on the rod are marked
+    by vertical lines.
+    """
+    fig = _figure(7.5, 4.8)
+    ax = fig.add_subplot()
+    probes = {}
+    for k, lv in enumerate(report["levels"]):
+        prof = lv["rod_profile"]
+        c = f"C{k % 10}"
+        s_mm = 1e3 * np.asarray(prof["s_m"], dtype=float)
+        T_C = np.asarray(prof["T_K"], dtype=float) - _ZERO_C
+        label = f"rod N = {lv['subdivision'].get('rod')} ({lv['n_volumes']} volumes)"
+        edges = prof.get("s_edges_m")
+        if edges is not None and len(edges) == len(T_C) + 1:
+            ax.stairs(T_C, 1e3 * np.asarray(edges, dtype=float), color=c, label=label, baseline=None)
+            if len(T_C) < 40:
+                ax.plot(s_mm, T_C, ls="none", marker=".", color=c)
+        else:
+            ax.plot(s_mm, T_C, color=c, marker="." if len(T_C) < 40 else None, label=label)
+        probes.update(lv.get("rod_probes_s_m") or {})
+    for j, (name, s) in enumerate(probes.items()):
+        ax.axvline(1e3 * s, color="0.3", ls=":", lw=1.0, label="probe position" if j == 0 else None)
+        ax.annotate(name, (1e3 * s, 1.0), xycoords=("data", "axes fraction"), xytext=(3, -12), textcoords="offset points",
+                    fontsize="small", color="0.3")
+    ax.set_xlabel("position along the rod from the piston s [mm] (rod frame)")
+    ax.set_ylabel("temperature [°C]")
+    ax.set_title("Rod axial profile at the end of the test, per refinement level")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    return fig
+
+
+def save_figure(fig, out_png) -> Path:
+    """Write a figure to a PNG file atomically (a hidden temporary file, then a rename)."""
+    return _save(fig, out_png)
 
 
 # ------------------------------------------------------------------------------ all

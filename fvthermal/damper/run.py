@@ -55,12 +55,58 @@ class DamperResult:
                 "boundaries_J": dict(led.boundaries_J),
                 "residual": led.residual,
                 "sources_J": dict(led.sources_J),
+                **self.clamp_energy(),
             },
             "solver": {"name": self.solver, "steps": int(sol.stats.steps), "wall_s": float(sol.stats.wall_s),
                        **{k: v for k, v in sol.stats.as_dict().items() if k not in ("name", "steps", "wall_s")}},
             "t_end_s": float(sol.t[-1]),
             **self.extra,
         }
+
+
+    def clamp_energy(self) -> dict:
+        """Heat through each clamp and the energy stored in the damper apart from the test machines' [J].
+
+        ``clamps_J``: clamp ``clamp.<name>`` -> the heat the damper gave to it
+        over the run. A clamp to a machine at a fixed temperature (``kind =
+        "boundary"``) is the boundary ``clamp.<name>`` of the ledger, exactly. A
+        clamp to a machine of finite heat capacity (``kind = "mass"``, the volume
+        ``clamp.<name>.machine``) is the time integral of the heat rates of its
+        conduction paths ``clamp.<name>:<segment>`` (trapezoidal rule over the
+        output times; ``None`` if the run stored no path heat rates).
+        ``machines_stored_J``: machine volume -> energy it stored;
+        ``damper_stored_J``: ``stored_J`` less the machines'.
+        """
+        sol = self.solution
+        led = sol.ledger
+        clamps, machines = {}, {}
+        for c in getattr(self.model, "clamps", ()) or ():
+            key = f"clamp.{c.name}"
+            machine = f"{key}.machine"
+            if machine in led.stored_by_volume_J:
+                machines[machine] = float(led.stored_by_volume_J[machine])
+                clamps[key] = _path_heat_J(sol, f"{key}:")
+            else:
+                clamps[key] = float(led.boundaries_J.get(key, 0.0))
+        out = {"clamps_J": clamps}
+        if machines:
+            out["machines_stored_J"] = machines
+            out["damper_stored_J"] = float(led.stored_J) - sum(machines.values())
+        return out
+
+
+def _path_heat_J(sol: Solution, prefix: str):
+    """The time integral [J] of the summed heat rates of the paths whose names start with ``prefix``."""
+    if sol.Q is None:
+        return None
+    t = np.asarray(sol.t, dtype=float)
+    if len(t) < 2 or not np.all(np.isfinite(t)):
+        return None
+    cols = [j for j, n in enumerate(sol.path_names) if n.startswith(prefix)]
+    if not cols:
+        return 0.0
+    q = np.asarray(sol.Q, dtype=float)[:, cols].sum(axis=1)
+    return float(np.trapezoid(q, t))
 
 
 def _t_eval(duration, interval):
@@ -82,6 +128,9 @@ def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None
     dur = float(duration if duration is not None else model.duration)
     if not dur > 0:
         raise ConfigError(f"duration = {dur!r} s, allowed: > 0")
+    if error_estimate and solver != "periodic":
+        raise ConfigError(f"error_estimate with solver {solver!r}: allowed only with solver 'periodic' "
+                          f"(it measures the period averaging, which {solver!r} does not do)")
     if dt is not None and not (np.isfinite(dt) and dt > 0):
         raise ConfigError(f"dt = {dt!r} s, allowed: > 0")
     interval = output_interval if output_interval is not None else cfg.get("solver.output_interval_s", 60.0)
@@ -111,7 +160,8 @@ def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None
                                           save_heat_rates=system.n_exchange * len(t_eval) < 2e7)
         if error_estimate:
             est = per.averaging_error_estimate(system, period, sol.T[-1], t_start=0.0, periods=2, dt=0.01, samples=samples)
-            extra["averaging_error_K"] = {"max_abs": est["max_abs_K"],
+            j = int(np.argmax(np.abs(est["dT_K"])))
+            extra["averaging_error_K"] = {"max_abs": est["max_abs_K"], "max_volume": system.names[j],
                                           "probes": model.read_probes(np.abs(est["dT_K"])),
                                           "ripple_probes": model.read_probes(est["ripple_K"])}
     else:  # periodic-steady

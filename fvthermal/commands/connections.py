@@ -1,0 +1,30 @@
+"""``fvthermal connections``: the network's connection table."""
+
+from __future__ import annotations
+
+from . import add_config_arguments, load_config_from_args
+
+__all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run"]
+
+NAME = "connections"
+HELP = "print the connection table of the network"
+DESCRIPTION = """\
+Print the network's connection table: every heat path, its type (conduction,
+convection, advection, radiation), its two ends and its current conductance.
+
+Examples:
+  fvthermal connections
+  fvthermal connections --rod 6 --clamps
+  fvthermal connections --layout monotube"""
+
+
+def add_arguments(parser) -> None:
+    add_config_arguments(parser)
+
+
+def run(args) -> int:
+    from ..damper.model import build_model
+
+    model = build_model(load_config_from_args(args))
+    print(model.network.connection_table())
+    return 0

@@ -1,0 +1,157 @@
+"""``fvthermal run``: the thermal stability test, a table of the probes and a result folder."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from ..errors import FvthermalError
+from . import SOLVERS, _sizing, add_config_arguments, default_out, finite_positive, load_config_from_args, progress
+
+__all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run", "check_inputs", "summary_text", "probe_table"]
+
+NAME = "run"
+HELP = "run the thermal stability test"
+DESCRIPTION = """\
+Run the thermal stability test of a damper (the built-in reference damper of
+Ramos et al. 2005 without a file): print the probe temperatures in °C over time
+and at the end, the energy balance, and write a result folder (--out, created
+new; an existing result is never replaced without --force).
+
+Examples:
+  fvthermal run                                     # reference damper, periodic solver, 6000 s
+  fvthermal run my_damper.toml --rod 24 --plot      # a finer rod, with PNG plots
+  fvthermal run --solver explicit --dt 0.01         # the paper's explicit Euler
+  fvthermal run --plot --measured bench.csv         # overlay measured temperatures
+  fvthermal run --json --quiet > summary.json       # one JSON object (kelvin, joules)"""
+
+
+def add_arguments(parser) -> None:
+    add_config_arguments(parser)
+    parser.add_argument("--solver", choices=SOLVERS,
+                        help="time integration (default: the configuration's solver.name, periodic)")
+    parser.add_argument("--dt", type=finite_positive, metavar="S",
+                        help="time step [s] (explicit/implicit: default 0.01 s; periodic: the first step)")
+    parser.add_argument("--duration", type=finite_positive, metavar="S", help="test duration [s] (default: the configuration's)")
+    parser.add_argument("--out", metavar="DIR", help="result folder, created new (default: fvthermal-results/run-<time>)")
+    parser.add_argument("--force", action="store_true", help="replace an existing result folder")
+    parser.add_argument("--json", action="store_true", help="print one JSON object (kelvin, joules) instead of the table")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--plot", action="store_true", help="write probes.png, profiles.png and ledger.png (needs matplotlib)")
+    parser.add_argument("--measured", metavar="FILE.csv",
+                        help="with --plot: measured probe temperatures to overlay. Header time_s [s], then <probe> "
+                             "or <probe>_C columns in °C, <probe>_K in kelvin; empty cell = not measured; # = comment")
+    parser.add_argument("--vtk", action="store_true", help="write a ParaView time series (paraview/damper.pvd and VTU files)")
+    parser.add_argument("--error-estimate", action="store_true",
+                        help="periodic solver only: measure the averaging error against a resolved run of two periods "
+                             "(per probe and the volume of the largest error)")
+    _sizing.add_size_arguments(parser)
+
+
+def check_inputs(args, cfg) -> None:
+    """Every check that needs no computation: options that go together, the measured CSV, the size."""
+    if args.measured and not args.plot:
+        raise FvthermalError(f"--measured {args.measured!r} needs --plot (the measured data are drawn on probes.png); "
+                             f"or overlay later with 'fvthermal plot RESULT_DIR --measured FILE'")
+    solver = args.solver or cfg.get("solver.name", "periodic")
+    if args.error_estimate and solver != "periodic":
+        raise FvthermalError(f"--error-estimate with --solver {solver}: allowed only with --solver periodic "
+                             f"(it measures the period averaging, which {solver} does not do)")
+    if args.measured:
+        from ..plots import check_measured_csv
+
+        check_measured_csv(args.measured, probes=[p.get("name") for p in (cfg.get("probe") or [])] or None)
+    _sizing.check_size(cfg, args, solver=solver)
+
+
+def probe_table(result, rows: int = 12) -> str:
+    """The probe history as a table in °C (about ``rows`` lines)."""
+    import numpy as np
+
+    sol = result.solution
+    names = list(result.probe_history_K)
+    t = sol.t
+    finite = np.isfinite(t)
+    idx = np.unique(np.linspace(0, int(finite.sum()) - 1, min(rows, int(finite.sum()))).round().astype(int))
+    head = f"{'time [s]':>10}  " + "  ".join(f"{n + ' [°C]':>12}" for n in names)
+    lines = [head, "-" * len(head)]
+    for i in idx:
+        lines.append(f"{t[i]:>10.0f}  " + "  ".join(f"{result.probe_history_K[n][i] - 273.15:>12.2f}" for n in names))
+    return "\n".join(lines)
+
+
+def energy_line(e: dict) -> str:
+    """``Energy: input ..., stored ... (damper ..., machines ...), to amb ..., to clamp.x ..., residual ...``."""
+    kj = lambda v: f"{v / 1e3:.1f} kJ"  # noqa: E731
+    stored = f"stored {kj(e['stored_J'])}"
+    if e.get("machines_stored_J"):
+        stored += f" (damper {kj(e['damper_stored_J'])}, test machine {kj(sum(e['machines_stored_J'].values()))})"
+    parts = [f"input {kj(e['input_J'])}", stored]
+    parts += [f"to {b} {kj(v)}" for b, v in e["boundaries_J"].items()]
+    line = "Energy: " + ", ".join(parts) + f", residual {e['residual']:.1e}"
+    if e.get("clamps_J"):
+        line += "\nHeat through the clamps: " + ", ".join(f"{c} {kj(v)}" for c, v in e["clamps_J"].items())
+    return line
+
+
+def summary_text(result) -> str:
+    """The lines after the table: stabilisation temperatures, the energy balance, the solver, the error estimate."""
+    s = result.summary()
+    lines = ["", "Stabilisation (end of test):"]
+    for n, T in s["probes_K"].items():
+        lines.append(f"  {n:<8} {T - 273.15:7.2f} °C   (volume {s['probe_volumes'][n]})")
+    lines.append("")
+    lines.append(energy_line(s["energy"]))
+    sv = s["solver"]
+    lines.append(f"Solver: {sv['name']}, {sv['steps']} steps, {sv['wall_s']:.2f} s wall")
+    est = s.get("averaging_error_K")
+    if est:
+        where = f" in volume {est['max_volume']}" if est.get("max_volume") else ""
+        lines.append(f"Averaging error estimate (vs a resolved run): max {est['max_abs']:.3f} K{where}; probes: "
+                     + ", ".join(f"{p} {v:.3f} K" for p, v in est.get("probes", {}).items()))
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    from .. import results
+
+    cfg = load_config_from_args(args)
+    check_inputs(args, cfg)
+    out = Path(args.out) if args.out else default_out()
+    results.check_output_dir(out, force=args.force)  # refuse before a long run, not after
+    if args.plot:
+        from ..plots import _mpl
+
+        _mpl()  # matplotlib missing: refused now, not after the run
+    from ..damper.model import build_model
+    from ..damper.run import run_model
+
+    model = build_model(cfg)
+    res = run_model(model, args.solver, dt=args.dt, duration=args.duration, progress=progress(args),
+                    error_estimate=args.error_estimate)
+    path = results.write_damper_result(out, res, force=args.force)
+    extra_files = []
+    if args.plot:
+        from .. import plots
+
+        extra_files += [str(p) for p in plots.write_plots(path, measured_csv=args.measured)]
+    if args.vtk:
+        from .. import vtk
+
+        extra_files.append(str(vtk.write_vtk_series(model, res.solution, path / "paraview")))
+    if args.json:
+        s = res.summary()
+        s["out"] = str(path)
+        if extra_files:
+            s["files"] = extra_files
+        print(json.dumps(results.jsonable(s), indent=2))
+    else:
+        print(f"{cfg.get('title')}: {model.excitation.describe()}")
+        print(f"{len(model.volume_names)} volumes, {len(model.network.paths)} paths; solver {res.solver}\n")
+        print(probe_table(res))
+        print(summary_text(res))
+        print(f"\nResults: {path}")
+        for f in extra_files:
+            print(f"  {f}")
+    return 0
+
