@@ -1,0 +1,215 @@
+"""The 7-DOF vehicle's fixed-step RK4 integrator as plain scalar loops (docs/model.md §10).
+
+Compiled by numba when it is installed (the optional extra ``road``), so that a
+20-minute drive at 1 ms steps takes about a second; without numba the same
+functions run as Python (correct, ~100x slower: fine for short drives and tests).
+Nothing here knows about dampers: each corner's force law arrives as a
+piecewise-linear table in the wheel frame (speeds, rebound and compression
+forces, friction), already scaled to the window's oil temperature.
+
+Equations (derived for this project, not copied from the paper's eqs. 3–6, which
+contain typos): coordinates from static equilibrium, heave z (up), roll phi,
+pitch theta (nose up), wheel hops w_i (up). The body's orientation is
+R = R_y(-theta) R_x(phi), so a body point (x_i forward, y_i left) at the CG's
+height moves vertically by ``Delta_i = z + x_i sin(theta) + y_i sin(phi) cos(theta)``
+and the body's angular velocity is ``(phi', theta' cos(phi), theta' sin(phi))``
+in body axes. Lagrange's equations with
+``T = m z'^2/2 + (I_x phi'^2 + (I_y cos^2 phi + I_z sin^2 phi) theta'^2)/2``
+and the suspension tensions ``S_i`` (positive in rebound, pulling body and wheel
+together) give
+
+* ``m z'' = -sum S_i``
+* ``I_x phi'' = (I_z - I_y) theta'^2 sin(phi) cos(phi) - sum S_i y_i cos(phi) cos(theta)``
+* ``J theta'' = -2 (I_z - I_y) sin(phi) cos(phi) phi' theta' - sum S_i (x_i cos(theta) - y_i sin(phi) sin(theta))``,
+  ``J = I_y cos^2 phi + I_z sin^2 phi``
+* ``m_w,i w_i'' = S_i - P_i``,
+
+with ``S_i = k1 d + k3 d^3 + F_i(d')`` on the deflection ``d = Delta_i - w_i``
+(rebound positive), and the tyre's dynamic force ``P(e) = c1 e + c2 e^2 - c3 e^3``
+on ``e = w_i - z0_i`` (the paper's eq. 18), continued linearly below
+``e_lo`` (its stiffness vanishes at -33 mm) and clipped at the static wheel load
+(lift-off) when asked.
+
+The damper force's impulse over a step, as RK4 applies it, is
+``dt (F1 + 2 F2 + 2 F3 + F4) / 6``: its step mean is returned, so that the work
+the thermal model receives is the work this integrator's force did.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["HAVE_NUMBA", "integrate"]
+
+try:  # optional: the extra "road"
+    import numba as _nb
+
+    HAVE_NUMBA = True
+    _jit = _nb.njit(cache=True, nogil=True)
+except ImportError:  # pragma: no cover - exercised where numba is absent
+    HAVE_NUMBA = False
+
+    def _jit(f):
+        return f
+
+
+@_jit
+def _table(v, vb, Fr, Fc, fric):
+    """Piecewise-linear force at speed v [m/s] (extrapolated with the last slope), plus friction."""
+    s = abs(v)
+    n = vb.shape[0]
+    lo = 0
+    hi = n - 1
+    if s >= vb[n - 1]:
+        lo = n - 2
+    else:
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if vb[mid] <= s:
+                lo = mid
+            else:
+                hi = mid
+    w = (s - vb[lo]) / (vb[lo + 1] - vb[lo])
+    if v >= 0.0:
+        f = Fr[lo] + w * (Fr[lo + 1] - Fr[lo])
+        if v > 0.0:
+            f += fric
+        return f
+    return -(Fc[lo] + w * (Fc[lo + 1] - Fc[lo]) + fric)
+
+
+@_jit
+def _derivs(y, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F, stat):
+    """Accelerations acc[0:7] and damper forces F[0:4] (wheel frame, rebound positive) at state y."""
+    ms = body[0]
+    Ix = body[1]
+    Iy = body[2]
+    Iz = body[3]
+    z = y[0]
+    ph = y[1]
+    th = y[2]
+    zd = y[7]
+    phd = y[8]
+    thd = y[9]
+    sp = math.sin(ph)
+    cp = math.cos(ph)
+    st = math.sin(th)
+    ct = math.cos(th)
+    Fz = 0.0
+    Mph = 0.0
+    Mth = 0.0
+    for i in range(4):
+        xi = cor[0, i]
+        yi = cor[1, i]
+        D = z + xi * st + yi * sp * ct
+        Dd = zd + xi * ct * thd + yi * (cp * ct * phd - sp * st * thd)
+        d = D - y[3 + i]
+        dd = Dd - y[10 + i]
+        g = e[i] + (1.0 - e[i]) * gain_off[i]
+        Fd = g * cor[10, i] * _table(dd, vb[i], Fr[i], Fc[i], fric[i])
+        F[i] = Fd
+        S = cor[3, i] * d + cor[4, i] * d * d * d + Fd
+        # tyre: dynamic force on the deflection from static, e > 0 unloads the tyre
+        et = y[3 + i] - z0[i]
+        c1 = cor[6, i]
+        c2 = cor[7, i]
+        c3 = cor[8, i]
+        elo = cor[9, i]
+        if et < elo:
+            P = c1 * elo + c2 * elo * elo - c3 * elo * elo * elo + (c1 + 2.0 * c2 * elo - 3.0 * c3 * elo * elo) * (et - elo)
+            stat[1, i] = 1.0
+        else:
+            P = c1 * et + c2 * et * et - c3 * et * et * et
+        if cor[11, i] > 0.0 and P > cor[5, i]:
+            P = cor[5, i]
+            stat[0, i] = 1.0
+        acc[3 + i] = (S - P) / cor[2, i]
+        Fz += S
+        Mph += S * yi * cp * ct
+        Mth += S * (xi * ct - yi * sp * st)
+    acc[0] = -Fz / ms
+    acc[1] = ((Iz - Iy) * thd * thd * sp * cp - Mph) / Ix
+    J = Iy * cp * cp + Iz * sp * sp
+    acc[2] = (-2.0 * (Iz - Iy) * sp * cp * phd * thd - Mth) / J
+
+
+@_jit
+def integrate(y, e, road, dt, n, body, cor, vb, Fr, Fc, fric, gain_off, skyhook, ctrl_every, step0,
+              d_out, F_out, on_out, stat_out):
+    """Advance the state ``y`` (14,) and the dampers' on/off state ``e`` (4,) in place by ``n`` RK4 steps of ``dt`` [s].
+
+    ``road`` (4, 2n+1): wheel elevations at ``t0 + j dt/2``. Writes the deflections at the step ends
+    ``d_out`` (n+1, 4), the step-mean damper forces ``F_out`` (n, 4), the steps each damper spent on
+    ``on_out`` (4,) and per corner the lift-off / beyond-validity step counts ``stat_out`` (2, 4).
+    ``step0`` is the global index of the first step (the on-off law is sampled every ``ctrl_every`` steps
+    and held between samples, as a controller would).
+    """
+    k1 = np.empty(14)
+    k2 = np.empty(14)
+    k3 = np.empty(14)
+    k4 = np.empty(14)
+    yt = np.empty(14)
+    acc = np.empty(7)
+    F1 = np.empty(4)
+    F2 = np.empty(4)
+    F3 = np.empty(4)
+    F4 = np.empty(4)
+    z0 = np.empty(4)
+    stat = np.zeros((2, 4))
+    h2 = 0.5 * dt
+    for i in range(4):
+        d_out[0, i] = y[0] + cor[0, i] * math.sin(y[2]) + cor[1, i] * math.sin(y[1]) * math.cos(y[2]) - y[3 + i]
+    for j in range(n):
+        # the on-off law of eq. (16): on while the body's corner velocity and the relative velocity agree
+        if skyhook and (step0 + j) % ctrl_every == 0:
+            sp = math.sin(y[1])
+            cp = math.cos(y[1])
+            st = math.sin(y[2])
+            ct = math.cos(y[2])
+            for i in range(4):
+                Dd = y[7] + cor[0, i] * ct * y[9] + cor[1, i] * (cp * ct * y[8] - sp * st * y[9])
+                e[i] = 1.0 if Dd * (Dd - y[10 + i]) > 0.0 else 0.0
+        for i in range(4):
+            on_out[i] += e[i]
+        # stage 1
+        for i in range(4):
+            z0[i] = road[i, 2 * j]
+        stat[:, :] = 0.0
+        _derivs(y, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F1, stat)
+        for m in range(7):
+            k1[m] = y[7 + m]
+            k1[7 + m] = acc[m]
+            yt[m] = y[m] + h2 * k1[m]
+            yt[7 + m] = y[7 + m] + h2 * k1[7 + m]
+        for i in range(4):
+            z0[i] = road[i, 2 * j + 1]
+        _derivs(yt, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F2, stat)
+        for m in range(7):
+            k2[m] = yt[7 + m]
+            k2[7 + m] = acc[m]
+            yt[m] = y[m] + h2 * k2[m]
+            yt[7 + m] = y[7 + m] + h2 * k2[7 + m]
+        _derivs(yt, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F3, stat)
+        for m in range(7):
+            k3[m] = yt[7 + m]
+            k3[7 + m] = acc[m]
+            yt[m] = y[m] + dt * k3[m]
+            yt[7 + m] = y[7 + m] + dt * k3[7 + m]
+        for i in range(4):
+            z0[i] = road[i, 2 * j + 2]
+        _derivs(yt, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F4, stat)
+        for m in range(7):
+            k4[m] = yt[7 + m]
+            k4[7 + m] = acc[m]
+        for m in range(14):
+            y[m] = y[m] + dt * (k1[m] + 2.0 * k2[m] + 2.0 * k3[m] + k4[m]) / 6.0
+        sp = math.sin(y[1])
+        ct = math.cos(y[2])
+        st = math.sin(y[2])
+        for i in range(4):
+            F_out[j, i] = (F1[i] + 2.0 * F2[i] + 2.0 * F3[i] + F4[i]) / 6.0
+            d_out[j + 1, i] = y[0] + cor[0, i] * st + cor[1, i] * sp * ct - y[3 + i]
+            stat_out[0, i] += stat[0, i]
+            stat_out[1, i] += stat[1, i]

@@ -1,0 +1,410 @@
+"""A drive: the car on a road, four damper thermal models at its corners, and the energy ledger.
+
+Demić & Diligenski (2016) computed each damper's power ``F v`` on a rough road
+but not the temperatures it causes; this module couples the car of
+:mod:`fvthermal.road.vehicle` to one thermal model per corner
+(:func:`fvthermal.damper.model.build_model`, any layout) and closes the energy
+balance of their eq. (1), ``A = Q_t + Q_f + Q_e`` (work = heat stored in the
+body + in the fluid + given to the environment), per damper (docs/model.md §10).
+
+Fast and slow time scales: the car needs ~1 ms steps, the temperatures move
+over minutes. The drive is cut into windows (``drive.window_s``, 30 s [A]).
+For each window
+
+1. each corner's force law is tabulated from its damper's force tables at the
+   damper's current oil temperatures (rebound at the rebound chamber's,
+   compression at the compression chamber's: the upstream chambers of
+   docs/model.md §5), times the degradation ``k/100``;
+2. the car is integrated over the window (RK4, ``drive.step_s``);
+3. each damper receives its corner's motion ``x = MR d + offset`` and the force
+   its car-side law produced, ``F/MR`` (:class:`~fvthermal.excitation.SampledMotion`,
+   ``has_force``): its dissipated power is exactly the power of the force that acted
+   on the car;
+4. each thermal model is advanced over the window: ``resolved`` (backward Euler
+   at the car's step, every stroke resolved: the reference) or ``windowed``
+   (the engine's windowed averaging, when available).
+
+The outside air speed at the dampers is ``corner.air_speed_factor`` times the
+car's speed (``heat_transfer.fan_air_speed_m_s``: cross-flow over the body),
+not a test rig's fan.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import ConfigError, FvthermalError
+from .profile import CORNERS, PaperRoad, road_spectrum
+from .vehicle import CornerForce, VehicleSim, degradation_factor, load_vehicle, load_vehicle_tree
+
+__all__ = ["DriveResult", "run_drive", "check_drive_inputs", "SOLVERS", "damper_force_law"]
+
+SOLVERS = ("windowed", "resolved")
+
+
+def check_drive_inputs(speed, load, mileage, duration, road, seed, per_km=8.5e-5) -> float:
+    """Refuse bad drive options with the option, the value and the allowed range; return ``k/100``."""
+    from .profile import ROAD_CLASSES
+
+    if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
+        raise ConfigError(f"--speed {speed!r} m/s: allowed: a finite speed > 0")
+    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
+        raise ConfigError(f"--duration {duration!r} s: allowed: a finite duration > 0")
+    if not (isinstance(load, (int, float)) and math.isfinite(load) and 0 < load <= 1.5):
+        raise ConfigError(f"--load {load!r}: allowed: 0 < load <= 1.5 (fraction of the full sprung mass)")
+    if road not in ROAD_CLASSES:
+        raise ConfigError(f"--road {road!r}: unknown road class; allowed: {', '.join(ROAD_CLASSES)}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ConfigError(f"--seed {seed!r}: allowed: a whole number >= 0")
+    return degradation_factor(mileage, per_km)
+
+
+def damper_force_law(model, T_rebound: float, T_compression: float, motion_ratio: float = 1.0) -> CornerForce:
+    """The damper's force at the wheel at the given upstream oil temperatures [K] (exact: the tables are
+    piecewise linear in speed, the fade a factor per temperature)."""
+    f = model.force
+    speeds = np.unique(np.concatenate([np.asarray(t.speed, float) for t in f.tables]))
+
+    def hydraulic(vd):
+        T = np.where(vd >= 0, T_rebound, T_compression)
+        F = f.force(vd, T)
+        return F - f.friction * np.sign(vd)  # friction goes in separately (a step at v = 0)
+
+    law = CornerForce.from_damper(hydraulic, speeds, motion_ratio)
+    return CornerForce(law.speeds, law.rebound, law.compression, friction=float(motion_ratio) * f.friction)
+
+
+@dataclass
+class _Corner:
+    name: str
+    cfg: object
+    model: object
+    motion: object
+    system: object
+    T: np.ndarray
+    M: np.ndarray
+    sources: dict = field(default_factory=dict)
+    stored: dict = field(default_factory=dict)
+    boundaries: dict = field(default_factory=dict)
+    work: float = 0.0
+    unrepresented: float = 0.0
+    stats: dict = field(default_factory=dict)
+    t_hist: list = field(default_factory=list)
+    T_hist: list = field(default_factory=list)
+    power_bins: list = field(default_factory=list)
+    on_steps: float = 0.0
+    lift_off_steps: float = 0.0
+    beyond_steps: float = 0.0
+    v2: float = 0.0
+
+
+@dataclass
+class DriveResult:
+    """What a drive produced: per-corner thermal histories, loads, the ledger; :meth:`summary` is the JSON."""
+
+    corners: list
+    road_spec: object
+    road_sample: np.ndarray  # (4, m) decimated road elevations [m]
+    road_t: np.ndarray
+    power_t: np.ndarray  # (nb,) bin centres [s]
+    info: dict
+
+    def corner(self, name):
+        for c in self.corners:
+            if c.name == name:
+                return c
+        raise KeyError(name)
+
+    def probe_history(self, c) -> dict:
+        rows = [c.model.read_probes(T) for T in c.T_hist]
+        return {p.name: np.array([r[p.name] for r in rows]) for p in c.model.probes}
+
+    def energy(self, c) -> dict:
+        """Eq. (1) of the paper for one damper [J]: the work of its force and where the heat went."""
+        net = c.model.network
+        body = fluid = 0.0
+        for name, e in c.stored.items():
+            kind = net.volumes[name].kind
+            if kind == "solid":
+                body += e
+            elif kind in ("liquid", "gas"):
+                fluid += e
+        env = sum(v for k, v in c.boundaries.items() if not k.startswith("clamp"))
+        clamps = sum(v for k, v in c.boundaries.items() if k.startswith("clamp"))
+        heat_in = sum(v for k, v in c.sources.items() if k.startswith(("power:", "friction:")))
+        gas = sum(v for k, v in c.sources.items() if k.endswith(".work"))
+        other = sum(v for k, v in c.sources.items()) - heat_in - gas
+        parts = [c.work, c.unrepresented, gas, other, body, fluid, env, clamps]
+        scale = max(sum(abs(p) for p in parts), 1e-300)
+        return {
+            "work_J": c.work,
+            "heat_received_J": heat_in,
+            "not_received_J": c.unrepresented,
+            "gas_work_J": gas,
+            "stored_body_J": body,
+            "stored_fluid_J": fluid,
+            "environment_J": env,
+            "clamps_J": clamps,
+            "residual": (c.work - c.unrepresented + gas + other - body - fluid - env - clamps) / scale,
+            "received_residual": (heat_in + c.unrepresented - c.work) / max(abs(c.work), 1e-300),
+        }
+
+    def summary(self) -> dict:
+        dur = self.info["duration_s"]
+        dampers, energy = [], {}
+        for c in self.corners:
+            hist = self.probe_history(c)
+            n_steps = self.info["steps"]
+            dampers.append({
+                "corner": c.name,
+                "mean_power_W": c.work / dur,
+                "work_J": c.work,
+                "probes_K": {k: float(v[-1]) for k, v in hist.items()},
+                "peak_probes_K": {k: float(v.max()) for k, v in hist.items()},
+                "on_fraction": c.on_steps / n_steps,
+                "rms_velocity_m_s": math.sqrt(c.v2 / n_steps),
+                "x_range_m": list(c.motion.x_seen),
+                "tyre_lift_off_s": c.lift_off_steps * self.info["step_s"],
+                "beyond_tyre_range_s": c.beyond_steps * self.info["step_s"],
+            })
+            energy[c.name] = self.energy(c)
+        keys = ("work_J", "heat_received_J", "not_received_J", "gas_work_J", "stored_body_J", "stored_fluid_J",
+                "environment_J", "clamps_J")
+        total = {k: float(sum(e[k] for e in energy.values())) for k in keys}
+        parts = [abs(total[k]) for k in keys if k != "heat_received_J"]
+        total["residual"] = (total["work_J"] - total["not_received_J"] + total["gas_work_J"] - total["stored_body_J"]
+                             - total["stored_fluid_J"] - total["environment_J"] - total["clamps_J"]) / max(sum(parts), 1e-300)
+        total["received_residual"] = ((total["heat_received_J"] + total["not_received_J"] - total["work_J"])
+                                      / max(abs(total["work_J"]), 1e-300))
+        return {
+            "dampers": dampers,
+            "energy": {"dampers": energy, "total": total},
+            "road": {"class": self.road_spec.road, "speed_m_s": self.road_spec.speed, "seed": self.info["seed"],
+                     "harmonics": int(len(self.road_spec.bins)), "rms_m": self.road_spec.rms,
+                     "description": self.road_spec.describe()},
+            "vehicle": self.info["vehicle"],
+            "duration_s": dur,
+            "solver": self.info["solver"],
+            "wall_s": self.info["wall_s"],
+            "notes": self.info["notes"],
+        }
+
+
+def _add(acc: dict, new: dict):
+    for k, v in new.items():
+        acc[k] = acc.get(k, 0.0) + float(v)
+
+
+def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0, mileage: float = 0.0,
+              duration: float = 60.0, road: str = "C", seed: int = 0, solver: str = "windowed",
+              corner_configs: dict | None = None, window: float | None = None, step: float | None = None,
+              output_interval: float = 10.0, progress=None) -> DriveResult:
+    """Drive the car (``vehicle``: a TOML path, a tree dict or None for the default) with the damper ``cfg``
+    at every corner (``corner_configs`` = {corner: cfg} replaces it at some). See the module docstring."""
+    from .. import solvers as sv
+
+    if solver == "windowed":
+        try:
+            from .. import windowed
+        except ImportError:
+            raise FvthermalError("--solver windowed: the engine's windowed averaging (fvthermal.windowed) is not "
+                                 "available in this version; use --solver resolved") from None
+    from ..damper.config import load_config
+    from ..damper.model import build_model
+    from ..excitation import SampledMotion
+
+    wall0 = time.perf_counter()
+    tree = load_vehicle_tree(None if isinstance(vehicle, dict) else vehicle, vehicle if isinstance(vehicle, dict) else None)
+    damping, corner_d, drive_d = tree["damping"], tree["corner"], tree["drive"]
+    per_km = float(damping.get("degradation_per_km", 8.5e-5))
+    k = check_drive_inputs(speed, load, mileage, duration, road, seed, per_km)
+    if solver not in SOLVERS:
+        raise ConfigError(f"--solver {solver!r}: allowed: {', '.join(SOLVERS)}")
+    car = load_vehicle(None, tree).loaded(float(load))
+    dt = float(step if step is not None else drive_d.get("step_s", 1e-3))
+    W = float(window if window is not None else drive_d.get("window_s", 30.0))
+    if not (math.isfinite(W) and W > 0):
+        raise ConfigError(f"drive.window_s = {W!r} s: allowed: > 0")
+    mr = float(corner_d.get("motion_ratio", 1.0))
+    if not (math.isfinite(mr) and mr > 0):
+        raise ConfigError(f"corner.motion_ratio = {mr!r}: allowed: > 0")
+    offset = float(corner_d.get("stroke_offset_m", 0.0))
+    air = float(corner_d.get("air_speed_factor", 0.5))
+    if not (math.isfinite(air) and air >= 0):
+        raise ConfigError(f"corner.air_speed_factor = {air!r}: allowed: >= 0")
+    sim = VehicleSim(car, dt=dt, control=damping.get("control", "skyhook"), off_fraction=float(damping.get("off_fraction", 0.0)),
+                     control_period=damping.get("control_period_s"), degradation=k,
+                     degradation_in_dynamics=bool(damping.get("degradation_in_dynamics", True)))
+    m = 1 if solver == "resolved" else max(1, int(round(float(drive_d.get("thermal_step_s", 0.005)) / dt)))
+    n_total = m * int(round(duration / (m * dt)))
+    if n_total < m:
+        raise ConfigError(f"--duration {duration!r} s: allowed: at least one thermal step of {m * dt:g} s")
+    n_win = m * max(1, int(round(W / (m * dt))))
+    inner = min(float(drive_d.get("average_window_s", 10.0)), n_win * dt)
+    inner = m * dt * max(1, int(round(inner / (m * dt))))
+    # the road for the whole drive, at half steps (RK4's stages)
+    paper = PaperRoad(**(tree.get("road", {}).get("paper", {}) or {}))
+    spec = road_spectrum(road, speed=float(speed), h=0.5 * dt, n_samples=2 * n_total + 1, seed=int(seed),
+                         wheelbase=car.wheelbase, paper=paper)
+    z_road = spec.synthesize()
+    # one thermal model per corner
+    base = cfg if cfg is not None and not isinstance(cfg, (str, bytes)) else load_config(cfg)
+    corner_configs = dict(corner_configs or {})
+    unknown = set(corner_configs) - set(CORNERS)
+    if unknown:
+        raise ConfigError(f"corner(s) {sorted(unknown)}: allowed: {', '.join(CORNERS)}")
+    corners = []
+    for name in CORNERS:
+        c_cfg = corner_configs.get(name, base)
+        if isinstance(c_cfg, (str, bytes)) or c_cfg is None:
+            c_cfg = load_config(c_cfg)
+        c_cfg = c_cfg.with_overrides(**{"heat_transfer.fan_air_speed_m_s": air * float(speed),
+                                        "test.duration_s": float(duration)})
+        motion = SampledMotion(0.0, m * dt, n_total // m, x0=offset)
+        try:
+            model = build_model(c_cfg, excitation=motion)
+        except ConfigError as exc:
+            raise ConfigError(f"corner {name}: corner.stroke_offset_m = {offset!r} or the damper: {exc}") from None
+        motion.set_limits(*_stroke(model))
+        system = model.compile()
+        T0 = np.full(system.n, float(model.T_initial))
+        corners.append(_Corner(name, c_cfg, model, motion, system, T0, system.M0.copy()))
+    notes = []
+    if not _kernel_compiled():
+        notes.append("numba is not installed: the car ran as pure Python (pip install 'fvthermal[road]' for speed)")
+    t_vehicle = t_thermal = 0.0
+    bin_s = 1.0
+    power_bins_t = []
+    step0 = 0
+    while step0 < n_total:
+        n = min(n_win, n_total - step0)
+        t0, t1 = step0 * dt, (step0 + n) * dt
+        forces = []
+        for c in corners:
+            ix = c.model.volume_names
+            T_reb, T_com = c.T[ix.index("rco")], c.T[ix.index("bco")]
+            forces.append(damper_force_law(c.model, T_reb, T_com, mr))
+        tv = time.perf_counter()
+        wm = sim.advance(z_road[:, 2 * step0: 2 * (step0 + n) + 1], forces)
+        t_vehicle += time.perf_counter() - tv
+        P = wm.force * wm.velocity  # (n, 4) [W]
+        nb = max(1, int(round(bin_s / dt)))
+        edges = list(range(0, n, nb))
+        for i, c in enumerate(corners):
+            x_c, F_c, lost = _thermal_signal(offset + mr * wm.deflection[:, i], wm.work_steps[:, i], m, m * dt)
+            try:
+                c.motion.fill(step0 // m, x_c, F_c)
+            except ConfigError as exc:
+                raise FvthermalError(f"corner {c.name}: the damper's stroke is exceeded on road {road!r} at {speed:g} m/s "
+                                     f"(load {load:g}): {exc}") from None
+            c.work += float(wm.work[i])
+            c.unrepresented += lost
+            c.on_steps += float(wm.on_fraction[i]) * n
+            c.lift_off_steps += float(wm.lift_off_steps[i])
+            c.beyond_steps += float(wm.beyond_tyre_range_steps[i])
+            c.v2 += float(np.sum(wm.velocity[:, i] ** 2))
+            c.power_bins.extend(np.add.reduceat(P[:, i], edges) / np.diff(edges + [n]))
+        power_bins_t.extend(t0 + (np.array(edges) + 0.5 * np.diff(edges + [n])) * dt)
+        tt = time.perf_counter()
+        n_out = max(1, int(math.ceil((t1 - t0) / output_interval)))
+        t_eval = np.linspace(t0, t1, n_out + 1)
+        for c in corners:
+            c.system.M0 = c.M  # the liquid masses at the window's start carry over
+            if solver == "resolved":
+                sol = sv.solve_implicit(c.system, (t0, t1), c.T, dt, t_eval, method="backward_euler", save_heat_rates=False,
+                                        name="road-resolved")
+                M_end = sol.M[-1]
+            else:
+                sol = windowed.solve_windowed_averaged(c.system, (t0, t1), c.T, t_eval, window_s=inner,
+                                                       samples_per_window=int(round(inner / (m * dt))), dt=inner,
+                                                       dt_max=inner, method="backward_euler", save_heat_rates=False)
+                M_end = _end_masses(c, sol, t1, inner)
+            c.stats["steps"] = c.stats.get("steps", 0) + int(sol.stats.steps)
+            _add(c.sources, sol.ledger.sources_J)
+            _add(c.stored, sol.ledger.stored_by_volume_J)
+            _add(c.boundaries, sol.ledger.boundaries_J)
+            c.T = sol.T[-1].copy()
+            c.M = np.array(M_end, dtype=float)
+            start = 0 if not c.t_hist else 1
+            c.t_hist.extend(sol.t[start:])
+            c.T_hist.extend(sol.T[start:])
+        t_thermal += time.perf_counter() - tt
+        step0 += n
+        if progress:
+            progress(t1, n_total * dt)
+    road_dec = max(1, int(round(0.01 / (0.5 * dt))))
+    info = {
+        "duration_s": n_total * dt, "steps": n_total, "step_s": dt, "window_s": n_win * dt, "seed": int(seed),
+        "solver": solver,
+        "vehicle": {"load": float(load), "mileage_km": float(mileage), "k_percent": 100.0 * k,
+                    "control": sim.control, "off_fraction": float(sim.off[0]), "motion_ratio": mr,
+                    "stroke_offset_m": offset, "air_speed_m_s": air * float(speed),
+                    "degradation_in_dynamics": sim.k_dynamics, "sprung_mass_kg": car.sprung_mass},
+        "wall_s": {"vehicle": t_vehicle, "thermal": t_thermal, "total": time.perf_counter() - wall0},
+        "notes": notes,
+    }
+    return DriveResult(corners, spec, z_road[:, ::road_dec].copy(), np.arange(z_road.shape[1])[::road_dec] * 0.5 * dt,
+                       np.asarray(power_bins_t), info)
+
+
+def _stroke(model) -> tuple:
+    """The damper's admissible extension range [m] (the layout's stroke)."""
+    g = model.geometry
+    if hasattr(g, "stroke"):
+        return tuple(map(float, g.stroke))
+    return tuple(map(float, g.stroke_range()))
+
+
+def _kernel_compiled() -> bool:
+    from . import _kernel
+
+    return _kernel.HAVE_NUMBA
+
+
+def _thermal_signal(x, work, m: int, step: float):
+    """The car's motion on the thermal grid of ``m`` car steps: end points ``x[::m]`` and, per thermal step,
+    the force whose product with the step's mean velocity is the step's mean power (the work of the car's
+    force over the step divided by the step), so that the damper receives that work exactly.
+
+    Returns ``(x_c, F_c, lost_J)``; ``lost_J`` is the work of the thermal steps that cannot carry it: steps with
+    no net travel (no force times a zero velocity carries work) and steps whose work is negative (the car's
+    step-mean force opposing the step's travel at a reversal, O(dt^2); a damper only dissipates). It does not
+    reach the damper (in practice ~1e-9 of the work).
+    """
+    x_c = x[::m]
+    dx = np.diff(x_c)
+    W = work.reshape(-1, m).sum(axis=1)
+    ok = (dx != 0.0) & (W >= 0.0)
+    F = np.zeros_like(W)
+    F[ok] = W[ok] / dx[ok]
+    return x_c, F, float(np.sum(W[~ok]))
+
+
+def _end_masses(c, sol, t1: float, inner: float):
+    """The liquid masses at ``t1`` from the windowed solution's window means.
+
+    The windowed state holds the mean mass over the last averaging window; the stream flows are linear in the
+    velocity, so the mass at ``t1`` is that mean plus the flow's coefficient times ``x(t1) - mean x``.
+    """
+    M_mean = sol.M[-1]
+    sysm = c.system
+    if not (sysm.liquid.any() and len(sysm.a["advection"])):
+        return M_mean
+    mot = c.motion
+    k1 = int(round(t1 / mot.dt))
+    k0 = k1 - int(round(inner / mot.dt))
+    xs = mot._x[k0:k1 + 1]
+    x_mean = float(np.mean(0.5 * (xs[:-1] + xs[1:])))  # exact mean of the piecewise-linear x
+    # the flows per unit velocity (mdot / v) at a step with motion
+    j = k0 + int(np.argmax(np.abs(mot._v[k0:k1])))
+    v = float(mot._v[j])
+    if v == 0.0:
+        return M_mean
+    tj = mot.t0 + (j + 0.5) * mot.dt
+    md = sysm.coefficients_mean(np.array([tj]), sol.T[-1], want_mdot=True).samples["mdot"][0]
+    moved = np.asarray(md, float) / v * (float(mot._x[k1]) - x_mean)
+    return M_mean + np.asarray(sysm.Dm @ moved).ravel()

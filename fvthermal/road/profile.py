@@ -1,0 +1,196 @@
+"""Road micro-profiles as time signals at the wheels (docs/model.md §10; docs/data.md §7).
+
+Two modes, one representation: a sum of harmonics on the grid of a discrete
+Fourier transform, synthesised exactly by an inverse FFT,
+``z(t) = sum_k A_k sin(2 pi f_k t + eps_k)`` with ``f_k = k / (N h)`` (``N``
+samples of step ``h``), independent seeded phases ``eps = 2 pi (U - 1/2)``
+(Demić & Diligenski 2016, eq. 22) for the left and the right track.
+
+* **ISO 8608** (the physical default): the displacement PSD
+  ``G_d(n) = G_d(n0) (n / n0)^-2`` with ``n0 = 0.1`` cycle/m and the class's
+  geometric mean ``G_d(n0)`` (classes A–H, docs/data.md §7), over the standard's
+  band 0.011–2.83 cycle/m. At the speed ``v`` a spatial frequency ``n`` is the
+  temporal ``f = v n``; on the FFT grid ``dn = 1/(v N h)`` and each harmonic has
+  the amplitude ``A_k = sqrt(2 G_d(n_k) dn)`` (one-sided PSD; the spectral
+  representation method).
+* **paper** (Demić & Diligenski 2016, eqs. 20–22): ``NH`` harmonics spread
+  evenly over 0.015–35 Hz (each moved to the nearest FFT bin), with the
+  amplitude law ``A(f) = (A0 + B0 f_p) / v`` (eq. 21), ``f_p = f / v`` the
+  spatial frequency. The paper gives neither A0, B0 nor the frequency grid; the
+  amplitudes fall as 1/v, which docs/model.md §10 flags as unphysical (a road's
+  PSD in time scales as ``S(n)/v``): a mode kept for the paper's trends.
+
+The rear wheels follow the front ones on the same track with the delay
+``L / v`` (eq. 23, whose typo is corrected), applied as the exact phase shift
+``-2 pi f L / v`` of every harmonic.
+
+>>> spec = road_spectrum("C", speed=20.0, h=0.01, n_samples=1000, seed=1)
+>>> z = spec.synthesize()
+>>> z.shape
+(4, 1000)
+>>> bool(abs(spectral_amplitudes(z[0], spec.bins)[5] - spec.amplitudes[5]) < 1e-12)
+True
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ConfigError
+
+__all__ = [
+    "ISO8608_GD_N0",
+    "ISO8608_N0",
+    "ISO8608_BAND",
+    "ROAD_CLASSES",
+    "PaperRoad",
+    "RoadSpectrum",
+    "road_spectrum",
+    "spectral_amplitudes",
+    "CORNERS",
+]
+
+#: ISO 8608 class geometric means G_d(n0) [m^3] at n0 = 0.1 cycle/m, waviness w = 2 (docs/data.md §7).
+ISO8608_GD_N0 = {"A": 16e-6, "B": 64e-6, "C": 256e-6, "D": 1024e-6, "E": 4096e-6, "F": 16384e-6, "G": 65536e-6,
+                 "H": 262144e-6}
+ISO8608_N0 = 0.1  # cycle/m
+ISO8608_BAND = (0.011, 2.83)  # cycle/m, the standard's spatial-frequency range
+ROAD_CLASSES = tuple(ISO8608_GD_N0) + ("paper",)
+#: The wheels in the order of every corner array: front left, front right, rear left, rear right.
+CORNERS = ("fl", "fr", "rl", "rr")
+
+
+@dataclass(frozen=True)
+class PaperRoad:
+    """The paper's polyharmonic micro-profile (eqs. 20–22); A0 [m^2/s], B0 [m^3/s], band [Hz] (data: [A])."""
+
+    n_harmonics: int = 100
+    f_min_Hz: float = 0.015
+    f_max_Hz: float = 35.0
+    A0: float = 0.015
+    B0: float = 0.0
+
+    def __post_init__(self):
+        if int(self.n_harmonics) != self.n_harmonics or self.n_harmonics < 1:
+            raise ConfigError(f"road.paper.n_harmonics = {self.n_harmonics!r}, allowed: a whole number >= 1")
+        if not (0 < self.f_min_Hz < self.f_max_Hz and math.isfinite(self.f_max_Hz)):
+            raise ConfigError(f"road.paper band [{self.f_min_Hz!r}, {self.f_max_Hz!r}] Hz, allowed: 0 < f_min < f_max")
+        for name in ("A0", "B0"):
+            if not math.isfinite(getattr(self, name)):
+                raise ConfigError(f"road.paper.{name} = {getattr(self, name)!r}, allowed: finite")
+
+
+@dataclass(frozen=True)
+class RoadSpectrum:
+    """Harmonics on an FFT grid of ``n_fft`` samples of step ``h`` [s]; the signal is read on ``n_samples``.
+
+    ``bins`` (int), ``amplitudes`` [m] and ``phases`` (shape (2, nb): left, right track) [rad]; ``delay``
+    [s] is the rear wheels' lag behind the front ones.
+    """
+
+    road: str
+    speed: float
+    h: float
+    n_samples: int
+    n_fft: int
+    bins: np.ndarray
+    amplitudes: np.ndarray
+    phases: np.ndarray
+    delay: float
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        """Temporal frequencies f_k [Hz] of the harmonics."""
+        return self.bins / (self.n_fft * self.h)
+
+    @property
+    def rms(self) -> float:
+        """Root mean square elevation of one track [m] (sum of A_k^2/2)."""
+        return float(np.sqrt(0.5 * np.sum(self.amplitudes**2)))
+
+    def synthesize(self) -> np.ndarray:
+        """The elevations z_0 [m] at the wheels (fl, fr, rl, rr) at ``t = j h``, shape (4, n_samples)."""
+        n = self.n_fft
+        w = 2 * np.pi * self.frequencies
+        out = np.empty((4, self.n_samples))
+        for track in (0, 1):
+            for rear in (0, 1):
+                phase = self.phases[track] - (w * self.delay if rear else 0.0) - 0.5 * np.pi
+                X = np.zeros(n // 2 + 1, dtype=complex)
+                X[self.bins] = 0.5 * n * self.amplitudes * np.exp(1j * phase)
+                out[2 * rear + track] = np.fft.irfft(X, n)[: self.n_samples]
+        return out
+
+    def describe(self) -> str:
+        f = self.frequencies
+        kind = "paper polyharmonic" if self.road == "paper" else f"ISO 8608 class {self.road}"
+        return (f"{kind} road at {self.speed:g} m/s: {len(f)} harmonics, {f.min():.3g}-{f.max():.3g} Hz, "
+                f"rms {1e3 * self.rms:.3g} mm per track")
+
+
+def spectral_amplitudes(z, bins) -> np.ndarray:
+    """Amplitudes of the harmonics ``bins`` of one period of a sampled signal ``z`` (its DFT, ``2 |X_k| / N``)."""
+    z = np.asarray(z, dtype=float)
+    return 2.0 * np.abs(np.fft.rfft(z)[np.asarray(bins)]) / len(z)
+
+
+def _fft_length(n: int) -> int:
+    from scipy.fft import next_fast_len
+
+    m = next_fast_len(int(n), real=True)
+    return m + (m % 2)
+
+
+def road_spectrum(road: str, *, speed: float, h: float, n_samples: int, seed: int, wheelbase: float = 3.1,
+                  paper: PaperRoad | None = None, band=ISO8608_BAND, f_max_Hz: float | None = None) -> RoadSpectrum:
+    """The harmonics of road ``road`` (``"A"``..``"H"`` or ``"paper"``) at ``speed`` [m/s], sampled every ``h`` [s].
+
+    ``seed`` fixes the phases (same seed, same road, bit for bit). ``f_max_Hz`` caps the temporal band
+    (default: an eighth of the sampling rate ``1/h``, so that every harmonic has >= 8 samples per period).
+    """
+    if road not in ROAD_CLASSES:
+        raise ConfigError(f"--road {road!r}: unknown road class; allowed: {', '.join(ROAD_CLASSES)}")
+    if not (math.isfinite(speed) and speed > 0):
+        raise ConfigError(f"--speed {speed!r} m/s: allowed: finite > 0")
+    if not (math.isfinite(h) and h > 0):
+        raise ConfigError(f"road sample step {h!r} s: allowed: finite > 0")
+    if int(n_samples) != n_samples or n_samples < 2:
+        raise ConfigError(f"road samples {n_samples!r}: allowed: a whole number >= 2")
+    if not (math.isfinite(wheelbase) and wheelbase > 0):
+        raise ConfigError(f"vehicle.wheelbase_m = {wheelbase!r}: allowed: > 0")
+    if isinstance(seed, bool) or int(seed) != seed or seed < 0:
+        raise ConfigError(f"--seed {seed!r}: allowed: a whole number >= 0")
+    f_cap = 1.0 / (8.0 * h) if f_max_Hz is None else float(f_max_Hz)
+    delay = wheelbase / speed
+    rng = np.random.default_rng(int(seed))
+    if road == "paper":
+        p = paper or PaperRoad()
+        f_hi = min(p.f_max_Hz, f_cap)
+        if f_hi <= p.f_min_Hz:
+            raise ConfigError(f"road 'paper': band {p.f_min_Hz}-{p.f_max_Hz} Hz lies above the sampling cap {f_cap:.3g} Hz")
+        f_want = np.linspace(p.f_min_Hz, f_hi, int(p.n_harmonics))
+        spacing = (f_hi - p.f_min_Hz) / max(int(p.n_harmonics) - 1, 1)
+        resolution = min(p.f_min_Hz, spacing if p.n_harmonics > 1 else p.f_min_Hz) / 8.0
+        n_fft = _fft_length(max(n_samples, math.ceil(1.0 / (resolution * h))))
+        bins = np.rint(f_want * n_fft * h).astype(np.int64)
+        f = bins / (n_fft * h)
+        amp = (p.A0 + p.B0 * f / speed) / speed  # eq. (21)
+        if np.any(amp < 0):
+            raise ConfigError(f"road.paper: A0 + B0 f_p < 0 at {f[np.argmax(amp < 0)]:.3g} Hz (A0 = {p.A0}, B0 = {p.B0}); "
+                              "allowed: amplitudes >= 0 over the band")
+    else:
+        n_fft = _fft_length(n_samples)
+        dn = 1.0 / (speed * n_fft * h)
+        k_lo = max(1, math.ceil(band[0] / dn))
+        k_hi = min(n_fft // 2 - 1, math.floor(min(band[1], f_cap / speed) / dn))
+        if k_hi < k_lo:
+            raise ConfigError(f"road {road!r} at {speed:g} m/s: the drive of {n_samples * h:g} s holds no harmonic of "
+                              f"the band {band[0]}-{band[1]} cycle/m; allowed: a longer drive or a finer step")
+        bins = np.arange(k_lo, k_hi + 1, dtype=np.int64)
+        n = bins * dn
+        amp = np.sqrt(2.0 * ISO8608_GD_N0[road] * (n / ISO8608_N0) ** -2.0 * dn)
+    phases = 2.0 * np.pi * (rng.random((2, len(bins))) - 0.5)  # eq. (22), left and right independent
+    return RoadSpectrum(road, float(speed), float(h), int(n_samples), int(n_fft), bins, amp, phases, delay)
