@@ -4,7 +4,17 @@
   §3: a cycle of segments (a bi-frequency sine, then a single low-frequency
   wave, ...), repeated. Periodic: the cycle length is its period.
 * :class:`RecordedSignal` — a sampled displacement (a recorded road signal,
-  a vehicle model's output), not periodic: solved through the resolved path.
+  a vehicle model's output), optionally with the force measured with it
+  (:func:`read_signal_csv` reads ``time_s,x_m[,F_N]``), not periodic: solved
+  through the resolved path.
+* :class:`SampledMotion` — a motion on a uniform step, filled window by window
+  (a vehicle model's corner, :mod:`fvthermal.road`): x piecewise linear, the
+  velocity and the force constant over each step, so that the power any
+  solver samples inside a step is the step's ``F v`` exactly.
+
+An excitation with ``has_force = True`` also gives ``force(t)`` [N, positive
+in rebound]: the damper model then dissipates ``force(t) v(t)`` instead of its
+own force table's (the force that did the work elsewhere, e.g. in the car).
 
 x is the rod extension, positive in rebound (MODEL.md §1).
 """
@@ -18,28 +28,56 @@ import numpy as np
 
 from .errors import ConfigError
 
-__all__ = ["SineSegment", "MultiSineCycle", "RecordedSignal", "read_signal_csv"]
+__all__ = ["SineSegment", "MultiSineCycle", "RecordedSignal", "SampledMotion", "read_signal_csv"]
 
 
-def read_signal_csv(path):
-    """A recorded displacement from a CSV file with a header ``time_s,x_m`` (x positive in rebound, m)."""
+def read_signal_csv(path, with_force: bool = False):
+    """A recorded displacement from a CSV file with a header ``time_s,x_m`` or ``time_s,x_m,F_N``.
+
+    x is positive in rebound [m]; the optional force F_N [N] is positive in rebound. Lines starting with
+    ``#`` are comments. Returns ``(t, x)``, or ``(t, x, F)`` with ``with_force`` (``F`` is None when the
+    file has no force column). Refused: a missing file or header, empty/missing cells, non-numbers,
+    NaN or infinite values, fewer than 4 samples, times that do not increase strictly.
+    """
     import csv
     from pathlib import Path
 
     p = Path(path)
+    where = f"test.signal_csv = {str(p)!r}"
     if not p.is_file():
-        raise ConfigError(f"test.signal_csv = {str(p)!r}: no such file")
+        raise ConfigError(f"{where}: no such file")
     with p.open(newline="") as fh:
-        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
-    if not rows or [c.strip() for c in rows[0][:2]] != ["time_s", "x_m"]:
-        raise ConfigError(f"test.signal_csv = {str(p)!r}: the header must be time_s,x_m")
-    try:
-        data = np.array([[float(r[0]), float(r[1])] for r in rows[1:]])
-    except (ValueError, IndexError):
-        raise ConfigError(f"test.signal_csv = {str(p)!r}: every row needs two numbers (time_s, x_m)") from None
-    if data.ndim != 2 or len(data) < 4:
-        raise ConfigError(f"test.signal_csv = {str(p)!r}: at least 4 samples are required")
-    return data[:, 0], data[:, 1]
+        rows = [(i + 1, r) for i, r in enumerate(csv.reader(fh)) if r and not r[0].lstrip().startswith("#")]
+    header = [c.strip() for c in rows[0][1]] if rows else []
+    if header not in (["time_s", "x_m"], ["time_s", "x_m", "F_N"]):
+        raise ConfigError(f"{where}: the header must be time_s,x_m or time_s,x_m,F_N (found {','.join(header)!r})")
+    ncol = len(header)
+    data = []
+    for line, r in rows[1:]:
+        cells = [c.strip() for c in r]
+        if len(cells) != ncol or any(c == "" for c in cells):
+            raise ConfigError(f"{where}, line {line}: {len(cells)} cell(s) {cells}; allowed: {ncol} numbers ({','.join(header)})")
+        try:
+            vals = [float(c) for c in cells]
+        except ValueError:
+            raise ConfigError(f"{where}, line {line}: {cells} are not all numbers") from None
+        if not all(np.isfinite(vals)):
+            bad = header[int(np.flatnonzero(~np.isfinite(vals))[0])]
+            raise ConfigError(f"{where}, line {line}: {bad} = {cells[header.index(bad)]!r}; allowed: a finite number")
+        data.append((line, vals))
+    if len(data) < 4:
+        raise ConfigError(f"{where}: {len(data)} sample(s); allowed: at least 4")
+    t = np.array([v[0] for _, v in data])
+    bad = np.flatnonzero(np.diff(t) <= 0)
+    if len(bad):
+        j = int(bad[0])
+        raise ConfigError(f"{where}, line {data[j + 1][0]}: time_s = {t[j + 1]!r} after {t[j]!r}; "
+                          "allowed: strictly increasing times")
+    x = np.array([v[1] for _, v in data])
+    if not with_force:
+        return t, x
+    F = np.array([v[2] for _, v in data]) if ncol == 3 else None
+    return t, x, F
 
 
 @dataclass(frozen=True)
@@ -129,12 +167,13 @@ class MultiSineCycle:
 class RecordedSignal:
     """A sampled displacement ``x(t_i)`` [m], linearly interpolated; v from the cubic spline's derivative.
 
-    Not periodic (``period = None``): use a resolved solver.
+    Not periodic (``period = None``): use a resolved solver. With ``force`` (samples [N], rebound
+    positive, linearly interpolated) the damper dissipates ``force(t) v(t)`` (``has_force``).
     """
 
     period = None
 
-    def __init__(self, t, x):
+    def __init__(self, t, x, force=None):
         from scipy.interpolate import CubicSpline
 
         t = np.asarray(t, dtype=float)
@@ -148,6 +187,22 @@ class RecordedSignal:
         self.t, self._x = t, x
         self._spline = CubicSpline(t, x)
         self._dspline = self._spline.derivative()
+        self._F = None
+        if force is not None:
+            F = np.asarray(force, dtype=float)
+            if F.shape != t.shape or not np.all(np.isfinite(F)):
+                raise ConfigError("recorded signal: the force must be finite samples, one per time")
+            self._F = F
+
+    @property
+    def has_force(self) -> bool:
+        return self._F is not None
+
+    def force(self, t):
+        """The recorded force [N] at ``t`` (linear between samples); only with ``has_force``."""
+        if self._F is None:
+            raise ConfigError("recorded signal: no force column (F_N) was given")
+        return np.interp(t, self.t, self._F)
 
     def x(self, t):
         return self._spline(np.clip(t, self.t[0], self.t[-1]))
@@ -163,4 +218,91 @@ class RecordedSignal:
         return float(np.max(np.abs(self._dspline(np.linspace(self.t[0], self.t[-1], 20 * len(self.t))))))
 
     def describe(self) -> str:
-        return f"recorded signal, {len(self.t)} samples over {self.t[-1] - self.t[0]:g} s"
+        extra = " with force" if self.has_force else ""
+        return f"recorded signal{extra}, {len(self.t)} samples over {self.t[-1] - self.t[0]:g} s"
+
+
+class SampledMotion:
+    """A displacement on a uniform step ``dt`` from ``t0``, filled window by window, with its force.
+
+    ``x`` is piecewise linear through the samples ``x_j = x(t0 + j dt)``; the velocity
+    ``(x_{j+1} - x_j)/dt`` and the force ``F_j`` are constant over step j. A step owns the times
+    ``(t_j + dt/4, t_{j+1} + dt/4]``, so that a solver stepping on the grid (which reads the rates at
+    the step's end) and one sampling midpoints both read step j's values, however round-off moves
+    their times. The power any such solver integrates is then ``sum_j F_j v_j dt``, exactly.
+
+    ``x_range()`` is the declared envelope, checked against the stroke when a model is built, before
+    the motion is known: ``x_range`` if given, else the start point ``x0`` alone. :meth:`fill` refuses
+    samples outside the ``limits`` (default: that envelope; :meth:`set_limits`, e.g. the stroke).
+
+    >>> m = SampledMotion(0.0, 0.5, 4, x_range=(-0.1, 0.1))
+    >>> m.fill(0, [0.0, 0.01, 0.03], [10.0, 20.0])
+    >>> float(m.v(0.5)), float(m.force(0.75)), float(m.x(0.25))
+    (0.02, 20.0, 0.005)
+    """
+
+    period = None
+    has_force = True
+
+    def __init__(self, t0: float, dt: float, n_steps: int, x_range=None, x0: float = 0.0):
+        if not (np.isfinite(dt) and dt > 0) or int(n_steps) != n_steps or n_steps < 1:
+            raise ConfigError(f"sampled motion: dt = {dt!r} s, n_steps = {n_steps!r}; allowed: dt > 0, n_steps >= 1")
+        self.t0, self.dt, self.n = float(t0), float(dt), int(n_steps)
+        self._x = np.full(self.n + 1, float(x0))
+        self._v = np.zeros(self.n)
+        self._F = np.zeros(self.n)
+        self.filled = 0  # steps filled
+        self._range = (float(x0), float(x0)) if x_range is None else (float(x_range[0]), float(x_range[1]))
+        self.limits = self._range
+        self.x_seen = (float(x0), float(x0))
+
+    def set_limits(self, lo: float, hi: float) -> None:
+        """The range [m] :meth:`fill` accepts (e.g. the damper's stroke)."""
+        self.limits = (float(lo), float(hi))
+
+    def fill(self, step: int, x, force) -> None:
+        """Write steps ``step .. step+len(force)-1``: ``x`` holds their len(force)+1 end points (the first
+        must continue the motion), ``force`` [N] their step-mean forces."""
+        x = np.asarray(x, dtype=float)
+        F = np.asarray(force, dtype=float)
+        m = len(F)
+        if x.shape != (m + 1,) or step < 0 or step + m > self.n:
+            raise ConfigError(f"sampled motion: fill of {m} steps at {step} with {x.shape} points; allowed within {self.n} steps")
+        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(F))):
+            raise ConfigError("sampled motion: non-finite displacement or force")
+        lo, hi = float(x.min()), float(x.max())
+        if lo < self.limits[0] - 1e-12 or hi > self.limits[1] + 1e-12:
+            raise ConfigError(f"sampled motion: x reaches [{lo:.4g}, {hi:.4g}] m between t = {self.t0 + step * self.dt:g} "
+                              f"and {self.t0 + (step + m) * self.dt:g} s; allowed within [{self.limits[0]:.4g}, {self.limits[1]:.4g}] m")
+        self._x[step:step + m + 1] = x
+        self._v[step:step + m] = np.diff(x) / self.dt
+        self._F[step:step + m] = F
+        self.filled = max(self.filled, step + m)
+        self.x_seen = (min(self.x_seen[0], lo), max(self.x_seen[1], hi))
+
+    def _step(self, t):
+        j = np.floor((np.asarray(t, dtype=float) - self.t0) / self.dt - 0.25).astype(np.int64)
+        return np.clip(j, 0, self.n - 1)
+
+    def x(self, t):
+        t = np.asarray(t, dtype=float)
+        u = np.clip((t - self.t0) / self.dt, 0.0, float(self.n))
+        j = np.minimum(np.floor(u).astype(np.int64), self.n - 1)
+        w = u - j
+        return (1.0 - w) * self._x[j] + w * self._x[j + 1]
+
+    def v(self, t):
+        return self._v[self._step(t)]
+
+    def force(self, t):
+        return self._F[self._step(t)]
+
+    def x_range(self):
+        return self._range
+
+    def max_speed(self):
+        return float(np.max(np.abs(self._v[: self.filled]))) if self.filled else 0.0
+
+    def describe(self) -> str:
+        return (f"sampled motion, {self.n} steps of {self.dt:g} s from t = {self.t0:g} s "
+                f"({self.filled} filled, x within [{self.x_seen[0]:.4g}, {self.x_seen[1]:.4g}] m)")
