@@ -115,7 +115,7 @@ from .registry import (
     register_correlation,
     unregister_correlation,
 )
-from .validity import fraction_outside_validity, outside_validity, validity_range
+from .validity import fraction_outside_validity, horizontal_plate_groups, outside_validity, validity_range
 from . import disc as _disc
 from . import enclosure as _enclosure
 from . import external as _external
@@ -202,6 +202,7 @@ __all__ = [
     "validity_range",
     "outside_validity",
     "fraction_outside_validity",
+    "horizontal_plate_groups",
     # external forced
     "HILPERT_TABLE",
     "nusselt_cylinder_churchill_bernstein",

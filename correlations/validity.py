@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike
 from . import disc, enclosure, external, free, generic, internal, properties, radiation
 from ._checks import as_array, result
 
-__all__ = ["ALL_VALIDITY", "validity_range", "outside_validity", "fraction_outside_validity"]
+__all__ = ["ALL_VALIDITY", "validity_range", "outside_validity", "fraction_outside_validity", "horizontal_plate_groups"]
 
 #: {function: {variable: (lo, hi)}} of every module (the same content as correlations.VALIDITY).
 ALL_VALIDITY: dict[str, dict[str, tuple[float, float]]] = {
@@ -81,12 +81,64 @@ def outside_validity(name: str, **groups: ArrayLike) -> np.ndarray:
             f"outside_validity({name!r}): groups {sorted(groups)} do not match the range's variables "
             f"{sorted(ranges)}" + (f"; missing {missing}" if missing else "") + (f"; unknown {extra}" if extra else "")
         )
-    arrays = {k: as_array(v) for k, v in groups.items()}
+    arrays, applies = {}, {}
+    for k, v in groups.items():
+        if isinstance(v, np.ma.MaskedArray):
+            arrays[k] = as_array(v.filled(np.nan))
+            applies[k] = ~np.ma.getmaskarray(v)
+        else:
+            arrays[k] = as_array(v)
+            applies[k] = np.ones(arrays[k].shape, dtype=bool)
     shape = np.broadcast_shapes(*(a.shape for a in arrays.values())) if arrays else ()
     out = np.zeros(shape, dtype=bool)
     for var, (lo, hi) in ranges.items():
         v = arrays[var]
-        out |= ~((v >= lo) & (v <= hi))  # NaN counts as outside
+        out |= applies[var] & ~((v >= lo) & (v <= hi))  # NaN counts as outside
+    return out
+
+
+def horizontal_plate_groups(
+    Ra: ArrayLike, surface_faces_up: ArrayLike, surface_hotter: ArrayLike, lower_method: str = "mcadams"
+) -> dict:
+    """The groups of :func:`~correlations.free.nusselt_horizontal_plate` for :func:`fraction_outside_validity`.
+
+    Each sample uses one of two forms (hot up / cold down, or hot down / cold
+    up) and so one of two ranges; the other is masked.
+
+    Parameters
+    ----------
+    Ra : array_like
+        Rayleigh numbers (with |ΔT|) [-].
+    surface_faces_up : bool or array_like of bool
+        True where the surface faces up (broadcast against Ra: one per path).
+    surface_hotter : bool or array_like of bool
+        True where the surface is hotter than the fluid.
+    lower_method : {"mcadams", "incropera7"}
+        The stable form used (as in ``nusselt_horizontal_plate``).
+
+    Returns
+    -------
+    dict
+        ``{variable: masked array}`` for ``name="nusselt_horizontal_plate"``.
+
+    Examples
+    --------
+    A base facing down: hotter than the air (stable form, Ra >= 1e5) and colder (unstable, Ra >= 1e4):
+
+    >>> g = horizontal_plate_groups([5e4, 5e4], False, [True, False])
+    >>> outside_validity("nusselt_horizontal_plate", **g).tolist()
+    [True, False]
+    """
+    if lower_method not in ("mcadams", "incropera7"):
+        raise ValueError(f"horizontal_plate_groups: lower_method = {lower_method!r}; allowed 'mcadams', 'incropera7'")
+    Ra_b, up, hot = np.broadcast_arrays(as_array(Ra), np.asarray(surface_faces_up, bool), np.asarray(surface_hotter, bool))
+    unstable = np.where(up, hot, ~hot)
+    out = {}
+    for method in ("mcadams", "incropera7"):
+        key = f"Ra (hot down / cold up, method={method!r})"
+        mask = unstable if method == lower_method else np.ones_like(unstable)
+        out[key] = np.ma.masked_array(Ra_b, mask=mask)
+    out["Ra (hot up / cold down)"] = np.ma.masked_array(Ra_b, mask=~unstable)
     return out
 
 

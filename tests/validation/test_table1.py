@@ -5,7 +5,7 @@ Source: Ramos, J.C., Rivas, A., Biera, J., Sacramento, G., Sala, J.A. (2005),
 Applied Thermal Engineering 25: 1836–1853, Table 1: stabilisation temperatures
 [°C] of dampers A–D, experiment and model, and the initial temperature T_ini.
 
-The paper publishes none of the dampers' data (MODEL.md §1.1): Table 1 can be
+The paper publishes none of the dampers' data (docs/model.md §1.1): Table 1 can be
 approached, not reproduced. The reference damper is not one of A–D; it must
 only land in the range the table spans and be stabilised at the end of the test.
 """
@@ -60,7 +60,7 @@ def test_table1_is_internally_consistent():
         T_ini, exp = _row(EXPERIMENT, damper)
         _, mod = _row(MODEL, damper)
         assert all(T > T_ini for T in list(exp.values()) + list(mod.values()))
-        # MODEL.md §9: measured T_int > T_low, the model has T_low > T_int (the missing clamp conduction)
+        # docs/model.md §9: measured T_int > T_low, the model has T_low > T_int (the missing clamp conduction)
         assert exp["T_int"] > exp["T_low"]
         assert mod["T_low"] > mod["T_int"]
         # the model overestimates the bottom of the reserve tube for every damper: negative relative difference
@@ -91,7 +91,7 @@ def test_reference_damper_lands_in_the_range_of_table1(reference_run):
     values = [T for table in (EXPERIMENT, MODEL) for d in table for T in _row(table, d)[1].values()]
     rt_values = [_row(t, d)[1][p] for t in (EXPERIMENT, MODEL) for d in t for p in RESERVE_TUBE]
     # Table 1's reserve tube spans 72-116 °C; the reference damper is none of A-D (its dimensions, wave and force
-    # curves are assumptions, MODEL.md §1.1), so allow 15 K either side: roughly the 60-120 °C of the test's range
+    # curves are assumptions, docs/model.md §1.1), so allow 15 K either side: roughly the 60-120 °C of the test's range
     lo, hi = min(rt_values) - 15.0, max(rt_values) + 15.0
     T_C = {p: T - 273.15 for p, T in res.probes_K.items()}
     for p in RESERVE_TUBE:

@@ -107,3 +107,17 @@ def test_fraction_outside_validity_refuses_wrong_names():
         cr.fraction_outside_validity("nusselt_disc_regime", Re=1.0, Ra=1.0)
     with pytest.raises(ValueError, match="weights"):
         cr.fraction_outside_validity("nusselt_disc_regime", weights=[0.0], Re=[1.0])
+
+
+def test_horizontal_plate_fraction_uses_the_range_of_the_form_in_use():
+    # one path facing down (the base), one facing up (the guide top), both hotter than the air at three samples
+    Ra = np.array([[5e4, 5e4], [2e5, 2e5], [1e3, 1e3]])
+    g = cr.horizontal_plate_groups(Ra, np.array([False, True]), True)
+    f = cr.fraction_outside_validity("nusselt_horizontal_plate", axis=0, **g)
+    # facing down and hotter: the stable McAdams form, Ra 1e5-1e10 -> 5e4 and 1e3 outside; facing up: 1e4-1e11 -> 1e3
+    assert f.tolist() == [2 / 3, 1 / 3]
+    # the same counts as the correlation's own warnings per form
+    g7 = cr.horizontal_plate_groups(Ra, np.array([False, True]), True, lower_method="incropera7")
+    assert cr.fraction_outside_validity("nusselt_horizontal_plate", axis=0, **g7).tolist() == [1 / 3, 1 / 3]
+    with pytest.raises(ValueError, match="lower_method"):
+        cr.horizontal_plate_groups(Ra, True, True, lower_method="vdi")
