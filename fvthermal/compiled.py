@@ -36,9 +36,57 @@ from .network import (
 )
 from .symbolic import TEMPLATES
 
-__all__ = ["CompiledNetwork", "compile_network", "Coefs"]
+__all__ = ["CompiledNetwork", "compile_network", "Coefs", "TimePartCache"]
 
 _EXCHANGE = ("conduction", "convection", "radiation", "advection")
+
+
+def _evaluate_group(g, t, T, cache, many):
+    """Evaluate a signal group at one time or (``many``) at an array of times, T frozen.
+
+    A group with a time/temperature split (:class:`~fvthermal.network.SignalGroup`
+    ``time_part`` / ``combine``) has its time-only part taken from the cache that
+    ``cache["_time"]`` points to (a :class:`TimePartCache`), so that it is computed
+    once per sample grid, however often the temperatures change.
+    """
+    if g.time_part is not None:
+        tc = cache.get("_time")
+        tp = tc.get(g, t) if tc is not None else g.time_part(t)
+        return np.asarray(g.combine(tp, T), dtype=float)
+    if not many or g.vectorized_time:
+        return np.asarray(g.func(t, T), dtype=float)
+    return np.array([np.asarray(g.func(tk, T), dtype=float) for tk in t])
+
+
+class TimePartCache:
+    """The time-only parts of split signal groups, kept per sample grid (a few grids, least recently used dropped).
+
+    The key is the group and the exact bytes of the time array, so a cached
+    value is only ever reused for the very same times.
+    """
+
+    def __init__(self, max_grids: int = 8):
+        self.max_grids = int(max_grids)
+        self._store: dict = {}
+        self.hits = 0
+        self.misses = 0
+
+    def get(self, g, t):
+        ta = np.asarray(t, dtype=float)
+        key = (id(g), ta.shape, ta.tobytes())
+        val = self._store.pop(key, None)
+        if val is None:
+            self.misses += 1
+            val = g.time_part(ta if ta.ndim else float(ta))
+            while len(self._store) >= self.max_grids:
+                self._store.pop(next(iter(self._store)))
+        else:
+            self.hits += 1
+        self._store[key] = val  # most recent last
+        return val
+
+    def clear(self):
+        self._store.clear()
 
 
 class _CoefArray:
@@ -74,12 +122,7 @@ class _CoefArray:
         key = ("many", id(g)) if many else id(g)
         val = cache.get(key)
         if val is None:
-            if not many:
-                val = np.asarray(g.func(t, T), dtype=float)
-            elif g.vectorized_time:
-                val = np.asarray(g.func(t, T), dtype=float)
-            else:
-                val = np.array([np.asarray(g.func(tk, T), dtype=float) for tk in t])
+            val = _evaluate_group(g, t, T, cache, many)
             cache[key] = val
         return val
 
@@ -90,12 +133,7 @@ class _CoefArray:
             return self._group(self.block[0], t, T, cache)[self.block[1]]
         out = self.const.copy()
         for g, pos, idx in self.groups:
-            key = id(g)
-            val = cache.get(key)
-            if val is None:
-                val = np.asarray(g.func(t, T), dtype=float)
-                cache[key] = val
-            out[pos] = val[idx]
+            out[pos] = self._group(g, t, T, cache)[idx]
         for i, f, _ in self.calls:
             out[i] = f(t, T)
         return out
@@ -109,15 +147,7 @@ class _CoefArray:
             return self._group(self.block[0], ts, T, cache, many=True)[:, self.block[1]]
         out = np.tile(self.const, (K, 1))
         for g, pos, idx in self.groups:
-            key = ("many", id(g))
-            val = cache.get(key)
-            if val is None:
-                if g.vectorized_time:
-                    val = np.asarray(g.func(ts, T), dtype=float)
-                else:
-                    val = np.array([np.asarray(g.func(tk, T), dtype=float) for tk in ts])
-                cache[key] = val
-            out[:, pos] = val[:, idx]
+            out[:, pos] = self._group(g, ts, T, cache, many=True)[:, idx]
         for i, f, _ in self.calls:
             out[:, i] = [f(tk, T) for tk in ts]
         return out
@@ -139,6 +169,8 @@ class Coefs:
     static: bool = False
     dQ: np.ndarray | None = None  # additive correction of the exchange rates [W] (ripple correction)
     dgas: np.ndarray | None = None  # additive correction of the gas work [W]
+    averaged: bool = False  # mean over samples (mdot+ and mdot- are then mean gross flows, not parts of one mdot)
+    samples: dict | None = None  # per-sample extras an averaging asked for (e.g. "mdot": (K, n_adv))
 
 
 class CompiledNetwork:
@@ -181,6 +213,7 @@ class CompiledNetwork:
         ends = {k: ([], []) for k in _EXCHANGE}
         specs = {k: [] for k in _EXCHANGE}
         src_names, src_vol, src_specs = [], [], []
+        transferred = []
         for p in network.paths.values():
             if isinstance(p, Source):
                 src_names.append(p.name)
@@ -199,6 +232,7 @@ class CompiledNetwork:
                 specs[k].append((p.exchange_factor, p.area))
             elif isinstance(p, Advection):
                 specs[k].append((p.mdot,))
+                transferred.append(p.transferred)
         self.a = {k: np.array(ends[k][0], dtype=np.int64) for k in _EXCHANGE}
         self.b = {k: np.array(ends[k][1], dtype=np.int64) for k in _EXCHANGE}
         fields = {"conduction": ("G",), "convection": ("h", "A"), "radiation": ("F", "A"), "advection": ("mdot",)}
@@ -216,8 +250,14 @@ class CompiledNetwork:
         self._gas_R = np.array([v.R for _, v in gases])
         self._gasV = _CoefArray("gas", "V", [v.volume for _, v in gases], self.gas_names)
         self._gasVd = _CoefArray("gas", "Vdot", [v.volume_rate for _, v in gases], self.gas_names)
+        # advection paths that carry the antiderivative of their mass flow (exact masses at any step)
+        self.adv_transferred = np.array([m is not None for m in transferred], dtype=bool)
+        self.has_transferred = bool(self.adv_transferred.any())
+        self._adv_m = _CoefArray("advection", "transferred", [0.0 if m is None else m for m in transferred],
+                                 self.path_names["advection"])
+        self.time_cache = TimePartCache()
         self.all_static = all(c.static for k in _EXCHANGE for c in self._coef[k]) and self._src.static \
-            and self._gasV.static and self._gasVd.static
+            and self._gasV.static and self._gasVd.static and not self.has_transferred
 
         # ---- advection: liquid u-coefficients of the stream ends
         adv_a = self.a["advection"]
@@ -308,7 +348,7 @@ class CompiledNetwork:
     # ------------------------------------------------------------ coefficients
     def coefficients(self, t, T) -> Coefs:
         """All coefficients at time ``t`` and temperatures ``T`` (lagged values for a step)."""
-        cache = {}
+        cache = {"_time": self.time_cache}
         ex = {k: tuple(c(t, T, cache) for c in self._coef[k]) for k in _EXCHANGE}
         mdot = ex["advection"][0]
         src = self._src(t, T, cache)
@@ -317,18 +357,35 @@ class CompiledNetwork:
         out.static = self.all_static
         return out
 
-    def coefficients_mean(self, ts, T) -> Coefs:
+    def coefficients_mean(self, ts, T, *, want_mdot: bool = False, weights=None) -> Coefs:
         """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, issue 6).
 
-        Evaluated in chunks of times so that memory stays bounded for large networks.
+        Evaluated in chunks of times so that memory stays bounded for large
+        networks. With ``want_mdot`` the per-sample mass flows of the same
+        evaluation are returned in ``samples["mdot"]`` (K, n_adv), so that a
+        caller who integrates them does not evaluate the signals again.
+        ``weights`` (K,), summing to 1, replaces the plain mean by a weighted
+        one (the windowed solver weights windows by their overlap with a step).
         """
         ts = np.asarray(ts, dtype=float)
         K = len(ts)
+        if weights is not None:
+            weights = np.asarray(weights, dtype=float)
+            if weights.shape != (K,) or not np.all(np.isfinite(weights)) or abs(weights.sum() - 1.0) > 1e-9:
+                raise SolverError(f"coefficients_mean: weights of shape {weights.shape}, allowed: ({K},), finite, summing to 1")
         per = max(1, int(2e7 // max(1, 2 * self.n_exchange + len(self.source_names) + 1)))
         if K <= per:
-            return self._coefficients_mean(ts, T)
-        parts = [(self._coefficients_mean(ts[i:i + per], T), len(ts[i:i + per])) for i in range(0, K, per)]
-        w = np.array([n for _, n in parts], dtype=float) / K
+            return self._coefficients_mean(ts, T, want_mdot, weights)
+        chunks = [slice(i, min(K, i + per)) for i in range(0, K, per)]
+        if weights is None:
+            parts = [(self._coefficients_mean(ts[c], T, want_mdot), (c.stop - c.start) / K) for c in chunks]
+        else:
+            parts = []
+            for c in chunks:
+                ws = float(weights[c].sum())
+                if ws > 0:
+                    parts.append((self._coefficients_mean(ts[c], T, want_mdot, weights[c] / ws), ws))
+        w = np.array([wi for _, wi in parts], dtype=float)
         first = parts[0][0]
         ex = {}
         for k in _EXCHANGE:
@@ -339,38 +396,46 @@ class CompiledNetwork:
         src = sum(wi * c.source for (c, _), wi in zip(parts, w))
         gas = first.gas[:3] + (sum(wi * c.gas[3] for (c, _), wi in zip(parts, w)),)
         mdot = sum(wi * c.mdot for (c, _), wi in zip(parts, w))
-        return Coefs(ex, src, gas, mdot)
+        samples = {"mdot": np.concatenate([c.samples["mdot"] for c, _ in parts])} if want_mdot else None
+        return Coefs(ex, src, gas, mdot, averaged=True, samples=samples)
 
-    def _coefficients_mean(self, ts, T) -> Coefs:
+    def _coefficients_mean(self, ts, T, want_mdot=False, weights=None) -> Coefs:
         """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, issue 6).
 
         Products that the templates form (h·A) and the split of a signed mass
         flow into its positive and negative parts are averaged as products, so
         the averaged network is the exact period mean of the linear operator.
         """
-        cache = {}
+        cache = {"_time": self.time_cache}
+        if weights is None:
+            def mean(x):
+                return np.mean(x, axis=0)
+        else:
+            def mean(x):
+                return weights @ np.broadcast_to(x, (len(ts),) + np.shape(x)[1:])
         ex = {}
         for k in _EXCHANGE:
             vals = [c.many(ts, T, cache) for c in self._coef[k]]
             if k == "convection":
-                ex[k] = (np.mean(vals[0] * vals[1], axis=0), np.ones(vals[0].shape[1]))
+                ex[k] = (mean(vals[0] * vals[1]), np.ones(vals[0].shape[1]))
             elif k == "radiation":
-                ex[k] = (np.mean(vals[0] * vals[1], axis=0), np.ones(vals[0].shape[1]))
+                ex[k] = (mean(vals[0] * vals[1]), np.ones(vals[0].shape[1]))
             elif k == "advection":
                 m = vals[0]
                 ex[k] = (m,)  # split below
             else:
-                ex[k] = tuple(np.mean(v, axis=0) for v in vals)
+                ex[k] = tuple(mean(v) for v in vals)
         m = ex["advection"][0]
-        mp, mn, mdot = np.mean(np.maximum(m, 0), axis=0), np.mean(np.maximum(-m, 0), axis=0), np.mean(m, axis=0)
-        src = np.mean(self._src.many(ts, T, cache), axis=0)
+        mp, mn, mdot = mean(np.maximum(m, 0)), mean(np.maximum(-m, 0)), mean(m)
+        src = mean(self._src.many(ts, T, cache))
         V = self._gasV.many(ts, T, cache)
         Vd = self._gasVd.many(ts, T, cache)
-        gas = (self._gas_m, self._gas_R, np.ones(V.shape[1]), np.mean(Vd / V, axis=0))
+        gas = (self._gas_m, self._gas_R, np.ones(V.shape[1]), mean(Vd / V))
         c0, c1, Tr = self._adv_u
         exchange = {k: ex[k] for k in ("conduction", "convection", "radiation")}
         exchange["advection"] = (mp, mn, c0, c1, Tr)
-        return Coefs(exchange, src, gas, mdot)
+        samples = {"mdot": np.array(m, dtype=float, copy=True)} if want_mdot else None
+        return Coefs(exchange, src, gas, mdot, averaged=True, samples=samples)
 
     def coefficient_samples(self, ts, T) -> dict:
         """Per-sample coefficients at the times ``ts`` with ``T`` frozen, in template order.
@@ -378,7 +443,7 @@ class CompiledNetwork:
         Returns ``{"exchange": {kind: tuple of (K, n_kind) arrays}, "source": (K, n_src),
         "gas": (m, R, V (K, n_gas), Vdot (K, n_gas)), "mdot": (K, n_adv)}``.
         """
-        cache = {}
+        cache = {"_time": self.time_cache}
         vals = {k: [c.many(ts, T, cache) for c in self._coef[k]] for k in _EXCHANGE}
         m = vals["advection"][0]
         c0, c1, Tr = self._adv_u
@@ -390,6 +455,42 @@ class CompiledNetwork:
             "gas": (self._gas_m, self._gas_R, self._gasV.many(ts, T, cache), self._gasVd.many(ts, T, cache)),
             "mdot": m,
         }
+
+    # ------------------------------------------------------------ exact mass transfer
+    def transferred(self, t, T) -> np.ndarray:
+        """Net mass [kg] moved a -> b since t = 0 by each advection path that carries its antiderivative
+        (:attr:`~fvthermal.network.Advection.transferred`); 0 for the others."""
+        m = self._adv_m(t, T, {"_time": self.time_cache})
+        return np.where(self.adv_transferred, m, 0.0)
+
+    def transferred_many(self, ts, T) -> np.ndarray:
+        """:meth:`transferred` at each of the times ``ts``: (K, n_adv)."""
+        m = self._adv_m.many(np.asarray(ts, float), T, {"_time": self.time_cache})
+        return np.where(self.adv_transferred, m, 0.0)
+
+    def with_mdot(self, coefs: Coefs, mdot_step: np.ndarray, where=None) -> Coefs:
+        """A copy of ``coefs`` whose advection paths (those in ``where``, default: the ones that carry
+        ``transferred``) move the net flow ``mdot_step`` [kg/s] over the step instead of the sampled one.
+
+        The gross exchange of the stream is kept: with ``g = max(mdot+ + mdot-, |mdot_step|)``
+        the stream carries ``mdot+ = (g + mdot_step)/2`` from a and ``mdot- = (g - mdot_step)/2``
+        from b. At a step that aliases a fast wave the net flow over the step is
+        small while the stream still mixes the two liquids; the sampled gross
+        flow, whose phase wanders from step to step, keeps that mixing right on
+        average (on a 10 Hz stroke at dt = 0.0549 s it gives 0.02 K against a
+        resolved run where the pure upwind split of the net flow gives 0.1 K).
+        Averaged coefficients keep their mean gross flows the same way.
+        """
+        where = self.adv_transferred if where is None else np.asarray(where, bool)
+        mdot = np.where(where, mdot_step, coefs.mdot)
+        mp, mn, c0, c1, Tr = coefs.exchange["advection"]
+        g = np.maximum(mp + mn, np.abs(mdot))
+        mp2 = np.where(where, 0.5 * (g + mdot), mp)
+        mn2 = np.where(where, np.maximum(0.5 * (g - mdot), 0.0), mn)
+        exchange = dict(coefs.exchange)
+        exchange["advection"] = (mp2, mn2, c0, c1, Tr)
+        return Coefs(exchange, coefs.source, coefs.gas, mdot, static=False, dQ=coefs.dQ, dgas=coefs.dgas,
+                     averaged=coefs.averaged, samples=coefs.samples)
 
     def _finish(self, ex, src, gas, mdot) -> Coefs:
         for k, vals in ex.items():
@@ -472,9 +573,30 @@ class CompiledNetwork:
         return sps.csc_matrix((data, self._pat_indices, self._pat_indptr), shape=(self.n, self.n))
 
     def jacobian_diagonal_sum(self, coefs: Coefs, Tx) -> np.ndarray:
-        """Sum of |d(dE_i/dt)/dT_i| per volume: the explicit stability measure."""
-        J = self.jacobian(coefs, Tx)
-        return np.abs(J.diagonal())
+        """|d(dE_i/dt)/dT_i| per volume: the explicit stability measure.
+
+        Only the diagonal is formed (one derivative pass over the paths and one
+        bincount), not the sparse Jacobian, so it is cheap enough to check at
+        every explicit step.
+        """
+        n = self.n
+        diag = np.zeros(n)
+        for k in _EXCHANGE:
+            s = self.kind_slices[k]
+            if s.start == s.stop:
+                continue
+            da, db = TEMPLATES[k].dq(coefs.exchange[k], Tx[self.a[k]], Tx[self.b[k]])
+            a, b = self.a[k], self.b[k]
+            ma, mb = a < n, b < n
+            # dE_a/dT_a = -dQ/dT_a ; dE_b/dT_b = +dQ/dT_b
+            if ma.any():
+                diag -= np.bincount(a[ma], weights=np.broadcast_to(da, a.shape)[ma], minlength=n)
+            if mb.any():
+                diag += np.bincount(b[mb], weights=np.broadcast_to(db, b.shape)[mb], minlength=n)
+        if len(self.gas_idx):
+            m, R, V, Vd = coefs.gas
+            np.add.at(diag, self.gas_idx, -m * R * Vd / V)
+        return np.abs(diag)
 
     # ------------------------------------------------------------ presentation
     def path_report(self, t, T):

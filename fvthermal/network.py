@@ -16,7 +16,7 @@ Energy of a volume
     ``M = 1`` and ``c0 = C`` (its heat capacity [J/K]); a liquid has its mass
     ``M(t)`` [kg], which changes with the mass flows of its advection paths; a
     gas has its constant mass and ``c0 = c_v``; a junction stores nothing.
-    Forming ``c(T) T`` with ``T`` in kelvin is never done (MODEL.md §5): energy
+    Forming ``c(T) T`` with ``T`` in kelvin is never done (docs/model.md §5): energy
     is always relative to ``T_ref``.
 
 Coefficients
@@ -78,16 +78,31 @@ class SignalGroup:
         Number of entries.
     vectorized_time : bool
         Whether ``func`` accepts an array of times.
+    time_part, combine : callable, optional
+        A split of ``func`` into a part that depends on time only and the rest:
+        ``func(t, T) == combine(time_part(t), T)``. ``time_part(t)`` takes the
+        same ``t`` as ``func`` (a scalar, or with ``vectorized_time`` an array of
+        times) and returns anything ``combine`` accepts (an array, a tuple, a
+        dict). The engine then computes ``time_part`` once per sample grid and
+        caches it (:class:`fvthermal.compiled.TimePartCache`): an averaging
+        solver that re-averages at new temperatures over the same times only
+        calls ``combine``. ``func`` is still required (the reference the split
+        must reproduce); give both or neither.
     """
 
     name: str
     func: Callable
     size: int
     vectorized_time: bool = False
+    time_part: Callable | None = None
+    combine: Callable | None = None
 
     def __post_init__(self):
         if not isinstance(self.size, (int, np.integer)) or self.size < 1:
             raise NetworkError(f"signal group {self.name!r}: size={self.size!r}, allowed: integer >= 1")
+        if (self.time_part is None) != (self.combine is None):
+            raise NetworkError(f"signal group {self.name!r}: time_part and combine must be given together (got only "
+                               f"{'time_part' if self.combine is None else 'combine'})")
 
     def __getitem__(self, i: int) -> "Signal":
         if not 0 <= i < self.size:
@@ -127,6 +142,11 @@ def _check_constant(owner: str, field_name: str, value, *, positive: bool = Fals
         raise NetworkError(f"{owner}: {field_name}={v!r}, allowed: {rng}")
 
 
+def _count(n: int, one: str, many: str | None = None) -> str:
+    """``"1 boundary"``, ``"2 boundaries"``: a count with its noun in the right number."""
+    return f"{n} {one if n == 1 else (many or one + 's')}"
+
+
 def _check_name(kind: str, name) -> None:
     if not isinstance(name, str) or not name.strip():
         raise NetworkError(f"{kind} name {name!r}: a non-empty string is required")
@@ -135,7 +155,7 @@ def _check_name(kind: str, name) -> None:
 # ---------------------------------------------------------------- volumes
 @dataclass(frozen=True)
 class Solid:
-    """A solid control volume of constant heat capacity ``C`` [J/K] (MODEL.md §5, eqs. 22–25)."""
+    """A solid control volume of constant heat capacity ``C`` [J/K] (docs/model.md §5, eqs. 22–25)."""
 
     name: str
     C: float
@@ -158,7 +178,7 @@ class Liquid:
     """An open liquid volume: mass ``mass0`` [kg] at t = 0, changed by its advection paths.
 
     Specific heat ``c(T) = c0 + c1 (T - T_ref)`` [J/kg K]; energy
-    ``m u(T)`` with ``u = c0 (T - T_ref) + c1/2 (T - T_ref)^2`` (MODEL.md §5,
+    ``m u(T)`` with ``u = c0 (T - T_ref) + c1/2 (T - T_ref)^2`` (docs/model.md §5,
     eq. 16: ``m c(T) dT/dt = sum_in mdot [u(T_up) - u(T)] + sum Q``).
     """
 
@@ -180,7 +200,7 @@ class Liquid:
 
 @dataclass(frozen=True)
 class Gas:
-    """A closed ideal-gas volume (MODEL.md §5, eqs. 17–21).
+    """A closed ideal-gas volume (docs/model.md §5, eqs. 17–21).
 
     ``m c_v dT/dt = sum Q - p dV/dt`` with ``p V = m R T``, so the compression
     work is ``-m R T dV/dt / V``; ``volume`` and ``volume_rate`` are coefficient
@@ -238,7 +258,7 @@ class Boundary:
 class Conduction:
     """Conduction ``Q = G (T_a - T_b)``, ``G`` [W/K] a coefficient spec.
 
-    Use :meth:`from_resistances` for series resistances (MODEL.md §5, eq. 24:
+    Use :meth:`from_resistances` for series resistances (docs/model.md §5, eq. 24:
     two half-lengths plus an optional contact resistance).
     """
 
@@ -307,19 +327,33 @@ class Advection:
     """Upwind enthalpy flow carried by a signed mass flow ``mdot`` [kg/s], positive a -> b.
 
     Both ends are liquids of the same fluid. The stream carries the upstream
-    liquid's ``u(T_up)`` (MODEL.md §4): ``Q = max(mdot, 0) u(T_a) + min(mdot, 0) u(T_b)``,
+    liquid's ``u(T_up)`` (docs/model.md §4): ``Q = max(mdot, 0) u(T_a) + min(mdot, 0) u(T_b)``,
     and moves ``mdot`` of mass, so oil mass is conserved to round-off.
+
+    ``transferred`` (optional) is the *antiderivative* of ``mdot``: the net mass
+    [kg] moved a -> b since t = 0, ``m(t) = int_0^t mdot dt'`` (for a damper's
+    chamber stream, ``rho A (x(t) - x(0))``), a coefficient spec like ``mdot``.
+    When it is given, a time step from ``t_n`` to ``t_{n+1}`` does not sample
+    ``mdot`` but moves exactly ``m(t_{n+1}) - m(t_n)`` (its mass flow over the
+    step is the secant, or for BDF2 the BDF derivative of ``m``), so the liquid
+    masses equal ``M0 + sum of m(t)`` to round-off at any step, even one that
+    aliases a fast wave. The enthalpy the stream carries uses the same flow,
+    so the energy ledger still closes. ``mdot`` is still used where a rate at
+    an instant is needed (averaging, Jacobians of resolved checks).
     """
 
     name: str
     a: str
     b: str
     mdot: Coefficient
+    transferred: Coefficient | None = None
     kind = "advection"
 
     def __post_init__(self):
         _check_name("path", self.name)
         _check_constant(f"advection {self.name!r}", "mdot [kg/s]", self.mdot)
+        if self.transferred is not None:
+            _check_constant(f"advection {self.name!r}", "transferred [kg]", self.transferred)
 
 
 @dataclass(frozen=True)
@@ -341,7 +375,7 @@ PATH_TYPES = (Conduction, Convection, Radiation, Advection, Source)
 
 
 def axial_resistance(length: float, k: float, area: float) -> float:
-    """Axial conduction resistance ``L / (k A)`` [K/W] of a bar (half-lengths: pass L/2), MODEL.md eq. 24."""
+    """Axial conduction resistance ``L / (k A)`` [K/W] of a bar (half-lengths: pass L/2), docs/model.md eq. 24."""
     for nm, v in (("length", length), ("k", k), ("area", area)):
         if not (math.isfinite(v) and v > 0):
             raise NetworkError(f"axial_resistance: {nm}={v!r}, allowed: finite > 0")
@@ -349,7 +383,7 @@ def axial_resistance(length: float, k: float, area: float) -> float:
 
 
 def radial_resistance(r_in: float, r_out: float, k: float, length: float) -> float:
-    """Radial resistance of a cylindrical shell ``ln(r_out/r_in) / (2 pi k l)`` [K/W], MODEL.md §5."""
+    """Radial resistance of a cylindrical shell ``ln(r_out/r_in) / (2 pi k l)`` [K/W], docs/model.md §5."""
     if not (0 < r_in < r_out and math.isfinite(r_out)):
         raise NetworkError(f"radial_resistance: r_in={r_in!r}, r_out={r_out!r}, allowed: 0 < r_in < r_out")
     if not (k > 0 and length > 0):
@@ -421,7 +455,7 @@ class Network:
         return (path.volume,) if isinstance(path, Source) else (path.a, path.b)
 
     def validate(self) -> None:
-        """Check names, ends and that every volume reaches a boundary; raise :class:`NetworkError`."""
+        """Check names, ends and that every volume reaches a boundary (if any); raise :class:`NetworkError`."""
         if not self.volumes:
             raise NetworkError(f"network {self.title!r} has no volumes")
         known = set(self.volumes) | set(self.boundaries)
@@ -453,8 +487,15 @@ class Network:
         self._check_reaches_boundary()
 
     def _check_reaches_boundary(self) -> None:
+        """Every volume must reach a boundary, unless the network has none at all.
+
+        A network without any boundary is an adiabatic (closed) system: valid,
+        its energy is conserved and its temperatures rise by the input over the
+        capacity (it has no steady state under a net input). With boundaries,
+        a volume that reaches none is taken for a missing path and refused.
+        """
         if not self.boundaries:
-            raise NetworkError(f"network {self.title!r} has no boundary: temperatures would rise without limit")
+            return
         adj = {n: set() for n in list(self.volumes) + list(self.boundaries)}
         for p in self.paths.values():
             if isinstance(p, (Conduction, Convection, Radiation, Advection)):
@@ -489,7 +530,8 @@ class Network:
             T = np.full(system.n, 293.15)
         rows = system.path_report(t, np.asarray(T, dtype=float))
         w = max(len(r[0]) for r in rows) if rows else 4
-        lines = [f"{self.title}: {len(self.volumes)} volumes, {len(self.boundaries)} boundaries, {len(self.paths)} paths (t = {t:g} s)"]
+        lines = [f"{self.title}: {_count(len(self.volumes), 'volume')}, {_count(len(self.boundaries), 'boundary', 'boundaries')}, "
+                 f"{_count(len(self.paths), 'path')} (t = {t:g} s)"]
         lines.append(f"{'path'.ljust(w)}  {'type':<10}  {'from':<14}  {'to':<14}  value")
         for name, kind, a, b, text in rows:
             lines.append(f"{name.ljust(w)}  {kind:<10}  {a:<14}  {b:<14}  {text}")

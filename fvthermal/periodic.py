@@ -68,7 +68,13 @@ def mean_masses(system: CompiledNetwork, ts: np.ndarray, period: float, T) -> np
     M = system.M0.copy()
     if not system.liquid.any() or system.Dm.shape[1] == 0:
         return M
-    mdot = system._coef["advection"][0].many(ts, T, {})  # (K, n_adv)
+    if system.adv_transferred.all():  # exact: the mean of M0 + D m(t) over the samples
+        m_bar = system.transferred_many(ts, T).mean(axis=0) - system.transferred(float(ts[0]) - 0.5 * period / len(ts), T)
+        Mt_mean = system.M0 + system.Dm @ m_bar
+        if np.any(Mt_mean[system.liquid] <= 0):
+            raise SolverError("periodic: a liquid volume empties during the period")
+        return Mt_mean
+    mdot = system._coef["advection"][0].many(ts, T, {"_time": system.time_cache})  # (K, n_adv)
     dM = np.asarray(system.Dm @ np.asarray(mdot).T).T  # (K, n)
     step = period / len(ts)
     cum = np.cumsum(dM, axis=0) * step - 0.5 * dM * step  # midpoint samples
@@ -212,24 +218,66 @@ def ripple_correction(system: CompiledNetwork, period: float, ts: np.ndarray, T,
     return dQ, dgas, {"fast": [system.names[i] for i in F], "ripple_K": ripple, "storage_W": dict(zip([system.names[i] for i in F], dstore))}
 
 
-class _Averager:
-    """Caches the period-averaged coefficients, refreshed when T has moved by ``threshold`` K."""
+def coefficient_change(system: CompiledNetwork, new, old) -> float:
+    """Largest change between two sets of (averaged) coefficients, as a heat rate per kelvin of
+    temperature difference relative to the network's total conductance: ``max |d(hA, G, mdot c, ...)| / mean |.|``,
+    plus the change of the source powers relative to their total (a dimensionless measure of how far the
+    linear operator and the load moved)."""
+    num, den = 0.0, 0.0
+    for k in ("conduction", "convection", "radiation"):
+        if len(system.a[k]):
+            a, b = new.exchange[k][0] * (new.exchange[k][1] if k != "conduction" else 1.0), \
+                old.exchange[k][0] * (old.exchange[k][1] if k != "conduction" else 1.0)
+            num = max(num, float(np.max(np.abs(a - b))))
+            den += float(np.sum(np.abs(b)))
+    if len(system.a["advection"]):
+        c0 = system._adv_u[0]
+        for j in (0, 1):
+            num = max(num, float(np.max(np.abs(new.exchange["advection"][j] - old.exchange["advection"][j]) * c0)))
+            den += float(np.sum(np.abs(old.exchange["advection"][j]) * c0))
+    rel = num / max(den / max(1, system.n_exchange), 1e-300)
+    if len(new.source):
+        rel = max(rel, float(np.max(np.abs(new.source - old.source))) / max(float(np.sum(np.abs(old.source))), 1e-300))
+    return rel
 
-    def __init__(self, system, ts, threshold, period=None, masses=None, ripple=True):
+
+class _Averager:
+    """Caches the period-averaged coefficients, refreshed when T has moved by ``threshold`` K.
+
+    With ``rtol`` the threshold is not fixed but measured: each re-averaging
+    compares the new averages with the previous ones (:func:`coefficient_change`)
+    and, from the temperature move that caused the change, sets the next
+    threshold so that the coefficients are expected to move by ``rtol``
+    (relative) before they are averaged again; ``threshold`` is then the upper
+    bound and ``threshold / 100`` the lower.
+    """
+
+    def __init__(self, system, ts, threshold, period=None, masses=None, ripple=True, rtol=None):
         self.system, self.ts, self.threshold = system, ts, threshold
         self.period, self.masses, self.ripple = period, masses, ripple
+        self.rtol = rtol
+        self.current = threshold
         self.T = None
         self.coefs = None
         self.evaluations = 0
         self.info = {}
+        self.thresholds = []
 
     def __call__(self, t, T):
-        if self.T is None or self.threshold <= 0 or float(np.max(np.abs(T - self.T))) > self.threshold:
-            self.coefs = self.system.coefficients_mean(self.ts, T)
+        moved = None if self.T is None else float(np.max(np.abs(T - self.T)))
+        if moved is None or self.threshold <= 0 or moved > self.current:
+            coefs = self.system.coefficients_mean(self.ts, T)
             if self.ripple and self.period is not None:
                 M = self.system.M0 if self.masses is None else self.masses
-                dQ, dgas, self.info = ripple_correction(self.system, self.period, self.ts, T, M, self.coefs)
-                self.coefs.dQ, self.coefs.dgas = dQ, dgas
+                dQ, dgas, self.info = ripple_correction(self.system, self.period, self.ts, T, M, coefs)
+                coefs.dQ, coefs.dgas = dQ, dgas
+            if self.rtol is not None and self.coefs is not None and moved and self.threshold > 0:
+                rel = coefficient_change(self.system, coefs, self.coefs)
+                per_K = rel / moved
+                self.current = float(np.clip(self.rtol / per_K if per_K > 0 else self.threshold,
+                                             self.threshold / 100.0, self.threshold))
+                self.thresholds.append(self.current)
+            self.coefs = coefs
             self.T = np.array(T, dtype=float)
             self.evaluations += 1
         return self.coefs
@@ -247,6 +295,7 @@ def solve_periodic_averaged(
     max_dT: float = 2.0,
     dt_max: float | None = None,
     reaverage_dT: float = 0.25,
+    reaverage_rtol: float | None = None,
     method: str = "bdf2",
     ripple: bool = False,
     save_heat_rates: bool = True,
@@ -257,6 +306,13 @@ def solve_periodic_averaged(
     ``dt`` is the first step (default: one period); the step then adapts so
     that no period-mean temperature changes by more than ``max_dT`` [K] per
     step, up to ``dt_max`` (default: a tenth of the span).
+
+    The averages are recomputed when a temperature has moved by more than
+    ``reaverage_dT`` [K] since the last average. With ``reaverage_rtol`` (e.g.
+    1e-3) that threshold is measured instead: after each re-averaging the
+    relative change of the averaged coefficients per kelvin moved sets the
+    next threshold so that they move by about ``reaverage_rtol``
+    (``reaverage_dT`` is then the largest threshold allowed).
     """
     system = _as_system(system)
     t0, t1 = map(float, t_span)
@@ -264,7 +320,9 @@ def solve_periodic_averaged(
     T = _initial(system, T0)
     wall0 = time.perf_counter()
     Mbar = mean_masses(system, ts, period, T)
-    avg = _Averager(system, ts, reaverage_dT, period, Mbar, ripple)
+    if reaverage_rtol is not None and not (np.isfinite(reaverage_rtol) and reaverage_rtol > 0):
+        raise SolverError(f"periodic: reaverage_rtol={reaverage_rtol!r}, allowed: finite > 0 (or None)")
+    avg = _Averager(system, ts, reaverage_dT, period, Mbar, ripple, rtol=reaverage_rtol)
     sol = solve_implicit(
         system, (t0, t1), T, dt or period, t_eval, method=method, coefficients="lagged", max_dT=max_dT,
         dt_max=dt_max or (t1 - t0) / 10, save_heat_rates=save_heat_rates, progress=progress,
@@ -273,6 +331,8 @@ def solve_periodic_averaged(
     sol.stats.wall_s = time.perf_counter() - wall0
     sol.stats.extra.update({"period_s": period, "samples": samples, "averagings": avg.evaluations, "ripple_correction": ripple,
                             "fast_volumes": avg.info.get("fast", [])})
+    if reaverage_rtol is not None:
+        sol.stats.extra["reaverage_dT_used_K"] = [float(x) for x in avg.thresholds]
     sol.meta["period_mean"] = True
     return sol
 
@@ -303,8 +363,9 @@ def averaging_error_estimate(system, period: float, T_mean, *, t_start: float = 
     the last period, ``dE_res``. The averaged network predicts ``R(T_mean)``;
     their difference is the rate the averaging misses, and its steady
     response ``dT = -J^{-1} (dE_res - R)`` (J the averaged Jacobian) is the
-    estimate. Returns ``{"dT_K": array, "max_abs_K": float, "ripple_K": array}``,
-    the ripple being each volume's peak-to-peak swing in the last period.
+    estimate. Returns ``{"dT_K": array, "max_abs_K": float, "max_volume": name, "ripple_K": array,
+    "resolved_mean_K": array}``, ``max_volume`` being the volume of the largest ``|dT|`` and the ripple
+    each volume's peak-to-peak swing in the last period.
     """
     system = _as_system(system)
     T_mean = np.asarray(T_mean, dtype=float)
@@ -330,9 +391,11 @@ def averaging_error_estimate(system, period: float, T_mean, *, t_start: float = 
     lin = LinearSolver()
     lin.factor(J.tocsc())
     dT = -lin.solve(dE_res - R)
+    imax = int(np.argmax(np.abs(dT)))
     return {
         "dT_K": dT,
-        "max_abs_K": float(np.max(np.abs(dT))),
+        "max_abs_K": float(np.abs(dT[imax])),
+        "max_volume": system.names[imax],
         "ripple_K": res.T.max(axis=0) - res.T.min(axis=0),
         "resolved_mean_K": res.T.mean(axis=0),
     }

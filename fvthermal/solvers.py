@@ -172,7 +172,7 @@ def solve_explicit(
     dt: float,
     t_eval=None,
     *,
-    check_stability_every: int = 100,
+    check_stability_every: int = 1,
     save_heat_rates: bool = True,
     progress: Callable | None = None,
     name: str = "explicit",
@@ -181,9 +181,15 @@ def solve_explicit(
 
     ``E^{n+1} = E^n + dt dE/dt(t_n, T^n)``, ``M^{n+1} = M^n + dt dM/dt``,
     ``T^{n+1} = u^{-1}(E^{n+1}/M^{n+1})``. The stability limit (see
-    :func:`explicit_stable_step`) is checked at the start and every
-    ``check_stability_every`` steps; a step beyond it raises
-    :class:`~fvthermal.errors.StabilityError` naming the volume.
+    :func:`explicit_stable_step`) is checked at every step by default
+    (``check_stability_every``; it costs one derivative pass over the paths,
+    not a Jacobian): a step beyond it, also one that becomes unstable mid-run
+    because a coefficient grew, raises :class:`~fvthermal.errors.StabilityError`
+    naming the volume and the time, before the step is taken.
+
+    Advection paths that carry ``transferred`` (the antiderivative of their
+    mass flow) move exactly ``m(t_{n+1}) - m(t_n)`` per step, so the liquid
+    masses follow it to round-off at any step (issue 11).
     """
     system = _as_system(system)
     if system.junction.any():
@@ -223,21 +229,33 @@ def solve_explicit(
         rec.done()
         prog(t1, force=True)
         return _make_solution(system, rec, (src_J, bnd_J), stats, M, T, E0, system.M0)
+    has_m = system.has_transferred
+    m_cur = system.transferred(t0, T) if has_m else None
+    not_junction = ~system.junction
     for n in range(nsteps + 1):
         coefs = system.coefficients(t, T)
+        h = min(dt, t1 - t)
+        if has_m and n < nsteps:
+            t_next = t0 + (n + 1) * dt if n + 1 < nsteps else t1
+            m_next = system.transferred(t_next, T)
+            coefs = system.with_mdot(coefs, (m_next - m_cur) / h)
+            m_cur = m_next
         Tx = system.extended(t, T)
         dE, Q = system.energy_rate(coefs, Tx)
         src_now = coefs.source
         rec.push(t, T, M, Q, src_now)
         if n == nsteps:
             break
-        h = min(dt, t1 - t)
         if check_stability_every and n % check_stability_every == 0:
-            lim, who = explicit_stable_step(system, t, T, M)
-            if h > lim:
+            diag = system.jacobian_diagonal_sum(coefs, Tx)
+            cap = M * system.specific_heat(T)
+            over = h * diag - cap
+            if np.any(over[not_junction] > 0):
+                i = int(np.argmax(np.where(not_junction, h * diag / np.where(cap > 0, cap, 1e-300), -np.inf)))
+                lim = float(cap[i] / diag[i])
                 raise StabilityError(
-                    f"explicit step dt = {h:.4g} s exceeds the stability limit {lim:.4g} s set by volume {who!r} "
-                    f"at t = {t:.6g} s; allowed: dt <= {lim:.4g} s (or use an implicit solver)"
+                    f"explicit step dt = {h:.4g} s exceeds the stability limit {lim:.4g} s set by volume {system.names[i]!r} "
+                    f"at t = {t:.6g} s (step {n}); allowed: dt <= {lim:.4g} s (or use an implicit solver)"
                 )
         E = E + h * dE
         if has_liq:
@@ -434,6 +452,10 @@ def solve_implicit(
     reuse_lu: bool | None = None,
     _coef_fn=None,
     _masses=None,
+    _coef_interval=None,
+    _transfer=None,
+    _M_start=None,
+    _lu_cache: int = 6,
 ) -> Solution:
     """Backward Euler or variable-step BDF2 with sparse modified Newton.
 
@@ -453,7 +475,15 @@ def solve_implicit(
     ``reuse_lu`` keeps the LU factors across steps while the modified Newton
     iteration still contracts fast (default: for networks above 200 volumes,
     where factorising costs more than a few extra iterations); otherwise the
-    matrix is refactorised at every step whose coefficients changed.
+    matrix is refactorised at every step whose coefficients changed. The
+    factorisations of the last few (step, coefficients) pairs are kept, and
+    adaptive steps are taken from a ladder of sizes (powers of 2^(1/4) times
+    the first step), so that a run whose step settles, or alternates, reuses
+    its factors instead of refactorising at every step.
+
+    Advection paths that carry ``transferred`` move exactly the mass the
+    antiderivative gives over each step (BDF2: its BDF derivative), so the
+    liquid masses equal ``M0 + D m(t)`` to round-off at any step (issue 11).
     """
     system = _as_system(system)
     if method not in ("backward_euler", "bdf2"):
@@ -470,16 +500,23 @@ def solve_implicit(
     coef_fn = _coef_fn or system.coefficients
     T = _initial(system, T0)
     M = system.M0.copy() if _masses is None else np.asarray(_masses, float).copy()
+    if _M_start is not None:
+        M = np.asarray(_M_start, float).copy()
     fixed_mass = _masses is not None
     E0 = system.energy(M, T)
     t_eval = _default_t_eval((t0, t1)) if t_eval is None else np.asarray(t_eval, float)
     rec = _Recorder(system, t_eval, save_heat_rates)
     stats = SolverStats(name or f"implicit-{method}")
-    lin = LinearSolver()
+    lus: dict = {}  # (h, beta, id(coefs)) -> LinearSolver, least recently used first
+    nfact = [0]
     prog = _Progress(progress, t1)
     wall0 = time.perf_counter()
     nL = len(system.source_names) + len(system.gas_names) + system.nb
-    coefs = coef_fn(t0, T)
+    transfer = _transfer if _transfer is not None else (system.transferred if (system.has_transferred and not fixed_mass) else None)
+    m_cur = transfer(t0, T) if transfer is not None else None
+    m_prev = None
+    ladder = dt if max_dT is not None else None  # adaptive steps are dt * 2^(k/4)
+    coefs = coef_fn(t0, T) if _coef_interval is None else _coef_interval(t0, t0 + min(dt, t1 - t0), T)
     Tx = system.extended(t0, T)
     dE, Q = system.energy_rate(coefs, Tx)
     rec.push(t0, T, M, Q, coefs.source)
@@ -490,12 +527,12 @@ def solve_implicit(
     h = min(dt, t1 - t0)
     dt_min = dt_min if dt_min is not None else min(dt, (t1 - t0)) * 1e-6
     dt_max = dt_max if dt_max is not None else (t1 - t0)
-    lin_key = None
-    lin_coefs = None
     T_prev = None
     if reuse_lu is None:
         reuse_lu = system.n > 200
     while t < t1 - 1e-12 * max(1.0, abs(t1)):
+        if ladder is not None and h > 0:
+            h = ladder * 2.0 ** (np.floor(4.0 * np.log2(h / ladder) + 1e-9) / 4.0)
         h = min(h, t1 - t)
         if t1 - (t + h) < 1e-9 * h:
             h = t1 - t
@@ -514,7 +551,14 @@ def solve_implicit(
         bh = beta * h
         # lag the coefficients at the extrapolated temperature: keeps BDF2 second order (lagging at T^n makes it first order)
         T_lag = T + (h / h_prev) * (T - T_prev) if (method == "bdf2" and T_prev is not None) else T
-        coefs = coef_fn(tn, T_lag)
+        coefs = coef_fn(tn, T_lag) if _coef_interval is None else _coef_interval(t, tn, T_lag)
+        if transfer is not None:
+            m_new = transfer(tn, T_lag)
+            if method == "bdf2" and prev is not None:
+                mdot_step = (m_new - a_cur * m_cur + a_prev * m_prev) / bh
+            else:
+                mdot_step = (m_new - m_cur) / bh
+            coefs = system.with_mdot(coefs, mdot_step)
         Mn = M if fixed_mass else histM + bh * system.mass_rate(coefs)
         if np.any(Mn[system.liquid] <= 0):
             i = int(np.flatnonzero(system.liquid & (Mn <= 0))[0])
@@ -531,14 +575,27 @@ def solve_implicit(
             dE, Q = system.energy_rate(coefs, Tx)
             stats.rhs_evaluations += 1
             F = Mn * (system.c0 * (Tk - system.Tr) + 0.5 * system.c1 * (Tk - system.Tr) ** 2) - histE - bh * dE
-            key = (h, beta)
-            stale = it == 0 and (lin_key != key or (not reuse_lu and not coefs.static and coefs is not lin_coefs))
-            if not lin.ready or stale or need_refactor:
+            if it == 0:
+                # factors for this step size and these coefficients: reuse the cached ones when the matrix is the same
+                # (static or unchanged averaged coefficients), or, with reuse_lu, while Newton still contracts fast
+                loose = reuse_lu or coefs.static
+                ckey = (h, beta) if loose else (h, beta, id(coefs))
+                entry = lus.pop(ckey, None)
+                if entry is not None and not loose and entry[1] is not coefs:
+                    entry = None
+                fresh = entry is None
+                if fresh:
+                    entry = (LinearSolver(), coefs)
+                while len(lus) >= max(1, _lu_cache):
+                    lus.pop(next(iter(lus)))
+                lus[ckey] = entry
+                lin = entry[0]
+            if fresh or need_refactor:
                 J = system.jacobian(coefs, Tx)
                 A = sps.diags(Mn * system.specific_heat(Tk)) - bh * J
                 lin.factor(A.tocsc())
-                lin_key = key
-                lin_coefs = coefs
+                nfact[0] += 1
+                fresh = False
             delta = -lin.solve(F)
             norm = float(np.max(np.abs(delta))) if len(delta) else 0.0
             need_refactor = last_norm is not None and norm > 0.1 * last_norm
@@ -560,7 +617,7 @@ def solve_implicit(
             if h > dt_min * 1.0001:
                 stats.rejected += 1
                 h = max(h / 4, dt_min)
-                lin_key = None
+                lus.clear()
                 continue
             raise SolverError(
                 f"Newton did not converge at t = {tn:.6g} s (dt = {h:.3g} s, last correction {last_norm!r} K); no result written"
@@ -573,6 +630,8 @@ def solve_implicit(
         Lr = _ledger_rates(system, coefs, Q, Tk)
         new = _Hist(system.energy(Mn, Tk), Mn.copy(), histL + bh * Lr)
         prev, cur = cur, new
+        if transfer is not None:
+            m_prev, m_cur = m_cur, m_new
         T_prev = T
         h_prev = h
         T, M, t = Tk, Mn, tn
@@ -586,7 +645,7 @@ def solve_implicit(
         else:
             h = min(dt, 4.0 * h)  # back to the requested step after a retry
     _check_finite(system, T, t)
-    stats.factorizations = lin.factorizations
+    stats.factorizations = nfact[0]
     stats.wall_s = time.perf_counter() - wall0
     rec.done()
     prog(t1, force=True)
@@ -606,36 +665,65 @@ def solve_steady(
 ) -> tuple:
     """Steady state ``dE/dt(t, T) = 0`` by sparse Newton with coefficients re-evaluated each iteration.
 
-    Returns ``(T, info)`` with ``info = {"iterations", "residual_W"}``. Raises
+    Each Newton step is globalised by a backtracking line search on the
+    residual (full step first): a linear network converges in one step, the
+    second iteration only confirms it; a nonlinear one (radiation, coefficients
+    that depend on T) takes full steps once close. Returns ``(T, info)`` with
+    ``info = {"iterations", "residual_W", "factorizations", "backtracks"}``.
+    A network without a boundary has no steady state and is refused. Raises
     :class:`SolverError` if Newton does not converge. Loads must be
     time-independent (or evaluated at the fixed ``t``).
     """
     system = _as_system(system)
+    if system.nb == 0:
+        raise SolverError(f"steady state: network {system.title!r} has no boundary (an adiabatic system); it has no steady "
+                          "state under a net input and its Jacobian is singular: integrate it in time instead")
     coef_fn = _coef_fn or system.coefficients
     T = _initial(system, 293.15 if T_guess is None else T_guess)
     bT = system.boundary_T(t)
     lin = LinearSolver()
+
+    def residual(Tv):
+        coefs_ = coef_fn(t, Tv)
+        Tx_ = np.concatenate([Tv, bT]) if system.nb else Tv
+        return coefs_, Tx_, system.energy_rate(coefs_, Tx_)[0]
+
+    coefs, Tx, dE = residual(T)
+    big = np.inf
+    backtracks = 0
     for it in range(1, max_iter + 1):
-        coefs = coef_fn(t, T)
-        Tx = np.concatenate([T, bT]) if system.nb else T
-        dE, _ = system.energy_rate(coefs, Tx)
         J = system.jacobian(coefs, Tx)
         lin.factor(J.tocsc())
         delta = -lin.solve(dE)
         if not np.all(np.isfinite(delta)):
             raise SolverError("steady state: Newton produced non-finite temperatures (singular Jacobian?)")
-        # damp very large steps
         big = float(np.max(np.abs(delta)))
-        if big > 50.0:
-            delta *= 50.0 / big
-        T = T + delta
-        if np.any(T <= 0):
-            raise SolverError("steady state: Newton left the physical range (T <= 0 K)")
         if big <= tol:
-            coefs = coef_fn(t, T)
-            Tx = np.concatenate([T, bT]) if system.nb else T
-            dE, _ = system.energy_rate(coefs, Tx)
-            return T, {"iterations": it, "residual_W": float(np.max(np.abs(dE))), "factorizations": lin.factorizations}
+            return T, {"iterations": it, "residual_W": float(np.max(np.abs(dE))), "factorizations": lin.factorizations,
+                       "backtracks": backtracks}
+        # backtracking line search on the residual norm (Armijo; full Newton step first, so a linear network
+        # converges in one step and the next iteration only confirms it)
+        f0 = float(np.dot(dE, dE))
+        lam = 1.0
+        while True:
+            Tn = T + lam * delta
+            if np.all(Tn > 0):
+                try:
+                    c_n, Tx_n, dE_n = residual(Tn)
+                except SolverError:
+                    c_n = None
+                if c_n is not None and np.all(np.isfinite(dE_n)) and float(np.dot(dE_n, dE_n)) <= (1.0 - 1e-4 * lam) * f0:
+                    break
+            lam *= 0.5
+            backtracks += 1
+            if lam < 1e-6:
+                if np.all(Tn > 0) and c_n is not None:
+                    break  # accept the tiny step: the iteration count limit decides
+                raise SolverError("steady state: Newton left the physical range (T <= 0 K) and the line search could not recover")
+        T, coefs, Tx, dE = Tn, c_n, Tx_n, dE_n
+        if big * lam <= tol:
+            return T, {"iterations": it, "residual_W": float(np.max(np.abs(dE))), "factorizations": lin.factorizations,
+                       "backtracks": backtracks}
     raise SolverError(f"steady state: Newton did not converge in {max_iter} iterations (last correction {big:.3g} K)")
 
 

@@ -89,13 +89,12 @@ def test_volume_without_path_to_a_boundary():
         net.compile()
 
 
-def test_network_without_boundary_or_volumes():
+def test_network_without_volumes():
     net = fv.Network("closed")
     with pytest.raises(fv.NetworkError, match=r"network 'closed' has no volumes"):
         net.compile()
     net.add(fv.Solid("a", C=1.0))
-    with pytest.raises(fv.NetworkError, match=r"network 'closed' has no boundary"):
-        net.compile()
+    assert net.compile().nb == 0  # no boundary at all: an adiabatic system, valid (issue 11)
 
 
 def oil_water():

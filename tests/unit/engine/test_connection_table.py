@@ -32,7 +32,7 @@ def test_every_path_listed_with_type_and_ends():
     net = network()
     table = net.connection_table()
     lines = table.splitlines()
-    assert lines[0].startswith("table: 4 volumes, 1 boundaries, 7 paths (t = 0 s)")
+    assert lines[0].startswith("table: 4 volumes, 1 boundary, 7 paths (t = 0 s)")
     r = rows(table)
     for name, p in net.paths.items():
         assert name in r, name
