@@ -14,7 +14,9 @@ What it computes (docs/model.md §1, §7):
    (``fvthermal calibrate``): (a) the external C and m, the issue's
    prescription; (b) the external C (m = 0.5, the laminar flat-plate form)
    and the internal C, the two correlations the paper itself fitted;
-3. the **recommended** physics, when the configuration has it, calibrated as in (b);
+3. the **recommended** physics, when the configuration has it, calibrated on the
+   external C and the internal group's scale (``heat_transfer.scale.internal``:
+   any internal correlation);
 4. the paper's group-doubling sensitivity study at the calibrated point (b).
 
 Each is listed as the temperature rise above T_ini and the paper's relative
@@ -35,7 +37,7 @@ from pathlib import Path
 
 from ..errors import ConfigError
 
-__all__ = ["TABLE1_PROBES", "RESERVE_TUBE", "FIT_CM", "FIT_PAPER", "load_table1", "paper_config", "recommended_config",
+__all__ = ["TABLE1_PROBES", "RESERVE_TUBE", "FIT_CM", "FIT_PAPER", "FIT_RECOMMENDED", "load_table1", "paper_config", "recommended_config",
            "relative_difference", "damper_a_measured_csv", "compute", "render", "main"]
 
 TABLE1_PROBES = ("T_top", "T_int", "T_low", "T_rod")
@@ -44,6 +46,8 @@ RESERVE_TUBE = ("T_top", "T_int", "T_low")
 FIT_CM = "heat_transfer.external_C=0.01:100,heat_transfer.external_m=0.1:1.5"
 #: (b) the two correlations Ramos et al. fitted: the external C (m = 0.5) and the internal C.
 FIT_PAPER = "heat_transfer.external_C=0.01:100,heat_transfer.internal_C=0.001:100"
+#: (c) the recommended physics: the external C and the internal group's scale (any internal correlation).
+FIT_RECOMMENDED = "heat_transfer.external_C=0.01:100,heat_transfer.scale.internal=0.05:100"
 #: The start of the external law for the fits: C = 8 lies where the moving-tube law, not its free-convection
 #: floor, sets h (at the reference's C = 0.664 the floor hides C and m: the Jacobian is zero).
 START = {"heat_transfer.external_C": 8.0, "heat_transfer.external_m": 0.5}
@@ -130,7 +134,7 @@ def compute(cfg=None, *, workdir=None, history: bool = True) -> dict:
     fits = {"paper, calibrated C, m": (start, FIT_CM), "paper, calibrated C_ext, C_int": (start, FIT_PAPER)}
     rec = recommended_config(cfg, T_ini)
     if rec is not None:
-        fits["recommended, calibrated C_ext, C_int"] = (set_parameters(rec, START), FIT_PAPER)
+        fits["recommended, calibrated C_ext, internal scale"] = (set_parameters(rec, START), FIT_RECOMMENDED)
     for label, (c0, spec) in fits.items():
         rep = cal.calibrate(c0, cal.parse_fit(spec), measured, max_evaluations=200)
         out["fits"][label] = rep

@@ -26,15 +26,15 @@ of the test.
 
 Examples:
   fvthermal sensitivity
-  fvthermal sensitivity --factor 2 --param heat_transfer.external_C --param geometry.reserve_oil_level_mid_m
+  fvthermal sensitivity --factor 2 --param heat_transfer.external_C geometry.reserve_oil_level_mid_m
   fvthermal sensitivity my_damper.toml --json"""
 
 
 def add_arguments(parser) -> None:
     add_config_arguments(parser)
     parser.add_argument("--factor", type=finite_positive, default=2.0, help="multiplier of each group's coefficient")
-    parser.add_argument("--param", action="append", default=[], metavar="KEY",
-                        help="a numeric configuration key to differentiate (repeatable), e.g. heat_transfer.external_C")
+    parser.add_argument("--param", action="extend", nargs="+", default=[], metavar="KEY",
+                        help="numeric configuration keys to differentiate (one or more; repeatable), e.g. heat_transfer.external_C")
     parser.add_argument("--rel-step", type=finite_positive, default=1e-2, metavar="R",
                         help="finite-difference step relative to the value (the step is R when the value is 0)")
     parser.add_argument("--solver", choices=SOLVERS, default="periodic-steady", help="solver of every run")

@@ -93,10 +93,10 @@ def _cli(argv):
 def test_cli_json_and_text(tmp_path, capsys):
     f = tmp_path / "d.toml"
     f.write_text("[heat_transfer]\nfan_air_speed_m_s = 0.0\nexternal_C = 8.0\n")
-    assert _cli([str(f), "--json", "--param", "heat_transfer.external_m"]) == 0
+    assert _cli([str(f), "--json", "--param", "heat_transfer.external_m", "heat_transfer.emissivity_rod"]) == 0
     rep = json.loads(capsys.readouterr().out)
     assert {"base_K", "groups", "ranking", "derivatives", "factor"} <= set(rep)
-    assert set(rep["derivatives"]) == {"heat_transfer.external_m"}
+    assert set(rep["derivatives"]) == {"heat_transfer.external_m", "heat_transfer.emissivity_rod"}
     assert _cli([str(f), "--factor", "0.5"]) == 0
     text = capsys.readouterr().out
     assert "x 0.5" in text and all(g in text for g in sens.SCALE_GROUPS)
