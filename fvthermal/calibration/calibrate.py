@@ -183,8 +183,21 @@ def _residual_function(cfg, params, measured: Measured, solver: str):
         t, hist = probe_run(c, solver, history=True)
         return np.array([np.interp(tk, t, hist[p]) for p, tk in labels])
 
+    best = {"cost": math.inf, "x": None}
+
     def fun(x):
-        return model_values(x) - target
+        try:
+            r = model_values(x) - target
+        except ConfigError as exc:
+            at = ", ".join(f"{k} = {float(v):.6g}" for k, v in zip(keys, x))
+            so_far = ("" if best["x"] is None else "; best point so far: " + ", ".join(
+                f"{k} = {float(v):.6g}" for k, v in zip(keys, best["x"])) + f" (RMS {math.sqrt(best['cost'] / len(target)):.3g} K)")
+            raise ConfigError(f"calibrate: the fit tried {at}, where the model is refused ({exc}); narrow the --fit "
+                              f"bounds{so_far}") from None
+        c = float(r @ r)
+        if c < best["cost"]:
+            best["cost"], best["x"] = c, np.array(x, float)
+        return r
 
     return fun, labels, target, model_values
 

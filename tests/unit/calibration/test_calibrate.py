@@ -180,3 +180,10 @@ def test_cli_a_fit_that_does_not_converge_exits_1_and_writes_nothing(truth, tmp_
     text = capsys.readouterr().out
     assert rc == 1 and "DID NOT CONVERGE" in text and "nothing written" in text
     assert not out.exists()
+
+
+def test_a_trial_point_the_model_refuses_stops_the_fit_with_the_point_named(base, tmp_path):
+    # T_top far above anything the model reaches pushes the oil level up until the gas column vanishes
+    f = _csv(tmp_path / "m.csv", ["time_s", "T_top", "T_int"], [[6000.0, 20.0, 300.0]])
+    with pytest.raises(ConfigError, match=r"the fit tried .*geometry.reserve_oil_level_mid_m = .* narrow the --fit bounds"):
+        cal.calibrate(base, cal.parse_fit("geometry.reserve_oil_level_mid_m=0.1:0.4"), cal.read_measured(f, PROBES))
