@@ -271,8 +271,9 @@ def calibrate(cfg, params, measured: Measured, *, solver: str | None = None, sig
         cov = s2 * np.linalg.inv(J.T @ J)
         sd = np.sqrt(np.diag(cov))
         stderr = dict(zip(keys, (float(v) for v in sd)))
-        c = cov / np.outer(sd, sd)
-        corr = {k: {k2: float(c[i, j]) for j, k2 in enumerate(keys)} for i, k in enumerate(keys)}
+        ok = sd > 0  # a perfect fit (zero residual, no --sigma) has zero standard errors and no correlation
+        corr = {k: {k2: (float(cov[i, j] / (sd[i] * sd[j])) if ok[i] and ok[j] else None) for j, k2 in enumerate(keys)}
+                for i, k in enumerate(keys)}
     # a zero or singular Jacobian (e.g. a start where a max() floor hides the parameter) is no calibration
     converged = bool(res.status > 0) and identifiable
     fitted = dict(zip(keys, (float(v) for v in res.x)))
