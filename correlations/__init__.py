@@ -38,6 +38,7 @@ from .enclosure import (
     RAITHBY_HOLLANDS_RA_CONDUCTION,
     conductance_cylindrical_gap,
     conductivity_ratio_concentric_annulus_raithby_hollands,
+    rayleigh_modified_concentric_annulus,
 )
 from .exceptions import CorrelationRangeWarning
 from .external import (
@@ -222,6 +223,7 @@ __all__ = [
     "RAITHBY_HOLLANDS_RA_CONDUCTION",
     "conductivity_ratio_concentric_annulus_raithby_hollands",
     "conductance_cylindrical_gap",
+    "rayleigh_modified_concentric_annulus",
     # radiation
     "STEFAN_BOLTZMANN",
     "exchange_factor_concentric_cylinders",

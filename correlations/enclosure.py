@@ -22,6 +22,7 @@ __all__ = [
     "RAITHBY_HOLLANDS_RA_CONDUCTION",
     "conductivity_ratio_concentric_annulus_raithby_hollands",
     "conductance_cylindrical_gap",
+    "rayleigh_modified_concentric_annulus",
 ]
 
 #: Validity ranges {function: {variable: (lo, hi)}}, closed intervals.
@@ -48,6 +49,50 @@ def _require_annulus(func: str, D_i: np.ndarray, D_o: np.ndarray) -> None:
             f"{func}: D_o = {float(Do_b[bad].flat[0])!r} is not allowed with "
             f"D_i = {float(Di_b[bad].flat[0])!r}; D_o must be > D_i"
         )
+
+
+def _ra_modified(Ra_L, D_i, D_o):
+    L_c = 0.5 * (D_o - D_i)
+    return np.log(D_o / D_i) ** 4 * Ra_L / (L_c**3 * (D_i**-0.6 + D_o**-0.6) ** 5)
+
+
+def rayleigh_modified_concentric_annulus(Ra_L: ArrayLike, D_i: ArrayLike, D_o: ArrayLike, *, check: bool = True) -> Any:
+    r"""Raithby & Hollands' modified Rayleigh number of a concentric annulus, Ra_c*.
+
+    .. math::
+        Ra_c^* = \frac{[\ln(D_o/D_i)]^4}{L_c^3 (D_i^{-3/5} + D_o^{-3/5})^5}\,Ra_{L_c}, \qquad L_c = (D_o - D_i)/2
+
+    Parameters
+    ----------
+    Ra_L : float or array_like
+        Rayleigh number based on the gap L_c [-], >= 0.
+    D_i, D_o : float or array_like
+        Inner and outer diameters [m], 0 < D_i < D_o.
+    check : bool
+        Raise ValueError for bad inputs.
+
+    Returns
+    -------
+    float or ndarray
+        Ra_c* [-]: the variable of the validity range of
+        :func:`conductivity_ratio_concentric_annulus_raithby_hollands`
+        (for :func:`correlations.fraction_outside_validity`).
+
+    References
+    ----------
+    Incropera et al., 6th ed., eq. 9.60; docs/data.md §1.7.
+
+    Examples
+    --------
+    >>> round(float(rayleigh_modified_concentric_annulus(2606.0, 0.035, 0.046)))
+    173
+    """
+    Ra_L, D_i, D_o = as_array(Ra_L), as_array(D_i), as_array(D_o)
+    if check:
+        func = "rayleigh_modified_concentric_annulus"
+        require_nonnegative(func, "Ra_L", Ra_L)
+        _require_annulus(func, D_i, D_o)
+    return result(_ra_modified(Ra_L, D_i, D_o))
 
 
 def conductivity_ratio_concentric_annulus_raithby_hollands(
@@ -107,7 +152,7 @@ def conductivity_ratio_concentric_annulus_raithby_hollands(
     docs/data.md §1.7 [C], the reference damper's gas gap (N₂ at 6 bar,
     80 °C, Pr = 0.70, D_i = 35 mm, D_o = 46 mm): ΔT = 10 K gives
     Ra_L = 2606 (Ra_c* = 173) and k_eff/k = 1.15; ΔT = 2 K gives Ra_c* = 35,
-    where physics-data quotes the raw fit 0.77 and the conduction floor
+    where docs/data.md §1.7 quotes the raw fit 0.77 and the conduction floor
     applies:
 
     >>> f = conductivity_ratio_concentric_annulus_raithby_hollands
@@ -120,8 +165,7 @@ def conductivity_ratio_concentric_annulus_raithby_hollands(
         require_nonnegative(func, "Ra_L", Ra_L)
         require_positive(func, "Pr", Pr)
         _require_annulus(func, D_i, D_o)
-    L_c = 0.5 * (D_o - D_i)
-    Ra_c = np.log(D_o / D_i) ** 4 * Ra_L / (L_c**3 * (D_i**-0.6 + D_o**-0.6) ** 5)
+    Ra_c = _ra_modified(Ra_L, D_i, D_o)
     if check:
         check_validity(func, VALIDITY[func], {"Ra_c*": Ra_c, "Pr": Pr})
     ratio = 0.386 * (Pr / (0.861 + Pr)) ** 0.25 * Ra_c**0.25
