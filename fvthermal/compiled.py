@@ -316,6 +316,12 @@ class CompiledNetwork:
         self._j_which = np.concatenate(jwhich) if nexch else np.zeros(0, np.int64)
         self._j_path = np.concatenate(jpath) if nexch else np.zeros(0, np.int64)
         self.nnz = pattern.nnz
+        # the Jacobian's diagonal from (dQ/dT_a, dQ/dT_b) of every path: one small operator (dense for small networks)
+        ia, ib = np.flatnonzero(A < n), np.flatnonzero(B < n)
+        dop = sps.csr_matrix((np.concatenate([-np.ones(len(ia)), np.ones(len(ib))]),
+                              (np.concatenate([A[ia], B[ib]]), np.concatenate([ia, start + ib]))), shape=(n, 2 * start))
+        self._diag_op = dop.toarray() if n * 2 * start <= 40000 else dop
+        self._D_small = self.D.toarray() if n * start <= 40000 else None
 
     # ------------------------------------------------------------ basics
     def boundary_T(self, t) -> np.ndarray:
@@ -493,6 +499,31 @@ class CompiledNetwork:
                      averaged=coefs.averaged, samples=coefs.samples)
 
     def _finish(self, ex, src, gas, mdot) -> Coefs:
+        if not self._finish_ok(ex, src, gas):
+            self._finish_check(ex, src, gas)
+        c0, c1, Tr = self._adv_u
+        exchange = {k: ex[k] for k in ("conduction", "convection", "radiation")}
+        exchange["advection"] = (np.maximum(mdot, 0.0), np.maximum(-mdot, 0.0), c0, c1, Tr)
+        return Coefs(exchange, src, gas, mdot)
+
+    def _finish_ok(self, ex, src, gas) -> bool:
+        """One cheap pass: every dynamic coefficient finite (and >= 0 but mdot), gas volumes > 0, sources finite."""
+        for k, vals in ex.items():
+            for c, v in zip(self._coef[k], vals):
+                if c.static:
+                    continue
+                if c.field == "mdot":
+                    if not np.isfinite(v).all():
+                        return False
+                elif not (v >= 0).all() or not np.isfinite(v).all():
+                    return False
+        if len(self.gas_idx):
+            V_, Vd_ = np.asarray(gas[2]), np.asarray(gas[3])
+            if not ((V_ > 0).all() and np.isfinite(V_).all() and np.isfinite(Vd_).all()):
+                return False
+        return bool(np.isfinite(src).all()) if len(src) else True
+
+    def _finish_check(self, ex, src, gas):
         for k, vals in ex.items():
             for c, v in zip(self._coef[k], vals):
                 if c.static:
@@ -510,10 +541,6 @@ class CompiledNetwork:
         if not np.all(np.isfinite(src)):
             i = int(np.flatnonzero(~np.isfinite(src))[0])
             raise SolverError(f"source {self.source_names[i]!r}: Q = {float(src[i])!r}, allowed: finite")
-        c0, c1, Tr = self._adv_u
-        exchange = {k: ex[k] for k in ("conduction", "convection", "radiation")}
-        exchange["advection"] = (np.maximum(mdot, 0.0), np.maximum(-mdot, 0.0), c0, c1, Tr)
-        return Coefs(exchange, src, gas, mdot)
 
     # ------------------------------------------------------------ rates
     def extended(self, t, T):
@@ -542,7 +569,7 @@ class CompiledNetwork:
             Q = self.path_rates(coefs, Tx)
         if coefs.dQ is not None:
             Q = Q + coefs.dQ
-        dE = self.D @ Q
+        dE = self.D @ Q if self._D_small is None else self._D_small @ Q
         if len(self.source_vol):
             dE += self.S @ coefs.source
         if len(self.gas_idx):
@@ -580,19 +607,18 @@ class CompiledNetwork:
         every explicit step.
         """
         n = self.n
-        diag = np.zeros(n)
-        for k in _EXCHANGE:
-            s = self.kind_slices[k]
-            if s.start == s.stop:
-                continue
-            da, db = TEMPLATES[k].dq(coefs.exchange[k], Tx[self.a[k]], Tx[self.b[k]])
-            a, b = self.a[k], self.b[k]
-            ma, mb = a < n, b < n
+        if self.n_exchange:
+            da_all = np.empty(self.n_exchange)
+            db_all = np.empty(self.n_exchange)
+            for k in _EXCHANGE:
+                s = self.kind_slices[k]
+                if s.start == s.stop:
+                    continue
+                da_all[s], db_all[s] = TEMPLATES[k].dq(coefs.exchange[k], Tx[self.a[k]], Tx[self.b[k]])
             # dE_a/dT_a = -dQ/dT_a ; dE_b/dT_b = +dQ/dT_b
-            if ma.any():
-                diag -= np.bincount(a[ma], weights=np.broadcast_to(da, a.shape)[ma], minlength=n)
-            if mb.any():
-                diag += np.bincount(b[mb], weights=np.broadcast_to(db, b.shape)[mb], minlength=n)
+            diag = self._diag_op @ np.concatenate([da_all, db_all])
+        else:
+            diag = np.zeros(n)
         if len(self.gas_idx):
             m, R, V, Vd = coefs.gas
             np.add.at(diag, self.gas_idx, -m * R * Vd / V)

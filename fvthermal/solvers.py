@@ -513,6 +513,8 @@ def solve_implicit(
     wall0 = time.perf_counter()
     nL = len(system.source_names) + len(system.gas_names) + system.nb
     transfer = _transfer if _transfer is not None else (system.transferred if (system.has_transferred and not fixed_mass) else None)
+    # a caller's transfer function (windowed averaging) gives every stream's mass; the network's own only those that carry it
+    transfer_where = np.ones(len(system.a["advection"]), bool) if _transfer is not None else None
     m_cur = transfer(t0, T) if transfer is not None else None
     m_prev = None
     ladder = dt if max_dT is not None else None  # adaptive steps are dt * 2^(k/4)
@@ -558,7 +560,7 @@ def solve_implicit(
                 mdot_step = (m_new - a_cur * m_cur + a_prev * m_prev) / bh
             else:
                 mdot_step = (m_new - m_cur) / bh
-            coefs = system.with_mdot(coefs, mdot_step)
+            coefs = system.with_mdot(coefs, mdot_step, where=transfer_where)
         Mn = M if fixed_mass else histM + bh * system.mass_rate(coefs)
         if np.any(Mn[system.liquid] <= 0):
             i = int(np.flatnonzero(system.liquid & (Mn <= 0))[0])

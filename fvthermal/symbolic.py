@@ -55,14 +55,28 @@ class Template:
                 shape = np.broadcast_shapes(shape, np.shape(c))
         return shape
 
+    @staticmethod
+    def _fits(r, coefs, Ta_):
+        """Whether a result already has the broadcast shape (the common case: every argument is a path array)."""
+        sh = getattr(r, "shape", None)
+        if sh is None or sh != np.shape(Ta_):
+            return False
+        return all(np.ndim(c) <= len(sh) for c in coefs)
+
     def q(self, coefs, Ta_, Tb_):
         """Heat rate, broadcast over the coefficient arrays (paths, or samples x paths)."""
-        return np.broadcast_to(self._q(*coefs, Ta_, Tb_), self._shape(coefs, Ta_))
+        r = self._q(*coefs, Ta_, Tb_)
+        if self._fits(r, coefs, Ta_):
+            return r
+        return np.broadcast_to(r, self._shape(coefs, Ta_))
 
     def dq(self, coefs, Ta_, Tb_):
         """(dQ/dT_a, dQ/dT_b), broadcast like :meth:`q`."""
+        da, db = self._da(*coefs, Ta_, Tb_), self._db(*coefs, Ta_, Tb_)
+        if self._fits(da, coefs, Ta_) and self._fits(db, coefs, Ta_):
+            return da, db
         shape = self._shape(coefs, Ta_)
-        return (np.broadcast_to(self._da(*coefs, Ta_, Tb_), shape), np.broadcast_to(self._db(*coefs, Ta_, Tb_), shape))
+        return np.broadcast_to(da, shape), np.broadcast_to(db, shape)
 
 
 _G, _h, _A, _F, _mp, _mn, _c0, _c1, _Tr, _Q, _m, _R, _V, _Vd = sp.symbols(

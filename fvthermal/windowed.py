@@ -196,7 +196,9 @@ def solve_windowed_averaged(
         Midpoint samples per window (a 1-ms recorded signal: window / 1 ms).
     dt, max_dT, dt_max, method
         First step (default: one window), the largest change of a window-mean
-        temperature per step [K], the largest step (default: a tenth of the span),
+        temperature per step [K], the largest step (default: one window, so that
+        the slow content of a non-periodic signal is followed window by window;
+        a periodic signal with ``W`` = period may take longer steps),
         ``"bdf2"`` or ``"backward_euler"`` (see :func:`~fvthermal.solvers.solve_implicit`).
 
     Returns
@@ -240,7 +242,7 @@ def solve_windowed_averaged(
         transfer = avg.mass_transfer
     sol = solve_implicit(
         system, (t0, t1), T, dt or float(window_s), t_eval, method=method, coefficients="lagged", max_dT=max_dT,
-        dt_max=dt_max or (t1 - t0) / 10, save_heat_rates=save_heat_rates, progress=progress,
+        dt_max=dt_max or float(window_s), save_heat_rates=save_heat_rates, progress=progress,
         name="windowed-averaged", _coef_interval=avg.interval, _transfer=transfer, _M_start=M_start,
     )
     sol.stats.wall_s = time.perf_counter() - wall0
