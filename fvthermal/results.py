@@ -581,7 +581,7 @@ def damper_profiles(model) -> dict:
         z = np.asarray(z, dtype=float)
         entry = {"names": list(names)}
         if part == "rod":
-            entry["z_m"] = model.body_z("rod", z).tolist()
+            entry["z_m"] = (model.geometry.z_rod0_mid + z).tolist()
             entry["s_m"] = z.tolist()
         else:
             entry["z_m"] = z.tolist()

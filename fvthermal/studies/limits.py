@@ -30,9 +30,8 @@ Keys of a limit:
 
 Temperatures are the solver's: for ``periodic`` and ``periodic-steady`` the
 period means, not the peaks within a stroke cycle (the gas swings by tens of
-kelvin within a cycle of the reference test; docs/model.md §8 describes the
-period averaging); with a resolved solver they are the instantaneous values at the
-saved output times.
+kelvin within a cycle of the reference test; see docs/model.md §9 on the
+averaging).
 
 :func:`limit_report` gives, for a run, each limit's margin [K] (``max_K``
 minus the highest temperature over the history; negative when exceeded) and the
