@@ -38,7 +38,7 @@ from pathlib import Path
 from ..errors import ConfigError
 
 __all__ = ["TABLE1_PROBES", "RESERVE_TUBE", "FIT_CM", "FIT_PAPER", "FIT_RECOMMENDED", "load_table1", "paper_config", "recommended_config",
-           "relative_difference", "damper_a_measured_csv", "compute", "render", "main"]
+           "relative_difference", "damper_a_measured_csv", "compute", "render", "plots", "main", "START"]
 
 TABLE1_PROBES = ("T_top", "T_int", "T_low", "T_rod")
 RESERVE_TUBE = ("T_top", "T_int", "T_low")
