@@ -71,7 +71,7 @@ def read_signal_csv(path, with_force: bool = False):
     bad = np.flatnonzero(np.diff(t) <= 0)
     if len(bad):
         j = int(bad[0])
-        raise ConfigError(f"{where}, line {data[j + 1][0]}: time_s = {t[j + 1]!r} after {t[j]!r}; "
+        raise ConfigError(f"{where}, line {data[j + 1][0]}: time_s = {float(t[j + 1])!r} after {float(t[j])!r}; "
                           "allowed: strictly increasing times")
     x = np.array([v[1] for _, v in data])
     if not with_force:

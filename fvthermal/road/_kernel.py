@@ -30,9 +30,9 @@ on ``e = w_i - z0_i`` (the paper's eq. 18), continued linearly below
 ``e_lo`` (its stiffness vanishes at -33 mm) and clipped at the static wheel load
 (lift-off) when asked.
 
-The damper force's impulse over a step, as RK4 applies it, is
-``dt (F1 + 2 F2 + 2 F3 + F4) / 6``: its step mean is returned, so that the work
-the thermal model receives is the work this integrator's force did.
+The damper force's work over a step is RK4's quadrature of ``F v_rel`` with the
+stage values, ``dt (P1 + 2 P2 + 2 P3 + P4) / 6``: the energy the car loses to
+its dampers (to the method's order), and what the thermal models receive.
 """
 
 from __future__ import annotations
@@ -81,8 +81,9 @@ def _table(v, vb, Fr, Fc, fric):
 
 
 @_jit
-def _derivs(y, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F, stat):
-    """Accelerations acc[0:7] and damper forces F[0:4] (wheel frame, rebound positive) at state y."""
+def _derivs(y, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F, V, stat):
+    """Accelerations acc[0:7], damper forces F[0:4] (wheel frame, rebound positive) and relative velocities V[0:4]
+    at state y."""
     ms = body[0]
     Ix = body[1]
     Iy = body[2]
@@ -110,6 +111,7 @@ def _derivs(y, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F, stat):
         g = e[i] + (1.0 - e[i]) * gain_off[i]
         Fd = g * cor[10, i] * _table(dd, vb[i], Fr[i], Fc[i], fric[i])
         F[i] = Fd
+        V[i] = dd
         S = cor[3, i] * d + cor[4, i] * d * d * d + Fd
         # tyre: dynamic force on the deflection from static, e > 0 unloads the tyre
         et = y[3 + i] - z0[i]
@@ -137,11 +139,13 @@ def _derivs(y, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F, stat):
 
 @_jit
 def integrate(y, e, road, dt, n, body, cor, vb, Fr, Fc, fric, gain_off, skyhook, ctrl_every, step0,
-              d_out, F_out, on_out, stat_out):
+              d_out, F_out, W_out, on_out, stat_out):
     """Advance the state ``y`` (14,) and the dampers' on/off state ``e`` (4,) in place by ``n`` RK4 steps of ``dt`` [s].
 
     ``road`` (4, 2n+1): wheel elevations at ``t0 + j dt/2``. Writes the deflections at the step ends
-    ``d_out`` (n+1, 4), the step-mean damper forces ``F_out`` (n, 4), the steps each damper spent on
+    ``d_out`` (n+1, 4), the step-mean damper forces ``F_out`` (n, 4), the work of each damper's force in each
+    step ``W_out`` (n, 4) by RK4's own quadrature ``dt (P1 + 2 P2 + 2 P3 + P4)/6`` of ``P = F v_rel`` (so
+    that the car's mechanical energy falls by that work, to the method's order), the steps each damper spent on
     ``on_out`` (4,) and per corner the lift-off / beyond-validity step counts ``stat_out`` (2, 4).
     ``step0`` is the global index of the first step (the on-off law is sampled every ``ctrl_every`` steps
     and held between samples, as a controller would).
@@ -156,6 +160,10 @@ def integrate(y, e, road, dt, n, body, cor, vb, Fr, Fc, fric, gain_off, skyhook,
     F2 = np.empty(4)
     F3 = np.empty(4)
     F4 = np.empty(4)
+    V1 = np.empty(4)
+    V2 = np.empty(4)
+    V3 = np.empty(4)
+    V4 = np.empty(4)
     z0 = np.empty(4)
     stat = np.zeros((2, 4))
     h2 = 0.5 * dt
@@ -177,7 +185,7 @@ def integrate(y, e, road, dt, n, body, cor, vb, Fr, Fc, fric, gain_off, skyhook,
         for i in range(4):
             z0[i] = road[i, 2 * j]
         stat[:, :] = 0.0
-        _derivs(y, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F1, stat)
+        _derivs(y, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F1, V1, stat)
         for m in range(7):
             k1[m] = y[7 + m]
             k1[7 + m] = acc[m]
@@ -185,13 +193,13 @@ def integrate(y, e, road, dt, n, body, cor, vb, Fr, Fc, fric, gain_off, skyhook,
             yt[7 + m] = y[7 + m] + h2 * k1[7 + m]
         for i in range(4):
             z0[i] = road[i, 2 * j + 1]
-        _derivs(yt, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F2, stat)
+        _derivs(yt, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F2, V2, stat)
         for m in range(7):
             k2[m] = yt[7 + m]
             k2[7 + m] = acc[m]
             yt[m] = y[m] + h2 * k2[m]
             yt[7 + m] = y[7 + m] + h2 * k2[7 + m]
-        _derivs(yt, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F3, stat)
+        _derivs(yt, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F3, V3, stat)
         for m in range(7):
             k3[m] = yt[7 + m]
             k3[7 + m] = acc[m]
@@ -199,7 +207,7 @@ def integrate(y, e, road, dt, n, body, cor, vb, Fr, Fc, fric, gain_off, skyhook,
             yt[7 + m] = y[7 + m] + dt * k3[7 + m]
         for i in range(4):
             z0[i] = road[i, 2 * j + 2]
-        _derivs(yt, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F4, stat)
+        _derivs(yt, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F4, V4, stat)
         for m in range(7):
             k4[m] = yt[7 + m]
             k4[7 + m] = acc[m]
@@ -210,6 +218,7 @@ def integrate(y, e, road, dt, n, body, cor, vb, Fr, Fc, fric, gain_off, skyhook,
         st = math.sin(y[2])
         for i in range(4):
             F_out[j, i] = (F1[i] + 2.0 * F2[i] + 2.0 * F3[i] + F4[i]) / 6.0
+            W_out[j, i] = dt * (F1[i] * V1[i] + 2.0 * F2[i] * V2[i] + 2.0 * F3[i] * V3[i] + F4[i] * V4[i]) / 6.0
             d_out[j + 1, i] = y[0] + cor[0, i] * st + cor[1, i] * sp * ct - y[3 + i]
             stat_out[0, i] += stat[0, i]
             stat_out[1, i] += stat[1, i]

@@ -243,9 +243,9 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
     n_total = m * int(round(duration / (m * dt)))
     if n_total < m:
         raise ConfigError(f"--duration {duration!r} s: allowed: at least one thermal step of {m * dt:g} s")
-    n_win = m * max(1, int(round(W / (m * dt))))
-    inner = min(float(drive_d.get("average_window_s", 10.0)), n_win * dt)
-    inner = m * dt * max(1, int(round(inner / (m * dt))))
+    # windows in thermal steps: the averaging windows (s_in thermal steps each) tile every drive window
+    s_in = max(1, int(round(min(float(drive_d.get("average_window_s", 10.0)), W) / (m * dt))))
+    n_win = m * s_in * max(1, int(round(W / (m * dt * s_in))))
     # the road for the whole drive, at half steps (RK4's stages)
     paper = PaperRoad(**(tree.get("road", {}).get("paper", {}) or {}))
     spec = road_spectrum(road, speed=float(speed), h=0.5 * dt, n_samples=2 * n_total + 1, seed=int(seed),
@@ -291,7 +291,7 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
         tv = time.perf_counter()
         wm = sim.advance(z_road[:, 2 * step0: 2 * (step0 + n) + 1], forces)
         t_vehicle += time.perf_counter() - tv
-        P = wm.force * wm.velocity  # (n, 4) [W]
+        P = wm.work_steps / dt  # (n, 4) [W]
         nb = max(1, int(round(bin_s / dt)))
         edges = list(range(0, n, nb))
         for i, c in enumerate(corners):
@@ -300,7 +300,8 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
                 c.motion.fill(step0 // m, x_c, F_c)
             except ConfigError as exc:
                 raise FvthermalError(f"corner {c.name}: the damper's stroke is exceeded on road {road!r} at {speed:g} m/s "
-                                     f"(load {load:g}): {exc}") from None
+                                     f"(load {load:g}): {exc}; the car has no bump stops: allowed are drives within the "
+                                     "stroke (a smoother road, a lower speed, a longer stroke or corner.motion_ratio)") from None
             c.work += float(wm.work[i])
             c.unrepresented += lost
             c.on_steps += float(wm.on_fraction[i]) * n
@@ -319,9 +320,12 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
                                         name="road-resolved")
                 M_end = sol.M[-1]
             else:
+                n_c = n // m  # thermal steps in this window; one averaging window if they are not a whole multiple
+                S = s_in if n_c % s_in == 0 else n_c
+                inner = S * m * dt
                 sol = windowed.solve_windowed_averaged(c.system, (t0, t1), c.T, t_eval, window_s=inner,
-                                                       samples_per_window=int(round(inner / (m * dt))), dt=inner,
-                                                       dt_max=inner, method="backward_euler", save_heat_rates=False)
+                                                       samples_per_window=S, dt=inner, dt_max=inner,
+                                                       method="backward_euler", save_heat_rates=False)
                 M_end = _end_masses(c, sol, t1, inner)
             c.stats["steps"] = c.stats.get("steps", 0) + int(sol.stats.steps)
             _add(c.sources, sol.ledger.sources_J)

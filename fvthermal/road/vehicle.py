@@ -263,7 +263,8 @@ class WindowMotion:
     t0: float
     dt: float
     deflection: np.ndarray  # (n+1, 4) [m], rebound positive
-    force: np.ndarray  # (n, 4) [N], wheel frame, the force that acted on the car (times k if in dynamics)
+    force: np.ndarray  # (n, 4) [N], wheel frame, step means of the force that acted on the car
+    work_steps: np.ndarray  # (n, 4) [J], the work of each damper's force in each step (RK4's quadrature of F v)
     on_fraction: np.ndarray  # (4,)
     lift_off_steps: np.ndarray  # (4,)
     beyond_tyre_range_steps: np.ndarray  # (4,)
@@ -272,11 +273,6 @@ class WindowMotion:
     def velocity(self) -> np.ndarray:
         """Step-mean relative velocities [m/s], (n, 4): the deflection's increment over dt."""
         return np.diff(self.deflection, axis=0) / self.dt
-
-    @property
-    def work_steps(self) -> np.ndarray:
-        """Work of each damper's force in each step [J], (n, 4): the step-mean force times the step's travel."""
-        return self.force * np.diff(self.deflection, axis=0)
 
     @property
     def work(self) -> np.ndarray:
@@ -341,15 +337,17 @@ class VehicleSim:
         fric = np.array([float(f.friction) for f in forces])
         d_out = np.empty((n + 1, 4))
         F_out = np.empty((n, 4))
+        W_out = np.empty((n, 4))
         on = np.zeros(4)
         stat = np.zeros((2, 4))
         t0 = self.t
         _kernel.integrate(self.y, self.e, road, self.dt, n, self._body, self._cor, vb, Fr, Fc, fric, self.off,
-                          self.control == "skyhook", self.ctrl_every, self.steps, d_out, F_out, on, stat)
+                          self.control == "skyhook", self.ctrl_every, self.steps, d_out, F_out, W_out, on, stat)
         if not np.all(np.isfinite(self.y)):
             raise ConfigError(f"the vehicle's motion diverged in the window starting at t = {t0:g} s "
                               "(non-finite state); allowed: a smoother road, a finer drive.step_s")
         if not self.k_dynamics:
             F_out *= self.k  # the paper's Table 2: the aged force on the new dampers' motion
+            W_out *= self.k
         self.steps += n
-        return WindowMotion(t0, self.dt, d_out, F_out, on / n, stat[0].copy(), stat[1].copy())
+        return WindowMotion(t0, self.dt, d_out, F_out, W_out, on / n, stat[0].copy(), stat[1].copy())

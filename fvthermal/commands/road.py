@@ -1,0 +1,142 @@
+"""``fvthermal road``: a car drives four damper thermal models over a road (issue 14)."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..errors import FvthermalError
+from . import add_config_arguments, default_out, load_config_from_args, progress
+
+__all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run", "ROADS", "CORNER_NAMES"]
+
+NAME = "road"
+HELP = "drive the paper's car over a road: each damper's heat load and temperatures"
+#: Road classes (ISO 8608 A-H and the paper's polyharmonic profile); the same tuple as fvthermal.road.profile.ROAD_CLASSES.
+ROADS = ("A", "B", "C", "D", "E", "F", "G", "H", "paper")
+CORNER_NAMES = ("fl", "fr", "rl", "rr")
+DESCRIPTION = """\
+Drive the 7-degree-of-freedom car of Demić & Diligenski (2016) with semi-active
+on-off dampers over a road (ISO 8608 class A-H, or the paper's polyharmonic
+profile) and feed each damper's motion and force into its thermal model (the
+CONFIG.toml damper at every corner, or --corner fl=OTHER.toml). Prints per damper
+the mean power, the work, the final and peak probe temperatures, and the energy
+ledger of the paper's eq. (1): work = heat stored in the body + in the fluid +
+heat to the environment (and clamps).
+
+The car is data (fvthermal/data/vehicle_default.toml, every value tagged with its
+source; --vehicle FILE reads a file on top). The damper force follows its oil
+temperature window by window (drive.window_s); the thermal models use the
+engine's windowed averaging (--solver windowed) or resolve every car step
+(--solver resolved, the reference; slow).
+
+Examples:
+  fvthermal road --speed 20 --road C --duration 1200          # 20 minutes at 72 km/h on an average road
+  fvthermal road --road paper --speed 5 --mileage 200000      # the paper's case: aged dampers, 5 m/s
+  fvthermal road --load 0.75 --json --quiet > drive.json      # 75 % load, one JSON object (kelvin, joules)
+  fvthermal road my_damper.toml --corner rl=rear.toml --plot  # other dampers at the rear left, with plots"""
+
+
+def _number(option):
+    def parse(text):
+        try:
+            return float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{option} {text!r}: allowed: a number") from None
+    return parse
+
+
+def _whole(option):
+    def parse(text):
+        try:
+            return int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{option} {text!r}: allowed: a whole number >= 0") from None
+    return parse
+
+
+def _corner(text):
+    name, sep, path = text.partition("=")
+    if not sep or name not in CORNER_NAMES or not path:
+        raise argparse.ArgumentTypeError(f"--corner {text!r}: allowed: CORNER=CONFIG.toml with CORNER one of "
+                                         f"{', '.join(CORNER_NAMES)}")
+    return name, path
+
+
+def add_arguments(parser) -> None:
+    add_config_arguments(parser, clamps=True)
+    parser.add_argument("--vehicle", metavar="FILE.toml", help="vehicle data read on top of the default car")
+    parser.add_argument("--speed", type=_number("--speed"), default=20.0, metavar="M/S", help="vehicle speed [m/s], > 0")
+    parser.add_argument("--load", type=_number("--load"), default=1.0, metavar="FRACTION",
+                        help="load factor on the sprung mass and inertias, in (0, 1.5] (the paper: 1 and 0.75)")
+    parser.add_argument("--mileage", type=_number("--mileage"), default=0.0, metavar="KM",
+                        help="damper mileage [km]: degradation k = 100 - 8.5e-5 S %% (k > 0: S < 1 176 470 km)")
+    parser.add_argument("--duration", type=_number("--duration"), default=1200.0, metavar="S", help="drive duration [s], > 0")
+    parser.add_argument("--road", default="C", metavar="CLASS|paper",
+                        help=f"road: ISO 8608 class A-H or 'paper' (allowed: {', '.join(ROADS)})")
+    parser.add_argument("--seed", type=_whole("--seed"), default=0, metavar="N", help="seed of the road's random phases")
+    parser.add_argument("--solver", choices=("windowed", "resolved"), default="windowed",
+                        help="thermal solver: windowed averaging, or every car step resolved (the reference)")
+    parser.add_argument("--corner", type=_corner, action="append", metavar="CORNER=CONFIG.toml",
+                        help="another damper configuration at one corner (fl, fr, rl, rr); repeatable")
+    parser.add_argument("--json", action="store_true", help="print one JSON object (kelvin, joules) instead of the table")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--plot", action="store_true",
+                        help="write road.png, power.png and probes.png into the result folder (needs matplotlib)")
+    parser.add_argument("--vtk", action="store_true", help="write each damper's ParaView series (paraview/<corner>/)")
+    parser.add_argument("--out", metavar="DIR",
+                        help="result folder, created new (default with --plot/--vtk: fvthermal-results/road-<time>)")
+    parser.add_argument("--force", action="store_true", help="replace an existing result folder")
+
+
+def check_inputs(args) -> None:
+    """The checks that need no computation (numpy-free): the drive's options."""
+    import math
+
+    if not (math.isfinite(args.speed) and args.speed > 0):
+        raise FvthermalError(f"--speed {args.speed!r} m/s: allowed: a finite speed > 0")
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        raise FvthermalError(f"--duration {args.duration!r} s: allowed: a finite duration > 0")
+    if not (math.isfinite(args.load) and 0 < args.load <= 1.5):
+        raise FvthermalError(f"--load {args.load!r}: allowed: 0 < load <= 1.5 (fraction of the full sprung mass)")
+    if args.road not in ROADS:
+        raise FvthermalError(f"--road {args.road!r}: unknown road class; allowed: {', '.join(ROADS)}")
+    if args.seed < 0:
+        raise FvthermalError(f"--seed {args.seed!r}: allowed: a whole number >= 0")
+    if not (math.isfinite(args.mileage) and args.mileage >= 0):
+        raise FvthermalError(f"--mileage {args.mileage!r} km: allowed: finite >= 0")
+    if args.json and (args.plot or args.vtk) and not args.out:
+        pass  # the folder gets its default name; the JSON stays alone on stdout
+
+
+def run(args) -> int:
+    import json
+
+    check_inputs(args)
+    from ..damper.config import load_config
+    from ..results import jsonable
+    from ..road.drive import run_drive
+    from ..road.output import summary_text, write_drive_folder
+    from ..road.vehicle import load_vehicle_tree
+
+    load_vehicle_tree(args.vehicle)  # refuse a bad vehicle file before any computation
+    cfg = load_config_from_args(args)
+    corners = {}
+    for name, path in args.corner or []:
+        if name in corners:
+            raise FvthermalError(f"--corner {name}=...: given twice; allowed: once per corner")
+        corners[name] = load_config(path)
+    res = run_drive(cfg, vehicle=args.vehicle, speed=args.speed, load=args.load, mileage=args.mileage,
+                    duration=args.duration, road=args.road, seed=args.seed, solver=args.solver, corner_configs=corners,
+                    progress=progress(args, "road"))
+    summary = res.summary()
+    out = None
+    if args.plot or args.vtk or args.out:
+        out = write_drive_folder(res, args.out or default_out("road"), plot=args.plot, vtk=args.vtk, force=args.force)
+        summary["out"] = str(out)
+    if args.json:
+        print(json.dumps(jsonable(summary), indent=2, allow_nan=False))
+    else:
+        print(summary_text(summary))
+        if out:
+            print(f"result folder: {out}")
+    return 0

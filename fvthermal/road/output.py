@@ -1,0 +1,152 @@
+"""What a drive writes: the table people read, the result folder, plots and ParaView series.
+
+The folder (``fvthermal road --out DIR``, ``--plot`` or ``--vtk``) is written atomically (a hidden sibling,
+then one rename) and holds ``summary.json`` (the ``--json`` object), ``power.csv`` (each corner's mean
+power per second [W]), ``probes_<corner>.csv`` (probe temperatures [K] over the drive), with ``--plot``
+``road.png``, ``power.png`` and ``probes.png``, and with ``--vtk`` ``paraview/<corner>/damper.pvd``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import uuid
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import FvthermalError
+
+__all__ = ["summary_text", "write_drive_folder", "corner_solution"]
+
+
+def summary_text(summary: dict) -> str:
+    """Per damper: mean power, work, final and peak probe temperatures [°C]; then the energy balance."""
+    d0 = summary["dampers"][0]
+    probes = list(d0["probes_K"])
+    veh = summary["vehicle"]
+    lines = [f"{summary['road']['description']}; {summary['duration_s']:g} s, load {veh['load']:g}, "
+             f"{veh['mileage_km']:g} km (k = {veh['k_percent']:.2f} %), {veh['control']} damping, solver {summary['solver']}"]
+    head = f"{'corner':<7}{'power [W]':>10}{'work [kJ]':>11}{'on':>6}" + "".join(
+        f"{p + ' [°C]':>13}{'peak':>7}" for p in probes)
+    lines += [head, "-" * len(head)]
+    for d in summary["dampers"]:
+        cells = "".join(f"{d['probes_K'][p] - 273.15:>13.2f}{d['peak_probes_K'][p] - 273.15:>7.2f}" for p in probes)
+        lines.append(f"{d['corner']:<7}{d['mean_power_W']:>10.2f}{d['work_J'] / 1e3:>11.3f}{d['on_fraction']:>6.2f}{cells}")
+    tot = summary["energy"]["total"]
+    lines.append("")
+    lines.append(f"energy (eq. 1 of Demić & Diligenski), all dampers: work {tot['work_J'] / 1e3:.4g} kJ = "
+                 f"body {tot['stored_body_J'] / 1e3:.4g} + fluid {tot['stored_fluid_J'] / 1e3:.4g} + environment "
+                 f"{tot['environment_J'] / 1e3:.4g} + clamps {tot['clamps_J'] / 1e3:.4g} kJ "
+                 f"(gas work {tot['gas_work_J']:.3g} J); residual {tot['residual']:.1e}")
+    w = summary["wall_s"]
+    lines.append(f"wall time {w['total']:.2f} s (car {w['vehicle']:.2f} s, thermal {w['thermal']:.2f} s)")
+    for note in summary.get("notes", []):
+        lines.append(f"note: {note}")
+    return "\n".join(lines)
+
+
+def corner_solution(result, c):
+    """A :class:`~fvthermal.solution.Solution` of one corner's temperature history (for the VTK writer)."""
+    from ..solution import EnergyLedger, Solution, SolverStats
+
+    t = np.asarray(c.t_hist, dtype=float)
+    T = np.asarray(c.T_hist, dtype=float)
+    ledger = EnergyLedger.close(dict(c.sources), dict(c.stored), dict(c.boundaries))
+    return Solution(t=t, T=T, names=list(c.model.volume_names), M=np.tile(c.M, (len(t), 1)), path_names=[], Q=None,
+                    source_names=[], source_Q=None, ledger=ledger, stats=SolverStats(f"road-{result.info['solver']}"),
+                    boundary_names=list(c.system.boundary_names))
+
+
+def _csv(path: Path, header: list, rows) -> None:
+    with path.open("w", encoding="utf-8") as fh:
+        fh.write(",".join(header) + "\n")
+        for r in rows:
+            fh.write(",".join(f"{v:.10g}" for v in r) + "\n")
+
+
+def _plots(result, tmp: Path) -> list:
+    from ..plots import _mpl
+
+    Figure, Canvas = _mpl()
+    out = []
+    # the road at the four wheels over the first 10 s
+    fig = Figure(figsize=(7.5, 4.2))
+    Canvas(fig)
+    ax = fig.add_subplot(111)
+    sel = result.road_t <= min(10.0, result.road_t[-1])
+    from .profile import CORNERS
+
+    for i, name in enumerate(CORNERS):
+        ax.plot(result.road_t[sel], 1e3 * result.road_sample[i, sel], lw=0.8, label=name)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("road elevation [mm]")
+    ax.set_title(result.road_spec.describe(), fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(tmp / "road.png", dpi=120)
+    out.append("road.png")
+    # each corner's power
+    fig = Figure(figsize=(7.5, 4.2))
+    Canvas(fig)
+    ax = fig.add_subplot(111)
+    for c in result.corners:
+        ax.plot(result.power_t, c.power_bins, lw=0.8, label=f"{c.name} (mean {c.work / result.info['duration_s']:.1f} W)")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("damper power, 1-s means [W]")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(tmp / "power.png", dpi=120)
+    out.append("power.png")
+    # probe temperatures
+    fig = Figure(figsize=(7.5, 4.8))
+    Canvas(fig)
+    ax = fig.add_subplot(111)
+    styles = ["-", "--", ":", "-."]
+    for k, c in enumerate(result.corners):
+        hist = result.probe_history(c)
+        for j, (p, v) in enumerate(hist.items()):
+            ax.plot(c.t_hist, v - 273.15, ls=styles[k % 4], color=f"C{j}", lw=1.0, label=f"{c.name} {p}")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("probe temperature [°C]")
+    ax.legend(fontsize=7, ncol=4)
+    fig.tight_layout()
+    fig.savefig(tmp / "probes.png", dpi=120)
+    out.append("probes.png")
+    return out
+
+
+def write_drive_folder(result, out, *, plot: bool = False, vtk: bool = False, force: bool = False) -> Path:
+    """Write the drive's result folder ``out`` (refused if it exists, unless ``force``)."""
+    from ..results import jsonable
+
+    out = Path(out)
+    if (out.exists() or out.is_symlink()) and not force:
+        raise FvthermalError(f"output folder {str(out)!r} exists; use --force to replace it, or choose another --out")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.parent / f".{out.name}.{uuid.uuid4().hex[:12]}.tmp"
+    os.mkdir(tmp)
+    try:
+        summary = jsonable(result.summary())
+        (tmp / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+        _csv(tmp / "power.csv", ["time_s"] + [f"P_{c.name}_W" for c in result.corners],
+             zip(result.power_t, *[c.power_bins for c in result.corners]))
+        for c in result.corners:
+            hist = result.probe_history(c)
+            _csv(tmp / f"probes_{c.name}.csv", ["time_s"] + [f"{p}_K" for p in hist], zip(c.t_hist, *hist.values()))
+        if plot:
+            _plots(result, tmp)
+        if vtk:
+            from ..vtk import write_vtk_series
+
+            for c in result.corners:
+                write_vtk_series(c.model, corner_solution(result, c), tmp / "paraview" / c.name)
+        (tmp / "COMPLETE").write_text("ok\n", encoding="utf-8")
+        if out.exists():
+            shutil.rmtree(out)
+        os.rename(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out

@@ -1,0 +1,104 @@
+"""A drive: each damper's thermal model receives exactly the work its force did on the car (resolved and
+windowed), the ledger of the paper's eq. (1) closes, the same seed gives the same drive bit for bit, and the
+aged linear damper's power is k times the new one's when the force acts on the new dampers' motion."""
+
+import numpy as np
+import pytest
+
+from fvthermal.damper.config import load_config
+from fvthermal.errors import ConfigError
+from fvthermal.road.drive import run_drive
+
+
+@pytest.fixture(scope="module")
+def windowed():
+    return run_drive(None, speed=20.0, duration=12.0, road="C", seed=5, window=6.0)
+
+
+def test_thermal_models_receive_the_work_of_the_forces_resolved():
+    res = run_drive(None, speed=20.0, duration=0.06, road="C", seed=1, solver="resolved", window=0.03)
+    s = res.summary()
+    for corner, e in s["energy"]["dampers"].items():
+        assert e["work_J"] > 0
+        assert abs(e["heat_received_J"] + e["not_received_J"] - e["work_J"]) <= 1e-12 * e["work_J"]
+        assert abs(e["not_received_J"]) <= 1e-6 * e["work_J"]
+        assert abs(e["residual"]) < 1e-9
+    assert abs(s["energy"]["total"]["residual"]) < 1e-9
+
+
+def test_thermal_models_receive_the_work_of_the_forces_windowed(windowed):
+    s = windowed.summary()
+    tot = s["energy"]["total"]
+    for e in s["energy"]["dampers"].values():
+        assert abs(e["received_residual"]) < 1e-12
+        assert abs(e["residual"]) < 1e-9
+        # eq. (1): the work went into the body, the fluid and the environment (and nowhere else)
+        assert e["stored_body_J"] > 0 and e["stored_fluid_J"] > 0
+    assert tot["work_J"] == pytest.approx(sum(d["work_J"] for d in s["dampers"]), rel=1e-14)
+    for d in s["dampers"]:
+        assert d["mean_power_W"] == pytest.approx(d["work_J"] / 12.0, rel=1e-14)
+        assert all(d["peak_probes_K"][p] >= d["probes_K"][p] for p in d["probes_K"])
+        assert max(d["probes_K"].values()) > 298.15  # the drive heats the damper
+
+
+def test_same_seed_same_drive_bit_for_bit(windowed):
+    again = run_drive(None, speed=20.0, duration=12.0, road="C", seed=5, window=6.0)
+    a, b = windowed.summary(), again.summary()
+    for x, y in zip(a["dampers"], b["dampers"]):
+        assert x["work_J"] == y["work_J"] and x["probes_K"] == y["probes_K"]
+    for ca, cb in zip(windowed.corners, again.corners):
+        assert np.array_equal(np.asarray(ca.T_hist), np.asarray(cb.T_hist))
+        assert np.array_equal(ca.motion._F, cb.motion._F)
+    other = run_drive(None, speed=20.0, duration=12.0, road="C", seed=6, window=6.0)
+    assert other.summary()["dampers"][0]["work_J"] != a["dampers"][0]["work_J"]
+
+
+def test_aged_linear_damper_power_is_k_times_the_new_one():
+    """A linear damper without fade (no temperature feedback), the aged force on the new dampers' motion."""
+    cfg = load_config().with_overrides(**{"force.velocity_m_s": [0.0, 1.0], "force.rebound_N": [0.0, 2500.0],
+                                          "force.compression_N": [0.0, 2500.0], "force.fade": "none"})
+    car = {"damping": {"degradation_in_dynamics": False}}
+    new = run_drive(cfg, vehicle=car, duration=3.0, road="B", seed=2, mileage=0.0)
+    old = run_drive(cfg, vehicle=car, duration=3.0, road="B", seed=2, mileage=200000.0)
+    for a, b in zip(new.summary()["dampers"], old.summary()["dampers"]):
+        assert b["mean_power_W"] / a["mean_power_W"] == pytest.approx(0.83, rel=1e-12)
+
+
+def test_the_damper_force_follows_the_oil_temperature():
+    from fvthermal.damper.model import build_model
+    from fvthermal.road.drive import damper_force_law
+
+    model = build_model(load_config())
+    cold, hot = damper_force_law(model, 293.15, 293.15), damper_force_law(model, 353.15, 353.15)
+    v = np.array([-0.5, -0.1, 0.1, 0.5])
+    np.testing.assert_allclose(cold(v), model.force.force(v, 293.15), rtol=1e-12)
+    np.testing.assert_allclose(hot(v), model.force.force(v, 353.15), rtol=1e-12)
+    assert np.all(np.abs(hot(v)) < np.abs(cold(v)))  # fade: hotter oil, smaller force
+    # the motion ratio: the damper strokes MR times the wheel travel and pushes MR times its force on the wheel
+    mr = damper_force_law(model, 293.15, 293.15, motion_ratio=0.8)
+    np.testing.assert_allclose(mr(v), 0.8 * model.force.force(0.8 * v, 293.15), rtol=1e-12)
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(speed=-3.0), r"--speed -3.0 m/s: allowed: a finite speed > 0"),
+    (dict(duration=-1.0), r"--duration -1.0 s"),
+    (dict(load=0.0), r"--load 0.0: allowed: 0 < load <= 1.5"),
+    (dict(load=1.51), r"--load 1.51"),
+    (dict(mileage=2e6), r"--mileage 2000000.0 km makes the degradation factor k"),
+    (dict(road="X"), r"--road 'X': unknown road class"),
+    (dict(seed=-1), r"--seed -1"),
+    (dict(solver="fast"), r"--solver 'fast'"),
+])
+def test_bad_drive_inputs_are_refused_before_any_computation(kw, match):
+    args = dict(duration=1.0)
+    args.update(kw)
+    with pytest.raises(ConfigError, match=match):
+        run_drive(None, **args)
+
+
+def test_a_stroke_too_short_for_the_road_is_an_error():
+    from fvthermal.errors import FvthermalError
+
+    with pytest.raises(FvthermalError, match=r"corner (fl|fr|rl|rr): the damper's stroke is exceeded on road 'E' at 20 "
+                                             r"m/s .*allowed within \[-0.09, 0.09\] m"):
+        run_drive(None, speed=20.0, duration=3.0, road="E", seed=1, window=3.0)
