@@ -8,7 +8,7 @@ A result folder holds
 ``solution.npz``          the full :class:`~fvthermal.solution.Solution`, binary, bit-exact
 ``history.csv``           ``time_s,<volume>_K,...``: every volume's temperature [K]
 ``probes.csv``            ``time_s,<probe>_K,...,<probe>_C,...`` (if the run has probes)
-``profiles.json``         axial profiles: ``{part: {"z_m": [...], "names": [...]}}`` (if given)
+``profiles.json``         axial profiles: ``{part: {"z_m": [...], "names": [...], "extent_m": ...}}`` (if given)
 ``ledger.json``           the energy ledger [J]
 ``solver.json``           the solver statistics
 ``COMPLETE``              written last: the folder is complete (JSON: format, version, files)
@@ -566,25 +566,42 @@ _PROFILE_PARTS = ("rod", "pressure_tube", "reserve_tube", "rod_guide")
 def damper_profiles(model) -> dict:
     """The axial profiles of a damper model, for ``write_result(profiles=...)``.
 
-    ``{part: {"z_m": [...], "names": [...]}}`` for the rod, the pressure tube,
-    the reserve tube (its base ``rt1`` first, at half the base thickness) and
-    the rod guide: the volume at each segment centre. ``z_m`` is the body frame
-    [m] (from the outer bottom of the base); the rod's is at mid-stroke
-    (``z = z_rod0_mid + s``), its own frame in ``"s_m"``. ``model`` is a
-    :class:`~fvthermal.damper.model.DamperModel` (only its ``part_profile``,
-    ``geometry`` and ``volume_names`` are used).
+    ``{part: {"z_m": [...], "names": [...], "extent_m": [[lo, hi], ...]}}`` for
+    the rod, the pressure tube, the reserve tube (its base ``rt1`` first, at
+    half the base thickness) and the rod guide: the volume at each segment
+    centre and the segment's extent. ``z_m`` is the body frame [m] (from the
+    outer bottom of the base); the rod's is at mid-stroke, its own frame
+    (from the piston's top) in ``"s_m"`` and ``"s_extent_m"``. ``model`` is a
+    :class:`~fvthermal.damper.model.DamperModel` (its ``part_profile``,
+    ``segments`` and ``volume_names``, and ``body_z`` or
+    ``geometry.z_rod0_mid`` for the rod's body-frame position).
     """
     zeros = np.zeros(len(model.volume_names))
+    extents = {}
+    for segs in (getattr(model, "segments", None) or {}).values():
+        e = np.asarray(getattr(segs, "edges", ()), dtype=float)
+        for i, name in enumerate(getattr(segs, "names", ())):
+            if i + 1 < len(e):
+                extents.setdefault(name, [float(e[i]), float(e[i + 1])])
+    parts = [p for p in _PROFILE_PARTS if p in (getattr(model, "segments", None) or _PROFILE_PARTS)]
     out = {}
-    for part in _PROFILE_PARTS:
+    for part in parts:
         z, _, names = model.part_profile(part, zeros)
         z = np.asarray(z, dtype=float)
         entry = {"names": list(names)}
+        ext = [extents[n] for n in names] if all(n in extents for n in names) else None
         if part == "rod":
-            entry["z_m"] = (model.geometry.z_rod0_mid + z).tolist()
+            if hasattr(model, "body_z"):
+                entry["z_m"] = np.asarray(model.body_z("rod", z), dtype=float).tolist()
+            else:
+                entry["z_m"] = (model.geometry.z_rod0_mid + z).tolist()
             entry["s_m"] = z.tolist()
+            if ext is not None:
+                entry["s_extent_m"] = ext
         else:
             entry["z_m"] = z.tolist()
+            if ext is not None:
+                entry["extent_m"] = ext
         out[part] = entry
     return out
 

@@ -31,49 +31,9 @@ REQ = object()  # marks a required value
 _NUM = (int, float)
 SCHEMA: dict = {
     "title": (str, "damper", None, "free text"),
-    "geometry": {
-        "stroke_m": (_NUM, REQ, (0, 2), "geometric stroke of the damper"),
-        "reserve_oil_level_mid_m": (_NUM, REQ, (0, 2), "reserve oil height above the base at mid-stroke"),
-        "rod": {
-            "d_m": (_NUM, REQ, (0, 0.2), "rod diameter"),
-            "length_m": (_NUM, REQ, (0, 3), "rod length from the piston's top"),
-            "exposed_mid_stroke_m": (_NUM, REQ, (0, 3), "rod length above the reserve tube at mid-stroke"),
-            "material": (str, "C45", None, "material name"),
-        },
-        "pressure_tube": {
-            "d_in_m": (_NUM, REQ, (0, 0.3), ""),
-            "d_out_m": (_NUM, REQ, (0, 0.3), ""),
-            "length_m": (_NUM, REQ, (0, 3), ""),
-            "material": (str, "AISI1010", None, ""),
-        },
-        "reserve_tube": {
-            "d_in_m": (_NUM, REQ, (0, 0.3), ""),
-            "d_out_m": (_NUM, REQ, (0, 0.3), ""),
-            "length_m": (_NUM, REQ, (0, 3), ""),
-            "base_thickness_m": (_NUM, REQ, (0, 0.1), ""),
-            "material": (str, "AISI1010", None, ""),
-        },
-        "piston": {
-            "height_m": (_NUM, REQ, (0, 0.2), ""),
-            "band_thickness_m": (_NUM, REQ, (0, 0.01), ""),
-            "material": (str, "sintered_Fe", None, ""),
-            "band_material": (str, "PTFE", None, ""),
-        },
-        "rod_guide": {
-            "spigot_length_m": (_NUM, REQ, (0, 0.2), "guide part inside the pressure tube's top (g1)"),
-            "material": (str, "sintered_Fe", None, ""),
-        },
-        "base_valve": {
-            "height_m": (_NUM, REQ, (0, 0.2), ""),
-            "material": (str, "sintered_Fe", None, ""),
-        },
-    },
-    "subdivision": {
-        "rod": (object, 3, None, "int, {n, ratio} or {fractions}"),
-        "pressure_tube": (object, 1, None, ""),
-        "reserve_tube": (object, 3, None, "lateral segments (plus the base rt1)"),
-        "rod_guide": (object, 2, None, ""),
-    },
+    "layout": (str, "twintube", None, "a built-in layout name (fvthermal layouts) or a layout .toml path"),
+    "geometry": "layout",  # validated against the layout's [defaults.geometry] (its keys, types and > 0 lengths)
+    "subdivision": "layout",  # part name -> int, {n, ratio} or {fractions}: the layout's refinable parts
     "materials": "free",  # name -> {rho_kg_m3, cp_J_kgK, k_W_mK, emissivity}
     "oil": {
         "nu40_cSt": (_NUM, 15.0, (0.5, 1000), "kinematic viscosity at 40 °C"),
@@ -192,7 +152,9 @@ def _validate(tree: dict, schema: dict, prefix: str = "") -> None:
             allowed = ", ".join(sorted(schema))
             raise ConfigError(f"unknown key {full!r}; allowed here: {allowed}")
         spec = schema[key]
-        if spec == "free" or spec == "list":
+        if spec in ("free", "list", "layout"):
+            if spec == "layout" and not isinstance(value, dict):
+                raise ConfigError(f"{full} must be a table [{full}]")
             continue
         if isinstance(spec, dict):
             if not isinstance(value, dict):
@@ -235,6 +197,7 @@ class DamperConfig:
     tree: dict
     source: str = "reference damper"
     overrides: dict = field(default_factory=dict)
+    base: dict | None = None  # the tree before the layout's defaults were merged under it
 
     def get(self, dotted: str, default: Any = None):
         node: Any = self.tree
@@ -246,7 +209,7 @@ class DamperConfig:
 
     def with_overrides(self, **dotted) -> "DamperConfig":
         """A copy with dotted keys replaced, e.g. ``cfg.with_overrides(**{"subdivision.rod": 12})``; validated."""
-        tree = copy.deepcopy(self.tree)
+        tree = copy.deepcopy(self.base if self.base is not None else self.tree)
         for key, value in dotted.items():
             node = tree
             parts = key.split(".")
@@ -270,9 +233,12 @@ def _fill_defaults(tree, schema):
 
 
 def from_tree(tree: dict, source: str = "dict") -> DamperConfig:
+    """Validate a configuration tree; the layout it names supplies the dimensions, subdivision and probes it lacks."""
     if not isinstance(tree, dict):
         raise ConfigError("a configuration must be a table")
     _validate(tree, SCHEMA)
+    base = copy.deepcopy(tree)
+    tree = _with_layout_defaults(tree)
     _check_required(tree, SCHEMA)
     for i, seg in enumerate(tree["test"]["segment"]):
         allowed = {"duration_s", "amplitudes_m", "frequencies_Hz"}
@@ -292,12 +258,58 @@ def from_tree(tree: dict, source: str = "dict") -> DamperConfig:
         for k in allowed:
             if k not in p:
                 raise ConfigError(f"missing required value probe[{i}].{k}")
-        if p["part"] not in ("reserve_tube", "rod"):
-            raise ConfigError(f"probe[{i}].part = {p['part']!r}: allowed 'reserve_tube', 'rod'")
     initial = tree["test"].get("initial_K")
     if initial is not None and initial <= 0:
         raise ConfigError(f"test.initial_K = {initial}: below absolute zero")
-    return DamperConfig(tree, source)
+    return DamperConfig(tree, source, base=base)
+
+
+def _with_layout_defaults(tree: dict) -> dict:
+    """``tree`` on top of its layout's ``[defaults]`` (geometry, probes), with the geometry and subdivision checked
+    against the layout: only its keys, numbers where it has numbers (lengths > 0), its refinable parts."""
+    from .layouts import load_layout
+
+    spec = load_layout(tree.get("layout"))
+    d = spec.defaults
+    geo_user = tree.get("geometry", {})
+    _check_geometry(geo_user, d.get("geometry", {}), "geometry", spec.name, spec.tree.get("ranges", {}))
+    sub = tree.get("subdivision", {})
+    parts = spec.refinable_parts()
+    for k in sub:
+        if k not in parts:
+            raise ConfigError(f"subdivision.{k}: layout {spec.name!r} has no refinable part {k!r}; allowed: {', '.join(parts)}")
+    allowed = [*spec.part_names(), *spec.tree.get("profiles", {})]
+    for i, p in enumerate(tree.get("probe", [])):
+        if isinstance(p, dict) and p.get("part") not in allowed:
+            raise ConfigError(f"probe[{i}].part = {p.get('part')!r}: not a part of layout {spec.name!r}; allowed: {', '.join(allowed)}")
+    out = copy.deepcopy(tree)
+    out["geometry"] = merge(d.get("geometry", {}), geo_user)
+    if "probe" not in out:
+        out["probe"] = copy.deepcopy(d.get("probe", []))
+    return out
+
+
+def _check_geometry(user: dict, ref: dict, prefix: str, layout: str, ranges: dict) -> None:
+    for k, v in user.items():
+        full = f"{prefix}.{k}"
+        if k not in ref:
+            raise ConfigError(f"unknown key {full!r} for layout {layout!r}; allowed here: {', '.join(sorted(ref))}")
+        r = ref[k]
+        if isinstance(r, dict):
+            if not isinstance(v, dict):
+                raise ConfigError(f"{full} must be a table [{full}]")
+            _check_geometry(v, r, full, layout, ranges)
+        elif isinstance(r, str):
+            if not isinstance(v, str):
+                raise ConfigError(f"{full} = {v!r}: must be a string (a material name)")
+        else:
+            if isinstance(v, bool) or not isinstance(v, _NUM):
+                raise ConfigError(f"{full} = {v!r}: must be a number")
+            if not math.isfinite(v):
+                raise ConfigError(f"{full} = {v!r}: must be finite")
+            lo, hi = ranges.get(full[len("geometry."):], (0, 10))
+            if k.endswith("_m") and not lo < v <= hi:
+                raise ConfigError(f"{full} = {v!r}: outside the allowed range ({lo}, {hi}] m")
 
 
 def load_config(path: str | Path | None = None, *, on_reference: bool = True) -> DamperConfig:
@@ -314,6 +326,11 @@ def load_config(path: str | Path | None = None, *, on_reference: bool = True) ->
         raise ConfigError(f"{p}: not valid TOML: {exc}") from None
     _validate(user, SCHEMA)  # report the user's own unknown keys before merging
     tree = merge(ref, user) if on_reference else user
+    lay = user.get("layout")
+    if isinstance(lay, str) and lay.endswith(".toml") and not Path(lay).is_absolute():
+        tree["layout"] = str((p.parent / lay).resolve())
+    if "title" not in user:
+        tree["title"] = p.stem  # a user file is not the reference damper
     sig = tree.get("test", {}).get("signal_csv")
     if sig is not None and not Path(sig).is_absolute():
         tree["test"]["signal_csv"] = str((p.parent / sig).resolve())

@@ -1,22 +1,14 @@
-"""The twin-tube damper as a network of control volumes (Ramos et al. 2005; MODEL.md).
+"""A damper as a network of control volumes, built from a layout (docs/model.md §11).
 
-:func:`build_model` ties a configuration's geometry (package ``geometry``),
-correlations and properties (``correlations``) and clamps (``clamping``) to an
-excitation and builds a :class:`~fvthermal.network.Network`:
-
-* volumes (MODEL.md §2): ``rco``, ``bco``, ``reco`` (liquids), ``air`` (gas),
-  the pressure tube ``pt`` (or ``pt1..``), ``p``, ``ptfe``, ``bv``, the guide
-  ``g1``, ``g2`` (or ``g1..gG``), the reserve tube base ``rt1`` and lateral
-  ``rt2..``, the rod ``r1..rN``;
-* heat paths (MODEL.md §6) by overlap of every segment with every zone it
-  can meet during the stroke (§3), with the coefficients of
-  :mod:`fvthermal.damper.heat`;
-* the oil streams of §4, the dissipated power and kinetic-energy transfers of
-  §5, the gas compression work (engine), and the clamps' conduction paths.
-
+:func:`build_model` resolves the configuration's layout (``layout =
+"twintube"`` by default: Ramos et al. 2005's 17 volumes at the default
+subdivision; ``"monotube"``; or a layout file) against its dimensions and
+subdivision (package ``geometry``), and compiles it with the correlations and
+properties (``correlations``), the clamps (``clamping``) and an excitation
+into a :class:`~fvthermal.network.Network` (:mod:`fvthermal.damper.compiler`).
 All time- and temperature-dependent coefficients come from *one* vectorised
-signal function per model (``damper`` signal group), evaluated once per step
-(or once per period for the averaged solver, with time vectorised).
+signal function per model (:mod:`fvthermal.damper.signal`), evaluated once per
+step, or once per period for the averaged solver (time vectorised).
 """
 
 from __future__ import annotations
@@ -27,17 +19,17 @@ import numpy as np
 
 import correlations as cr
 import geometry as geo
+from geometry.components import ResolvedLayout, resolve
 
 from ..errors import ConfigError
-from ..network import Network
 from ..excitation import MultiSineCycle, SineSegment
+from ..network import Network
+from .compiler import LAYOUT_FUNCTIONS, LayoutCompiler
 from .config import DamperConfig
 from .force import ForceModel, ForceTable
-from .builder import CHAMBERS, _Builder
+from .layouts import load_layout
 
-__all__ = ["DamperModel", "build_model", "Probe", "CHAMBERS"]
-
-
+__all__ = ["DamperModel", "build_model", "Probe", "resolve_layout"]
 
 
 @dataclass(frozen=True)
@@ -51,10 +43,10 @@ class Probe:
 
 @dataclass
 class DamperModel:
-    """A built damper: its network, excitation, geometry, probes and what the signal function needs."""
+    """A built damper: its network, excitation, resolved layout (``geometry``), probes and what the signal needs."""
 
     config: DamperConfig
-    geometry: geo.TwinTubeGeometry
+    geometry: ResolvedLayout
     segments: dict
     network: Network
     excitation: object
@@ -77,35 +69,44 @@ class DamperModel:
         return self._compiled
 
     # ------------------------------------------------------------ probes and profiles
+    def _chain(self, part: str) -> list:
+        if part in self.geometry.profiles:
+            return self.geometry.profiles[part]
+        if part in self.geometry.parts:
+            return [part]
+        raise ConfigError(f"part {part!r}: no such part in layout {self.geometry.name!r}; parts: {', '.join(self.parts)}")
+
+    def part_edges(self, part: str) -> np.ndarray:
+        """Segment edges [m] of a part (or of a profile chain such as the twin-tube's ``reserve_tube``: base + wall)."""
+        e = [self.geometry.parts[p].edges for p in self._chain(part)]
+        return np.unique(np.concatenate(e))
+
     def part_profile(self, part: str, T_row) -> tuple:
-        """(positions of segment centres [m], temperatures [K]) of a part from a temperature row."""
+        """(positions of segment centres [m, the part's frame], temperatures [K], volume names) of a part."""
         idx = {n: i for i, n in enumerate(self.volume_names)}
-        if part == "reserve_tube":
-            segs = self.segments["reserve_tube"]
-            z = np.concatenate([[self.geometry.base_thickness / 2], segs.centres])
-            names = ["rt1", *segs.names]
-        else:
-            segs = self.segments[part]
-            z, names = segs.centres, list(segs.names)
-        return z, np.asarray([T_row[idx[n]] for n in names]), names
+        z, names = [], []
+        for p in self._chain(part):
+            segs = self.geometry.parts[p].segments
+            z.extend(segs.centres)
+            names.extend(segs.names)
+        return np.asarray(z), np.asarray([T_row[idx[n]] for n in names]), names
 
     @property
     def parts(self) -> list:
-        """Names of the segmented parts (``rod``, ``pressure_tube``, ``reserve_tube``, ``rod_guide``...)."""
-        return list(self.segments)
+        """Names of the layout's parts and profile chains (``rod``, ``pressure_tube``, ``reserve_tube``...)."""
+        return list(dict.fromkeys([*self.geometry.parts, *self.geometry.profiles]))
 
     def part_volumes(self, part: str) -> list:
         """Names of the volumes of ``part`` (e.g. ``"rod"`` -> ``["r1", "r2", "r3"]``)."""
-        if part not in self.segments:
-            raise ConfigError(f"part {part!r}: no such part; parts: {', '.join(self.parts)}")
         return self.part_profile(part, np.zeros(len(self.volume_names)))[2]
 
+    def body_z(self, part: str, s):
+        """Body-frame position [m] at mid-stroke of position ``s`` in ``part``'s frame."""
+        return np.asarray(s, dtype=float) + self.geometry.parts[self._chain(part)[0]].frame[0]
+
     def probe_volume(self, probe: Probe) -> str:
-        z, _, names = self.part_profile(probe.part, np.zeros(len(self.volume_names)))
-        if probe.part == "reserve_tube":
-            edges = np.concatenate([[0.0], self.segments["reserve_tube"].edges])
-        else:
-            edges = self.segments[probe.part].edges
+        names = self.part_volumes(probe.part)
+        edges = self.part_edges(probe.part)
         j = int(np.clip(np.searchsorted(edges, probe.position, side="right") - 1, 0, len(names) - 1))
         return names[j]
 
@@ -142,28 +143,6 @@ def _interp_linear_ends(x, xp, fp):
     return np.interp(x, xp, fp)
 
 
-_GEOMETRY_KEYS = {
-    "rod_d": "geometry.rod.d_m", "rod_length": "geometry.rod.length_m", "rod_exposed_mid_stroke": "geometry.rod.exposed_mid_stroke_m",
-    "pt_d_in": "geometry.pressure_tube.d_in_m", "pt_d_out": "geometry.pressure_tube.d_out_m", "pt_length": "geometry.pressure_tube.length_m",
-    "rt_d_in": "geometry.reserve_tube.d_in_m", "rt_d_out": "geometry.reserve_tube.d_out_m", "rt_length": "geometry.reserve_tube.length_m",
-    "base_thickness": "geometry.reserve_tube.base_thickness_m", "piston_height": "geometry.piston.height_m",
-    "band_thickness": "geometry.piston.band_thickness_m", "guide_spigot_length": "geometry.rod_guide.spigot_length_m",
-    "base_valve_height": "geometry.base_valve.height_m", "stroke": "geometry.stroke_m",
-    "reserve_oil_level_mid": "geometry.reserve_oil_level_mid_m",
-}
-
-
-def _config_message(msg: str) -> str:
-    """Name configuration keys, not dataclass fields, in a geometry message."""
-    import re
-
-    def rep(m):
-        return _GEOMETRY_KEYS.get(m.group(1), m.group(0))
-
-    msg = re.sub(r"geometry\.([a-z_]+)", lambda m: _GEOMETRY_KEYS.get(m.group(1), m.group(0)), msg)
-    return re.sub(r"\b(" + "|".join(sorted(_GEOMETRY_KEYS, key=len, reverse=True)) + r")\b(?= =)", rep, msg)
-
-
 def _tables(cfg: DamperConfig):
     f = cfg.get("force")
     base = ForceTable(float(f["temperature_K"]), tuple(f["velocity_m_s"]), tuple(f["rebound_N"]), tuple(f["compression_N"]))
@@ -188,26 +167,29 @@ def _material(cfg, name, where):
     return mats[name]
 
 
-def make_geometry(cfg: DamperConfig) -> geo.TwinTubeGeometry:
-    g = cfg.get("geometry")
+def _materials(cfg: DamperConfig) -> dict:
+    mats = dict(geo.MATERIALS)
+    for mname, d in (cfg.get("materials") or {}).items():
+        if not isinstance(d, dict):
+            raise ConfigError(f"materials.{mname} must be a table")
+        try:
+            mats[mname] = geo.material_from_dict(mname, d)
+        except geo.GeometryError as exc:
+            raise ConfigError(str(exc)) from None
+    return mats
+
+
+def resolve_layout(cfg: DamperConfig) -> ResolvedLayout:
+    """The configuration's layout with its numbers: parts, segments, fluid spaces (validated geometry)."""
+    spec = load_layout(cfg.get("layout"))
+    tree = cfg.resolved()
+    params = dict(tree["geometry"])
+    for section in ("heat_transfer", "dissipation", "gas", "oil"):
+        params[section] = tree[section]
     try:
-        return geo.TwinTubeGeometry(
-            rod_d=g["rod"]["d_m"], rod_length=g["rod"]["length_m"], rod_exposed_mid_stroke=g["rod"]["exposed_mid_stroke_m"],
-            pt_d_in=g["pressure_tube"]["d_in_m"], pt_d_out=g["pressure_tube"]["d_out_m"], pt_length=g["pressure_tube"]["length_m"],
-            rt_d_in=g["reserve_tube"]["d_in_m"], rt_d_out=g["reserve_tube"]["d_out_m"], rt_length=g["reserve_tube"]["length_m"],
-            base_thickness=g["reserve_tube"]["base_thickness_m"],
-            piston_height=g["piston"]["height_m"], band_thickness=g["piston"]["band_thickness_m"],
-            guide_spigot_length=g["rod_guide"]["spigot_length_m"], base_valve_height=g["base_valve"]["height_m"],
-            stroke=g["stroke_m"], reserve_oil_level_mid=g["reserve_oil_level_mid_m"],
-            rod_material=_material(cfg, g["rod"].get("material", "C45"), "geometry.rod.material"),
-            tube_material=_material(cfg, g["reserve_tube"].get("material", "AISI1010"), "geometry.reserve_tube.material"),
-            piston_material=_material(cfg, g["piston"].get("material", "sintered_Fe"), "geometry.piston.material"),
-            band_material=_material(cfg, g["piston"].get("band_material", "PTFE"), "geometry.piston.band_material"),
-            guide_material=_material(cfg, g["rod_guide"].get("material", "sintered_Fe"), "geometry.rod_guide.material"),
-            base_valve_material=_material(cfg, g["base_valve"].get("material", "sintered_Fe"), "geometry.base_valve.material"),
-        )
+        return resolve(spec, params, dict(tree.get("subdivision", {})), _materials(cfg), LAYOUT_FUNCTIONS)
     except geo.GeometryError as exc:
-        raise ConfigError(_config_message(str(exc))) from None
+        raise ConfigError(str(exc)) from None
 
 
 def make_excitation(cfg: DamperConfig):
@@ -225,33 +207,43 @@ def make_excitation(cfg: DamperConfig):
 
 def build_model(cfg: DamperConfig, excitation=None) -> DamperModel:
     """Build the damper network for configuration ``cfg`` (and an optional excitation object)."""
-    G = make_geometry(cfg)
+    R = resolve_layout(cfg)
+    try:
+        R.validate_spaces()
+    except geo.GeometryError as exc:
+        raise ConfigError(str(exc)) from None
     ex = excitation if excitation is not None else make_excitation(cfg)
     xmin, xmax = ex.x_range()
     try:
-        G.check_wave(xmin, xmax, "test.segment (x(t))")
-        segs = {part: G.segments(part, cfg.get(f"subdivision.{part}", base)) for part, base in geo.PARTS.items()}
+        R.check_wave(xmin, xmax, "test.segment (x(t))")
     except geo.GeometryError as exc:
-        raise ConfigError(_config_message(str(exc))) from None
+        raise ConfigError(str(exc)) from None
     T_amb = float(cfg.get("test.ambient_K"))
     T_ini = float(cfg.get("test.initial_K") or T_amb)
-    o = cfg.get("oil")
+    o = cfg.resolved()["oil"]
     try:
         oil = cr.OilProperties.from_two_points(o["nu40_cSt"], 313.15, o["nu100_cSt"], 373.15,
                                                rho15=o["rho15_kg_m3"], alpha=o["alpha_per_K"], specific_gravity=o["specific_gravity"])
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"oil: {exc}") from None
-    f = cfg.get("force")
-    force = ForceModel(_tables(cfg), fade=f.get("fade", "viscosity"), viscosity=lambda T: oil.kinematic_viscosity(T, check=False),
-                       fade_w=f.get("fade_w", 0.29), fade_m=f.get("fade_m", 0.533), fade_per_K=f.get("fade_per_K", 0.0025),
-                       friction_N=f.get("friction_N", 0.0))
-    b = _Builder(cfg, G, segs, ex, oil, force, T_amb, T_ini)
-    net = b.build()
-    probes = [Probe(p["name"], p["part"], float(p["position_m"])) for p in cfg.get("probe", [])]
-    for p in probes:
-        lo, hi = (0.0, G.rt_length) if p.part == "reserve_tube" else (0.0, G.rod_length)
-        if not lo <= p.position <= hi:
-            raise ConfigError(f"probe {p.name!r}: position_m = {p.position} outside the {p.part} [{lo}, {hi}] m")
-    model = DamperModel(cfg, G, segs, net, ex, probes, T_amb, T_ini, float(cfg.get("test.duration_s")), oil, force,
-                        tuple(b.clamps), b.info)
+    f = cfg.resolved()["force"]
+    force = ForceModel(_tables(cfg), fade=f["fade"], viscosity=lambda T: oil.kinematic_viscosity(T, check=False),
+                       fade_w=f["fade_w"], fade_m=f["fade_m"], fade_per_K=f["fade_per_K"], friction_N=f["friction_N"])
+    comp = LayoutCompiler(R, cfg, ex, oil, force, T_amb, T_ini)
+    try:
+        net = comp.build()
+    except geo.GeometryError as exc:
+        raise ConfigError(str(exc)) from None
+    model = DamperModel(cfg, R, {n: p.segments for n, p in R.parts.items()}, net, ex, [], T_amb, T_ini,
+                        float(cfg.get("test.duration_s")), oil, force, tuple(comp.clamps), comp.info)
+    for i, p in enumerate(cfg.get("probe", [])):
+        if p["part"] not in model.parts:
+            raise ConfigError(f"probe[{i}] {p['name']!r}: part = {p['part']!r} is not a part of layout {R.name!r}; "
+                              f"allowed: {', '.join(model.parts)}")
+        e = model.part_edges(p["part"])
+        if not e[0] <= float(p["position_m"]) <= e[-1]:
+            raise ConfigError(f"probe {p['name']!r}: position_m = {p['position_m']} outside the {p['part']} "
+                              f"[{float(e[0])!r}, {float(e[-1])!r}] m")
+        model.probes.append(Probe(p["name"], p["part"], float(p["position_m"])))
+    model.compiler = comp
     return model

@@ -14,8 +14,8 @@ CHAMBERS = ("rco", "bco", "reco")
 
 
 def builder(model):
-    """The network builder that owns the damper's vectorised signal function."""
-    return model.network.paths["piston"].mdot.group.func.__self__
+    """The layout compiler that built the model (its rows: ``conv``, ``slide``, ``rad``; its ``signal``)."""
+    return model.compiler
 
 
 def conv_index(b, name):
@@ -70,14 +70,16 @@ def oil_mass(sol):
     return sol.M[:, idx].sum(axis=1)
 
 
-def path_overlaps(b, kin):
-    """Overlap length [m] (K,) of every moving path's segment with its zone, by path name.
+def path_overlaps(b, x):
+    """Overlap length [m] (K,) of every moving path's segment with its zone, by path name, at extensions ``x`` (K,).
 
-    ``b._overlaps(kin)`` returns multiplier x overlap length in signal order: the convection areas, the sliding
-    conductances, the radiation areas (``b.ov_*`` describe each row: segment [ov_lo, ov_hi], rod frame or not, zone).
+    The signal's rows are multiplier x overlap length in signal order: the convection areas, the sliding
+    conductances, the radiation areas.
     """
-    ov = b._overlaps(kin)
+    sig = b.signal
+    x = np.asarray(x, dtype=float).reshape(-1, 1)
+    rows = np.arange(len(sig.mult))
+    ov = sig.overlaps_rows(x, rows)
     names = [c[0] for c in b.conv] + [s[0] for s in b.slide] + [r[0] for r in b.rad]
-    assert ov.shape == (kin["z_rod0"].shape[0], len(names)), "layout of _overlaps changed"
-    assert len(b.ov_lo) == len(b.ov_hi) == len(b.ov_mult) == len(names)
-    return dict(zip(names, (ov / b.ov_mult).T)), dict(zip(names, range(len(names))))
+    assert ov.shape == (x.shape[0], len(names)), "layout of the signal's rows changed"
+    return dict(zip(names, (ov / sig.mult).T)), dict(zip(names, range(len(names))))

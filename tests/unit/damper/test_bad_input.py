@@ -36,7 +36,7 @@ BAD = {
     "wave offset into the guide": ("[test]\noffset_m = 0.07\n", [r"test\.segment", r"x reaches \[0\.03\d*, 0\.10[5-8]\d*\] m",  # 0.07 + 0.035..0.0385
                                                      r"stroke \[-0\.09, 0\.09\]"]),
     "oil level leaves no gas": ("[geometry]\nreserve_oil_level_mid_m = 0.33\n",
-                                [r"geometry\.reserve_oil_level_mid", r"0\.33", r"no gas", r"< 0\.2811"]),
+                                [r"geometry\.reserve_oil_level_mid", r"0\.33", r"no gas", r"length -0\.0488[0-9]* m", r"allowed: > 0"]),
     "force table not monotonic": ("[force]\nrebound_N = [0, 300, 700, 600, 1300, 1500, 2100, 2600]\n",
                                   [r"force\.rebound_N", r"not monotonic", r"700 N at 0\.13 m/s, then 600 N at 0\.26", r"non-decreasing"]),
     "ambient below absolute zero": ("[test]\nambient_K = -5\n", [r"test\.ambient_K", r"-5", r"\[150, 500\]"]),
@@ -88,10 +88,10 @@ def test_geometry_relation_messages_name_the_toml_key(tmp_path, case):
 
 def test_missing_required_value_is_refused(tmp_path):
     ref = tomllib.loads(reference_config_text())
-    tree = copy.deepcopy(ref)
-    del tree["geometry"]["rod"]["d_m"]
-    with pytest.raises(ConfigError, match=r"^missing required value geometry\.rod\.d_m$"):
-        from_tree(tree)
+    tree = copy.deepcopy(ref)  # a dimension left out comes from the layout's defaults (docs/model.md §11)
+    tree["geometry"] = {"rod": {"length_m": 0.41}}
+    cfg = from_tree(tree)
+    assert cfg.get("geometry.rod.length_m") == 0.41 and cfg.get("geometry.rod.d_m") == 0.022
     tree = copy.deepcopy(ref)
     del tree["test"]["duration_s"]
     with pytest.raises(ConfigError, match=r"missing required value test\.duration_s"):
@@ -101,8 +101,8 @@ def test_missing_required_value_is_refused(tmp_path):
     with pytest.raises(ConfigError, match=r"missing required value test\.segment\[1\]\.frequencies_Hz"):
         from_tree(tree)
     # a file read on its own (not on top of the reference)
-    text = reference_config_text().replace("d_m = 0.022", "")
-    with pytest.raises(ConfigError, match=r"missing required value geometry\.rod\.d_m"):
+    text = reference_config_text().replace("duration_s = 6000.0", "")
+    with pytest.raises(ConfigError, match=r"missing required value test\.duration_s"):
         load_config(_write(tmp_path, text), on_reference=False)
 
 

@@ -57,12 +57,12 @@ def test_gas_volume_changes_by_exactly_A_r_dx(ref_model):
     rng = np.random.default_rng(11)
     t = np.concatenate([[0.0], rng.uniform(0.0, 3 * ref_model.excitation.period, 400), _times(ref_model, 301)])
     for T in (np.full(17, 298.15), rng.uniform(290.0, 420.0, 17)):
-        s = b._signal(t, T)
+        s = b.signal(t, T)
         x = ref_model.excitation.x(t)
-        V = s[:, b.off_gas]
+        V = s[:, b.signal.off_gas]
         assert V[0] == pytest.approx(d.A_res * d.lengths(x[0])["L_air"], rel=1e-12)
         np.testing.assert_allclose(V - V[0], d.A_r * (x - x[0]), rtol=0, atol=1e-15)
-        np.testing.assert_allclose(s[:, b.off_gas + 1], d.A_r * ref_model.excitation.v(t), rtol=1e-12, atol=1e-18)
+        np.testing.assert_allclose(s[:, b.signal.off_gas + 1], d.A_r * ref_model.excitation.v(t), rtol=1e-12, atol=1e-18)
         assert np.all(V > 0)
 
 
@@ -74,13 +74,15 @@ def test_chamber_lengths_and_wetted_areas_follow_the_stroke(ref_model):
     t = _times(ref_model, 601)
     x = ref_model.excitation.x(t)
     L = d.lengths(x)
-    kin = ref_model.geometry.kinematics(x)
-    for k in ("L_rco", "L_bco", "z_oil", "L_air"):
-        np.testing.assert_allclose(kin[k], L[k], rtol=1e-12, atol=1e-15)
-    s = b._signal(t, np.full(17, 300.0))
+    f = ref_model.geometry.fluids
+    np.testing.assert_allclose(f["rco"].length(x), L["L_rco"], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(f["bco"].length(x), L["L_bco"], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(f["reco"].length(x) + d.base, L["z_oil"], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(f["air"].length(x), L["L_air"], rtol=1e-12, atol=1e-15)
+    s = b.signal(t, np.full(17, 300.0))
 
     def area(name):
-        return s[:, b.off_A + conv_index(b, name)]
+        return s[:, b.signal.off_A + conv_index(b, name)]
 
     P_int, P_pto, P_rti = math.pi * d.Dpi, math.pi * d.Dpo, math.pi * d.Dri
     np.testing.assert_allclose(area("rco-pt"), P_int * L["L_rco"], rtol=1e-12)
@@ -103,10 +105,10 @@ def test_mass_flows_of_section_4(ref_model):
     t = _times(ref_model, 401)
     v = ref_model.excitation.v(t)
     T = np.full(17, 330.0)
-    s = b._signal(t, T)
+    s = b.signal(t, T)
     rho = float(ref_model.oil.density(330.0, check=False))
-    np.testing.assert_allclose(s[:, b.off_mdot], rho * (d.A_p - d.A_r) * v, rtol=1e-12, atol=1e-15)  # rco -> bco in rebound
-    np.testing.assert_allclose(s[:, b.off_mdot + 1], rho * d.A_r * v, rtol=1e-12, atol=1e-15)  # reco -> bco in rebound
+    np.testing.assert_allclose(s[:, b.signal.off_mdot], rho * (d.A_p - d.A_r) * v, rtol=1e-12, atol=1e-15)  # rco -> bco in rebound
+    np.testing.assert_allclose(s[:, b.signal.off_mdot + 1], rho * d.A_r * v, rtol=1e-12, atol=1e-15)  # reco -> bco in rebound
 
 
 # ---------------------------------------------------------------- 3. power
@@ -116,20 +118,20 @@ def _power_check(model, rng, n_T=4):
     K = float(model.config.get("dissipation.kinetic_K"))
     r_o = float(model.config.get("dissipation.orifice_velocity_ratio"))
     a_bv = model.config.get("dissipation.alpha_bv")
-    a_bv = model.geometry.A_r / model.geometry.A_p if a_bv is None else a_bv
+    a_bv = model.geometry.ns["A_r"] / model.geometry.ns["A_p"] if a_bv is None else a_bv
     t = np.concatenate([_times(model, 1201), rng.uniform(0, 100.0, 200)])
     v = model.excitation.v(t)
     assert (v > 0).any() and (v < 0).any()
     for _ in range(n_T):
         T = rng.uniform(280.0, 430.0, 17)
-        s = b._signal(t, T)
-        q = s[:, b.off_src:b.off_src + 3]
+        s = b.signal(t, T)
+        q = s[:, b.signal.off_src:b.signal.off_src + 3]
         T_up = np.where(v >= 0, T[IDX["rco"]], T[IDX["bco"]])
         P = b.force.force(v, T_up) * v
         assert np.all(P >= 0)
         np.testing.assert_allclose(q.sum(axis=1), P, rtol=1e-12, atol=1e-9)
         # the upstream chamber receives (1 - beta) P - K mdot v_o^2 / 2 (MODEL.md §5)
-        ek = K * np.abs(s[:, b.off_mdot]) * 0.5 * (r_o * v) ** 2
+        ek = K * np.abs(s[:, b.signal.off_mdot]) * 0.5 * (r_o * v) ** 2
         up = np.where(v >= 0, q[:, 0], q[:, 1])
         np.testing.assert_allclose(up, (1 - beta) * P - ek, rtol=1e-12, atol=1e-9)
         down_p = np.where(v >= 0, q[:, 1], q[:, 0])  # the piston stream's downstream chamber
@@ -168,9 +170,9 @@ def test_kinetic_transfer_moves_energy_only(ref_cfg):
     for K in (0.0, 1.0, 3.0):
         m = build_model(ref_cfg.with_overrides(**{"dissipation.kinetic_K": K}))
         b = builder(m)
-        s = b._signal(t, T)
-        tot.append(s[:, b.off_src:b.off_src + 3].sum(axis=1))
-        rco.append(s[:, b.off_src])
+        s = b.signal(t, T)
+        tot.append(s[:, b.signal.off_src:b.signal.off_src + 3].sum(axis=1))
+        rco.append(s[:, b.signal.off_src])
     np.testing.assert_allclose(tot[1], tot[0], rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(tot[2], tot[0], rtol=1e-12, atol=1e-12)
     reb = m.excitation.v(t) > 0.05  # in rebound rco is upstream: it gives up K mdot v_o^2 / 2

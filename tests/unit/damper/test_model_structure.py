@@ -109,7 +109,7 @@ def _linear_row(model, a_rt, b_rt, a_rod, b_rod):
     T = np.full(len(model.volume_names), 300.0)
     idx = {n: i for i, n in enumerate(model.volume_names)}
     g = model.geometry
-    T[idx["rt1"]] = a_rt + b_rt * g.base_thickness / 2  # the base's mid-plane
+    T[idx["rt1"]] = a_rt + b_rt * g.ns["base_t"] / 2  # the base's mid-plane
     segs = model.segments["reserve_tube"]
     for n, z in zip(segs.names, segs.centres):
         T[idx[n]] = a_rt + b_rt * z
@@ -164,14 +164,14 @@ def test_probe_outside_the_damper_is_refused(ref_cfg, part, pos, limit):
 
 
 def test_probe_on_an_unknown_part_is_refused(ref_cfg):
-    with pytest.raises(ConfigError, match=r"probe\[0\]\.part = 'piston'.*allowed"):
-        ref_cfg.with_overrides(probe=[{"name": "X", "part": "piston", "position_m": 0.1}])
+    with pytest.raises(ConfigError, match=r"probe\[0\]\.part = 'seal'.*allowed"):
+        ref_cfg.with_overrides(probe=[{"name": "X", "part": "seal", "position_m": 0.1}])
 
 
 def test_probe_volume_follows_the_edges(ref_model):
     g = ref_model.geometry
     edges = ref_model.segments["reserve_tube"].edges
-    assert ref_model.probe_volume(Probe("a", "reserve_tube", g.base_thickness / 2)) == "rt1"
+    assert ref_model.probe_volume(Probe("a", "reserve_tube", g.ns["base_t"] / 2)) == "rt1"
     for name, lo, hi in zip(ref_model.segments["reserve_tube"].names, edges[:-1], edges[1:]):
         assert ref_model.probe_volume(Probe("a", "reserve_tube", 0.5 * (lo + hi))) == name
     for name, lo, hi in zip(ref_model.segments["rod"].names, ref_model.segments["rod"].edges[:-1], ref_model.segments["rod"].edges[1:]):
@@ -185,9 +185,9 @@ def test_signal_with_an_array_of_times_equals_the_stacked_scalar_calls(ref_model
     rng = np.random.default_rng(3)
     T = rng.uniform(280.0, 420.0, len(BASELINE))
     t = np.concatenate([np.linspace(0.0, period, 41), rng.uniform(0, 3 * period, 20), [2.5, 10.0, 12.25]])
-    vec = b._signal(t, T)
-    assert vec.shape == (len(t), b.sig_size)
-    stack = np.array([b._signal(float(tk), T) for tk in t])
+    vec = b.signal(t, T)
+    assert vec.shape == (len(t), b.signal.size)
+    stack = np.array([b.signal(float(tk), T) for tk in t])
     assert stack.shape == vec.shape
     scale = np.maximum(np.abs(stack).max(axis=0), 1e-300)
     assert np.all(np.abs(vec - stack) <= 1e-12 * scale)
@@ -201,13 +201,13 @@ def test_signal_is_finite_and_h_non_negative_for_250_to_450_K(ref_model, seed):
     rng = np.random.default_rng(seed)
     rows = [rng.uniform(250.0, 450.0, len(BASELINE)), np.full(len(BASELINE), 250.0), np.full(len(BASELINE), 450.0)]
     for k, T in enumerate(rows):
-        s = b._signal(t, T)
+        s = b.signal(t, T)
         assert np.all(np.isfinite(s))
-        h = s[:, b.off_h:b.off_h + nc]
+        h = s[:, b.signal.off_h:b.signal.off_h + nc]
         assert np.all(h >= 0.0)
         if k == 0:
             # distinct temperatures: every path conducts, also at the turning points (free-convection floors).
             # (At a uniform temperature the free-convection paths air-g2, air-reco rightly give h = 0.)
             assert np.all(h.min(axis=0) > 0.0)
-        assert np.all(s[:, b.off_A:b.off_A + nc] >= 0.0)
-        assert np.all(s[:, b.off_G:b.off_mdot] >= 0.0)
+        assert np.all(s[:, b.signal.off_A:b.signal.off_A + nc] >= 0.0)
+        assert np.all(s[:, b.signal.off_G:b.signal.off_mdot] >= 0.0)

@@ -110,7 +110,7 @@ def test_the_17_volume_member_reproduces_the_baseline_to_1e_9_K(ref_cfg, ref_mod
 
 # ---------------------------------------------------------------- overlaps add up
 def _x(model, n=241):
-    lo, hi = model.geometry.stroke_range()
+    lo, hi = model.geometry.stroke
     return np.linspace(lo, hi, n)
 
 
@@ -125,11 +125,12 @@ def test_rod_overlaps_add_up_to_the_rod_length(ref_cfg, n):
     b = builder(model)
     d = Dims(model.config)
     x = _x(model)
-    kin = model.geometry.kinematics(x[:, None])
     # the rod's lower end is the piston's top face; the rebound chamber starts there (nothing of the rod below it)
-    np.testing.assert_allclose(kin["z_rod0"][:, 0], d.z_rod0 + x, rtol=0, atol=1e-15)
-    np.testing.assert_allclose(kin["z_rod0"][:, 0] - kin["z_piston"][:, 0], d.h_p, rtol=1e-12)
-    L, row = path_overlaps(b, kin)
+    rod, piston = model.geometry.parts["rod"], model.geometry.parts["piston"]
+    np.testing.assert_allclose(rod.frame[0] + rod.frame[1] * x, d.z_rod0 + x, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(piston.edges[-1] - piston.edges[0], d.h_p, rtol=1e-12)
+    L, row = path_overlaps(b, x)
+    sig = b.signal
     segs = model.segments["rod"]
     guides = model.segments["rod_guide"].names
     total = np.zeros(len(x))
@@ -138,7 +139,7 @@ def test_rod_overlaps_add_up_to_the_rod_length(ref_cfg, n):
         for p in names:
             if p in row:  # each row's segment is this rod segment, in the rod frame
                 j = row[p]
-                assert (b.ov_lo[j], b.ov_hi[j], bool(b.ov_rod[j])) == (lo, hi, True)
+                assert (sig.s_lo[j] - d.z_rod0, sig.s_hi[j] - d.z_rod0, sig.s1[j]) == pytest.approx((lo, hi, 1.0), abs=1e-15)
         s = _sum(L, names)
         np.testing.assert_allclose(s, hi - lo, rtol=1e-12, atol=1e-14)
         total += s
@@ -155,7 +156,8 @@ def test_pressure_tube_overlaps_add_up(ref_cfg, npt, ng):
     b = builder(model)
     d = Dims(model.config)
     x = _x(model)
-    L, row = path_overlaps(b, model.geometry.kinematics(x[:, None]))
+    L, row = path_overlaps(b, x)
+    sig = b.signal
     segs = model.segments["pressure_tube"]
     lens = d.lengths(x)
     for nm, lo, hi in zip(segs.names, segs.edges[:-1], segs.edges[1:]):
@@ -167,7 +169,7 @@ def test_pressure_tube_overlaps_add_up(ref_cfg, npt, ng):
         np.testing.assert_allclose(outer, hi - lo, rtol=1e-12, atol=1e-14)
         for p in (f"rco-{nm}", f"reco-{nm}"):
             if p in row:
-                assert (b.ov_lo[row[p]], b.ov_hi[row[p]], bool(b.ov_rod[row[p]])) == (lo, hi, False)
+                assert (sig.s_lo[row[p]], sig.s_hi[row[p]], sig.s1[row[p]]) == (lo, hi, 0.0)
     np.testing.assert_allclose(_sum(L, [f"rco-{nm}" for nm in segs.names]), lens["L_rco"], rtol=1e-12)
     np.testing.assert_allclose(_sum(L, [f"bco-{nm}" for nm in segs.names]), lens["L_bco"], rtol=1e-12)
     np.testing.assert_allclose(_sum(L, [f"ptfe-{nm}" for nm in segs.names]), d.h_p, rtol=1e-12)  # the band = piston height
@@ -180,7 +182,7 @@ def test_reserve_tube_overlaps_add_up(ref_cfg, nrt, ng):
     b = builder(model)
     d = Dims(model.config)
     x = _x(model)
-    L, _ = path_overlaps(b, model.geometry.kinematics(x[:, None]))
+    L, _ = path_overlaps(b, x)
     segs = model.segments["reserve_tube"]
     lens = d.lengths(x)
     for nm, lo, hi in zip(segs.names, segs.edges[:-1], segs.edges[1:]):

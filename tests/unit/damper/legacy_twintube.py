@@ -1,4 +1,10 @@
-"""The damper network builder: volumes, heat paths by zone overlap, streams, power and clamps.
+"""The pre-layout twin-tube builder, frozen as the oracle of the layout compiler (tests only).
+
+This is fvthermal/damper/builder.py as it was before the layouts redesign (issue 10): the
+twin-tube hard-wired in code. ``tests/unit/damper/test_layout_reproduction.py`` checks that
+the generic compiler with ``twintube.toml`` reproduces it to 1e-9 K. Not used by the package.
+
+Original docstring: the damper network builder: volumes, heat paths by zone overlap, streams, power and clamps.
 
 Used by :func:`fvthermal.damper.model.build_model`; see that module for the
 physics overview. All time- and temperature-dependent coefficients come from
@@ -17,8 +23,8 @@ import clamping
 import correlations as cr
 import geometry as geo
 
-from ..errors import ConfigError
-from ..network import (
+from fvthermal.errors import ConfigError
+from fvthermal.network import (
     Advection,
     Boundary,
     Conduction,
@@ -31,9 +37,9 @@ from ..network import (
     Solid,
     Source,
 )
-from .heat import ConvectionClasses
+from fvthermal.damper.heat import ConvectionClasses
 
-__all__ = ["CHAMBERS"]
+__all__ = ["build_legacy_network"]
 
 CHAMBERS = ("rco", "bco", "reco")
 _BIG = 1e3  # [m] upper end of the ambient zone above the reserve tube
@@ -687,3 +693,131 @@ class _Builder:
         out[:, self.off_gas] = G.A_res * kin["L_air"][:, 0]
         out[:, self.off_gas + 1] = G.A_r * v[:, 0]
         return out[0] if scalar else out
+
+from fvthermal.damper.force import ForceModel, ForceTable
+from fvthermal.excitation import MultiSineCycle, SineSegment
+
+_GEOMETRY_KEYS = {
+    "rod_d": "geometry.rod.d_m", "rod_length": "geometry.rod.length_m", "rod_exposed_mid_stroke": "geometry.rod.exposed_mid_stroke_m",
+    "pt_d_in": "geometry.pressure_tube.d_in_m", "pt_d_out": "geometry.pressure_tube.d_out_m", "pt_length": "geometry.pressure_tube.length_m",
+    "rt_d_in": "geometry.reserve_tube.d_in_m", "rt_d_out": "geometry.reserve_tube.d_out_m", "rt_length": "geometry.reserve_tube.length_m",
+    "base_thickness": "geometry.reserve_tube.base_thickness_m", "piston_height": "geometry.piston.height_m",
+    "band_thickness": "geometry.piston.band_thickness_m", "guide_spigot_length": "geometry.rod_guide.spigot_length_m",
+    "base_valve_height": "geometry.base_valve.height_m", "stroke": "geometry.stroke_m",
+    "reserve_oil_level_mid": "geometry.reserve_oil_level_mid_m",
+}
+
+
+def _config_message(msg: str) -> str:
+    """Name configuration keys, not dataclass fields, in a geometry message."""
+    import re
+
+    def rep(m):
+        return _GEOMETRY_KEYS.get(m.group(1), m.group(0))
+
+    msg = re.sub(r"geometry\.([a-z_]+)", lambda m: _GEOMETRY_KEYS.get(m.group(1), m.group(0)), msg)
+    return re.sub(r"\b(" + "|".join(sorted(_GEOMETRY_KEYS, key=len, reverse=True)) + r")\b(?= =)", rep, msg)
+
+
+def _tables(cfg):
+    f = cfg.get("force")
+    base = ForceTable(float(f["temperature_K"]), tuple(f["velocity_m_s"]), tuple(f["rebound_N"]), tuple(f["compression_N"]))
+    extra = []
+    for i, t in enumerate(f.get("tables", [])):
+        allowed = {"temperature_K", "rebound_N", "compression_N", "velocity_m_s"}
+        if not isinstance(t, dict) or set(t) - allowed:
+            raise ConfigError(f"force.tables[{i}]: allowed keys {sorted(allowed)}")
+        extra.append(ForceTable(float(t["temperature_K"]), tuple(t.get("velocity_m_s", f["velocity_m_s"])),
+                                tuple(t["rebound_N"]), tuple(t["compression_N"])))
+    return [base] + extra
+
+
+def _material(cfg, name, where):
+    mats = dict(geo.MATERIALS)
+    for mname, d in (cfg.get("materials") or {}).items():
+        if not isinstance(d, dict):
+            raise ConfigError(f"materials.{mname} must be a table")
+        mats[mname] = geo.material_from_dict(mname, d)
+    if name not in mats:
+        raise ConfigError(f"{where} = {name!r}: unknown material; known: {', '.join(sorted(mats))}")
+    return mats[name]
+
+
+def make_geometry(cfg) -> geo.TwinTubeGeometry:
+    g = cfg.get("geometry")
+    try:
+        return geo.TwinTubeGeometry(
+            rod_d=g["rod"]["d_m"], rod_length=g["rod"]["length_m"], rod_exposed_mid_stroke=g["rod"]["exposed_mid_stroke_m"],
+            pt_d_in=g["pressure_tube"]["d_in_m"], pt_d_out=g["pressure_tube"]["d_out_m"], pt_length=g["pressure_tube"]["length_m"],
+            rt_d_in=g["reserve_tube"]["d_in_m"], rt_d_out=g["reserve_tube"]["d_out_m"], rt_length=g["reserve_tube"]["length_m"],
+            base_thickness=g["reserve_tube"]["base_thickness_m"],
+            piston_height=g["piston"]["height_m"], band_thickness=g["piston"]["band_thickness_m"],
+            guide_spigot_length=g["rod_guide"]["spigot_length_m"], base_valve_height=g["base_valve"]["height_m"],
+            stroke=g["stroke_m"], reserve_oil_level_mid=g["reserve_oil_level_mid_m"],
+            rod_material=_material(cfg, g["rod"].get("material", "C45"), "geometry.rod.material"),
+            tube_material=_material(cfg, g["reserve_tube"].get("material", "AISI1010"), "geometry.reserve_tube.material"),
+            piston_material=_material(cfg, g["piston"].get("material", "sintered_Fe"), "geometry.piston.material"),
+            band_material=_material(cfg, g["piston"].get("band_material", "PTFE"), "geometry.piston.band_material"),
+            guide_material=_material(cfg, g["rod_guide"].get("material", "sintered_Fe"), "geometry.rod_guide.material"),
+            base_valve_material=_material(cfg, g["base_valve"].get("material", "sintered_Fe"), "geometry.base_valve.material"),
+        )
+    except geo.GeometryError as exc:
+        raise ConfigError(_config_message(str(exc))) from None
+
+
+def make_excitation(cfg: DamperConfig):
+    """The test's x(t): the repeated wave of ``[[test.segment]]``, or a recorded signal (``test.signal_csv``)."""
+    csv_path = cfg.get("test.signal_csv")
+    if csv_path:
+        from fvthermal.excitation import RecordedSignal, read_signal_csv
+
+        t, x = read_signal_csv(csv_path)
+        return RecordedSignal(t, x)
+    segs = [SineSegment(float(s["duration_s"]), tuple(map(float, s["amplitudes_m"])), tuple(map(float, s["frequencies_Hz"])))
+            for s in cfg.get("test.segment")]
+    return MultiSineCycle(segs, offset=float(cfg.get("test.offset_m", 0.0)))
+
+
+def build_legacy_network(cfg, excitation=None):
+    """The pre-layout network of configuration ``cfg`` (a resolved twin-tube configuration)."""
+    cfg = _LegacyCfg(cfg)
+    """Build the damper network for configuration ``cfg`` (and an optional excitation object)."""
+    G = make_geometry(cfg)
+    ex = excitation if excitation is not None else make_excitation(cfg)
+    xmin, xmax = ex.x_range()
+    try:
+        G.check_wave(xmin, xmax, "test.segment (x(t))")
+        segs = {part: G.segments(part, cfg.get(f"subdivision.{part}", base)) for part, base in geo.PARTS.items()}
+    except geo.GeometryError as exc:
+        raise ConfigError(_config_message(str(exc))) from None
+    T_amb = float(cfg.get("test.ambient_K"))
+    T_ini = float(cfg.get("test.initial_K") or T_amb)
+    o = cfg.get("oil")
+    try:
+        oil = cr.OilProperties.from_two_points(o["nu40_cSt"], 313.15, o["nu100_cSt"], 373.15,
+                                               rho15=o["rho15_kg_m3"], alpha=o["alpha_per_K"], specific_gravity=o["specific_gravity"])
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"oil: {exc}") from None
+    f = cfg.get("force")
+    force = ForceModel(_tables(cfg), fade=f.get("fade", "viscosity"), viscosity=lambda T: oil.kinematic_viscosity(T, check=False),
+                       fade_w=f.get("fade_w", 0.29), fade_m=f.get("fade_m", 0.533), fade_per_K=f.get("fade_per_K", 0.0025),
+                       friction_N=f.get("friction_N", 0.0))
+    b = _Builder(cfg, G, segs, ex, oil, force, T_amb, T_ini)
+    net = b.build()
+    return net
+
+
+class _LegacyCfg:
+    """The configuration as the legacy builder read it (with the schema's defaults filled in)."""
+
+    def __init__(self, cfg):
+        self._c = cfg
+        self.tree = cfg.resolved()
+
+    def get(self, dotted, default=None):
+        node = self.tree
+        for part in dotted.split("."):
+            if not isinstance(node, dict) or part not in node:
+                return default
+            node = node[part]
+        return node

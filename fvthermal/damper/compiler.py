@@ -1,0 +1,382 @@
+"""The layout compiler: any resolved layout and subdivision -> a :class:`~fvthermal.network.Network`.
+
+One generic pass over a layout's rules (docs/model.md §11), with no knowledge of
+any particular damper:
+
+* every oil space becomes a :class:`Liquid` (mass from its exact volume at the
+  initial stroke), the gas space a :class:`Gas` (mass from its fill state),
+  every segment of every part a :class:`Solid`, the ambient a :class:`Boundary`;
+* consecutive segments of a part conduct axially (each half L/(2kA), plus the
+  contact resistance R''_c/A; docs/model.md §5, eq. 24);
+* ``wets`` rules: one convection path per (fluid, surface segment) pair that
+  can ever overlap over the stroke, area = perimeter × overlap(x) (exact,
+  piecewise linear in x) or a fixed face area; h from the named method of
+  :mod:`fvthermal.damper.heat`; with ``emissivity``, a radiation path beside it;
+* ``contact`` rules: radial contacts (outer ~ inner where the radii meet) with
+  per-length resistance half_a + half_b + R''_c/(2π r) and conductance
+  G = overlap/R' (sliding when the frames differ); axial contacts between two
+  end faces, half L/(2kA) unless given (docs/model.md §5);
+* ``radiation`` rules across a fluid (grey concentric cylinders);
+* ``stream`` rules (area × rod speed, checked against the chambers' volume
+  rates: continuity holds for every x) and the ``power`` rule (the dissipated
+  F·ẋ, its deposition, the kinetic-energy transfer, friction, the gas force).
+
+Every time- and temperature-dependent coefficient is an entry of one
+vectorised signal (:class:`fvthermal.damper.signal.DamperSignal`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+import clamping
+import correlations as cr
+from geometry.components import overlap_extrema
+
+from ..errors import ConfigError
+from ..network import Advection, Boundary, Conduction, Convection, Gas, Liquid, Network, Radiation, SignalGroup, Solid, Source
+from .heat import ConvectionClasses
+from .signal import DamperSignal, Rows
+
+__all__ = ["LayoutCompiler", "LAYOUT_FUNCTIONS", "METHOD_PARAMS"]
+
+#: Functions a layout expression may call (resolved in ``correlations`` by name).
+LAYOUT_FUNCTIONS = {
+    "laminar_annulus": lambda ratio, wall: float(cr.nusselt_laminar_annulus(ratio, wall, check=False)),
+    "laminar_tube": lambda: float(cr.nusselt_laminar_tube_constant_wall_temperature()),
+    "concentric_cylinders": lambda e1, e2, d1, d2: float(cr.exchange_factor_concentric_cylinders(e1, e2, d1, d2, check=False)),
+}
+#: Parameters of each convection method written in a layout (the rest are filled in by the compiler).
+METHOD_PARAMS = {
+    "internal": {"D": None, "vfac": 1.0, "floor": None},
+    "disc": {"D": None, "vfac": 1.0},
+    "free_air": {"L": None},
+    "free_gas": {"L": None},
+    "tube_ext": {"L": None, "D": None},
+    "rod_ext": {"L": None, "D": None},
+    "gap": {"Lc": None, "D_i": None, "D_o": None, "D": None, "lnr": None},
+}
+_WETS_KEYS = {"fluid", "surface", "method", "z", "at", "area", "perimeter", "emissivity", *{k for p in METHOD_PARAMS.values() for k in p}}
+_EPS = 1e-15
+
+
+class LayoutCompiler:
+    """Builds the network of one resolved layout (``R``) for one configuration; holds what the signal needs."""
+
+    def __init__(self, R, cfg, ex, oil, force, T_amb, T_ini):
+        from .config import DamperConfig
+
+        cfg = DamperConfig(cfg.resolved(), cfg.source)  # every default filled in: none lives in this code
+        self.R, self.cfg, self.ex, self.oil, self.force = R, cfg, ex, oil, force
+        self.T_amb, self.T_ini = T_amb, T_ini
+        self.net = Network(cfg.get("title", "damper"))
+        self.rows = Rows()
+        self.conv, self.slide, self.rad = [], [], []
+        self.clamps, self.info, self.used = [], {}, set()
+        ht = cfg.get("heat_transfer")
+        self.Rc = float(ht["contact_resistance_m2K_W"])
+        self.radiation = bool(ht["radiation"])
+        self.liquids = [f for f in R.fluids.values() if f.kind == "oil"]
+        gases = [f for f in R.fluids.values() if f.kind == "gas"]
+        ambs = [f for f in R.fluids.values() if f.kind == "ambient"]
+        if len(gases) > 1 or len(ambs) != 1:
+            raise ConfigError(f"layout {R.name!r}: {len(gases)} gas spaces and {len(ambs)} ambient; allowed: at most one gas, one ambient")
+        self.gas, self.amb = (gases[0] if gases else None), ambs[0]
+        self.x0 = float(ex.x(0.0))
+
+    # ------------------------------------------------------------ helpers
+    def ev(self, text, where, **extra):
+        return float(self.R.ev(text, f"layout {self.R.name!r}: {where}", **extra))
+
+    def _part_or_fluid(self, ref, where):
+        obj, side = self.R.surface(ref, where)
+        self.used.add(ref)
+        return obj, side
+
+    def _face_index(self, part, side, at, where):
+        if at is None:
+            return 0 if side == "bottom" else part.segments.n - 1
+        z = self.ev(at, where + " at")
+        edges = part.edges[:-1] if side == "bottom" else part.edges[1:]
+        j = int(np.argmin(np.abs(edges - z)))
+        if abs(edges[j] - z) > 1e-9:
+            raise ConfigError(f"{where}: no segment of {part.name!r} has its {side} face at z = {z:.6g} m")
+        return j
+
+    def _zone(self, rule, fluid, where):
+        if "z" in rule:
+            from geometry.expressions import affine
+
+            (a0, a1), (b0, b1) = (affine(e, self.R.ns, f"{where} z") for e in rule["z"])
+            return a0, a1, b0, b1
+        return fluid.lo[0], fluid.lo[1], fluid.hi[0], fluid.hi[1]
+
+    def _lateral(self, part, a0, a1, b0, b1):
+        """Indices of the segments of ``part`` that can overlap [a0 + a1 x, b0 + b1 x], and their row bounds."""
+        o0, o1 = part.frame
+        lo, hi = part.edges[:-1] + o0, part.edges[1:] + o0
+        _, omax = overlap_extrema(lo, hi, o1, a0, a1, b0, b1, *self.R.stroke)
+        return np.flatnonzero(omax > _EPS), lo, hi
+
+    def _k(self, vol):
+        return self._kmap[vol]
+
+    # ------------------------------------------------------------ build
+    def build(self) -> Network:
+        R, net, oil = self.R, self.net, self.oil
+        c0, c1, Tr = oil.specific_heat_linear()
+        rho0 = float(oil.density(self.T_ini, check=False))
+        for f in self.liquids:
+            net.add(Liquid(f.name, mass0=rho0 * float(f.volume(self.x0)), c0=c0, c1=c1, T_ref=Tr))
+        self.info["oil_volume_m3"] = float(sum(f.volume(0.0) for f in self.liquids))
+        if self.gas is not None:
+            g = self.cfg.get("gas")
+            species = g["species"]
+            Rg = g.get("R_J_kgK") or (296.8 if species == "N2" else 287.0)
+            cv = g.get("cv_J_kgK") or (743.0 if species == "N2" else 718.0)
+            m = g["fill_pressure_Pa"] * float(self.gas.volume(0.0)) / (Rg * g["fill_temperature_K"])
+            self.gas_props = (species, Rg, cv, m)
+            net.add(Gas(self.gas.name, mass=m, cv=cv, R=Rg, volume=float(self.gas.volume(0.0)), volume_rate=0.0))
+        self._kmap = {}
+        for p in R.parts.values():
+            for nm, mass in zip(p.names, p.masses()):
+                net.add(Solid.from_mass(nm, float(mass), p.material.cp))
+                self._kmap[nm] = p.material.k
+        net.add(Boundary(self.amb.name, self.T_amb))
+        for p in R.parts.values():
+            self._axial_chain(p)
+        for i, rule in enumerate(R.rules.get("wets", [])):
+            self._wets(rule, f"wets[{i}]")
+        for i, rule in enumerate(R.rules.get("contact", [])):
+            self._contact(rule, f"contact[{i}]")
+        for i, rule in enumerate(R.rules.get("radiation", [])):
+            self._radiation(rule, f"radiation[{i}]")
+        self._streams()
+        self._clamps()
+        R.validate(self.used)
+        sig = DamperSignal(self)
+        self.signal = sig
+        group = SignalGroup("damper", sig, sig.size, vectorized_time=True)
+        self._attach(group, sig)
+        return net
+
+    def _axial_chain(self, p):
+        A = p.section_areas()
+        L = p.segments.lengths
+        for j in range(p.segments.n - 1):
+            a, b = p.names[j], p.names[j + 1]
+            self.net.add(Conduction.from_resistances(f"{a}-{b}", a, b, L[j] / (2 * p.material.k * A[j]),
+                                                     L[j + 1] / (2 * p.material.k * A[j + 1]), self.Rc / min(A[j], A[j + 1])))
+
+    def _wets(self, rule, where):
+        bad = sorted(set(rule) - _WETS_KEYS)
+        if bad:
+            raise ConfigError(f"layout {self.R.name!r}: {where}: unknown key {bad[0]!r}; allowed: {', '.join(sorted(_WETS_KEYS))}")
+        fname = rule.get("fluid")
+        if fname not in self.R.fluids:
+            raise ConfigError(f"layout {self.R.name!r}: {where}: fluid {fname!r} does not exist; fluids: {', '.join(self.R.fluids)}")
+        fluid = self.R.fluids[fname]
+        method = rule.get("method")
+        if method not in METHOD_PARAMS:
+            raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r}, allowed: {', '.join(METHOD_PARAMS)}")
+        prm = {}
+        for k, default in METHOD_PARAMS[method].items():
+            if k not in rule and default is None:
+                raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r} needs {k!r}")
+            prm[k] = self.ev(rule.get(k, default), f"{where}.{k}")
+        if method in ("internal", "disc"):
+            if fluid.kind != "oil":
+                raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r} needs an oil space, {fname!r} is {fluid.kind}")
+            prm["chamber"] = [f.name for f in self.liquids].index(fname)
+        if method in ("free_gas", "gap") and fluid.kind != "gas":
+            raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r} needs the gas space, {fname!r} is {fluid.kind}")
+        obj, side = self._part_or_fluid(rule.get("surface"), where)
+        eps = self.ev(rule["emissivity"], where + ".emissivity") if "emissivity" in rule else 0.0
+        idx = self.net.index_of
+        if side in ("outer", "inner"):
+            a0, a1, b0, b1 = self._zone(rule, fluid, where)
+            js, lo, hi = self._lateral(obj, a0, a1, b0, b1)
+            r = obj.r_out if side == "outer" else obj.r_in
+            for j in js:
+                perim = self.ev(rule["perimeter"], where + ".perimeter") if "perimeter" in rule else 2 * math.pi * float(r[j])
+                row = (lo[j], hi[j], obj.frame[1], a0, a1, b0, b1, perim)
+                self._add_conv(fluid, obj.names[j], method, prm, row, eps)
+        else:
+            up = side == "top"
+            if hasattr(obj, "segments"):
+                j = self._face_index(obj, side, rule.get("at"), where)
+                wall = obj.names[j]
+                area = self.ev(rule["area"], where + ".area") if "area" in rule else math.pi * float(obj.r_out[j]**2 - obj.r_in[j]**2)
+            else:  # a fluid's free surface
+                wall, area = obj.name, self.ev(rule["area"], where + ".area")
+            prm = dict(prm, up=up)
+            if method == "disc":
+                prm["fluid"] = idx(fname)
+            self._add_conv(fluid, wall, method, prm, (0.0, 1.0, 0.0, -1e3, 0.0, 1e3, 0.0, area), eps)
+
+    def _add_conv(self, fluid, wall, method, prm, row, eps):
+        prm = dict(prm)
+        if method in ("disc", "free_air", "free_gas", "tube_ext", "rod_ext", "gap"):
+            prm["wall"] = self.net.index_of(wall)
+        if fluid.kind == "ambient":
+            a, b, name = wall, fluid.name, f"{wall}-{fluid.name}"
+        else:
+            a, b, name = fluid.name, wall, f"{fluid.name}-{wall}"
+        self.conv.append((name, a, b, method, prm, self.rows.add(*row)))
+        if self.radiation and eps > 0 and fluid.kind == "ambient":
+            self.rad.append((f"rad:{wall}-{fluid.name}", wall, fluid.name, eps, self.rows.add(*row)))
+
+    # ------------------------------------------------------------ solid contacts
+    def _half(self, part, j, side, where, override=None, area=None):
+        k = part.material.k
+        if override is not None:
+            return self.ev(override, where, k=k, L=float(part.segments.lengths[j]), A=area)
+        if side in ("top", "bottom"):
+            return float(part.segments.lengths[j]) / (2 * k * area)
+        ri, ro = float(part.r_in[j]), float(part.r_out[j])
+        rm = 0.5 * (ri + ro)
+        if side == "outer":
+            return 1 / (8 * math.pi * k) if ri == 0 else math.log(ro / rm) / (2 * math.pi * k)
+        return math.log(rm / ri) / (2 * math.pi * k)
+
+    def _contact(self, rule, where):
+        pa, sa = self._part_or_fluid(rule.get("a"), where)
+        pb, sb = self._part_or_fluid(rule.get("b"), where)
+        if not (hasattr(pa, "segments") and hasattr(pb, "segments")):
+            raise ConfigError(f"layout {self.R.name!r}: {where}: a contact joins two parts")
+        if {sa, sb} == {"outer", "inner"}:
+            return self._radial(pa, sa, pb, sb, rule, where)
+        if {sa, sb} <= {"top", "bottom"} and sa != sb:
+            i, j = self._face_index(pa, sa, rule.get("a_at"), where), self._face_index(pb, sb, rule.get("b_at"), where)
+            A = self.ev(rule["area"], where + ".area")
+            R = (self._half(pa, i, sa, where + ".a_half", rule.get("a_half"), A)
+                 + self._half(pb, j, sb, where + ".b_half", rule.get("b_half"), A) + self.Rc / A)
+            self.net.add(Conduction(f"{pa.names[i]}-{pb.names[j]}", pa.names[i], pb.names[j], 1.0 / R))
+            return None
+        raise ConfigError(f"layout {self.R.name!r}: {where}: a contact joins outer ~ inner (radial) or top ~ bottom (axial); "
+                          f"got {rule.get('a')!r} ~ {rule.get('b')!r}")
+
+    def _radial(self, pa, sa, pb, sb, rule, where):
+        ra = pa.r_out if sa == "outer" else pa.r_in
+        rb = pb.r_out if sb == "outer" else pb.r_in
+        slide = pa.frame[1] != pb.frame[1]
+        for i in range(pa.segments.n):
+            lo_a, hi_a = pa.edges[i] + pa.frame[0], pa.edges[i + 1] + pa.frame[0]
+            blo, bhi = pb.edges[:-1] + pb.frame[0], pb.edges[1:] + pb.frame[0]
+            _, omax = overlap_extrema(lo_a, hi_a, pa.frame[1], blo, pb.frame[1], bhi, pb.frame[1], *self.R.stroke)
+            for j in np.flatnonzero((omax > _EPS) & (np.abs(rb - ra[i]) <= 1e-9 * max(ra[i], 1e-3))):
+                r_c = float(ra[i])
+                Rl = self._half(pa, i, sa, where) + self._half(pb, j, sb, where) + self.Rc / (2 * math.pi * r_c)
+                name, a, b = f"{pa.names[i]}-{pb.names[j]}", pa.names[i], pb.names[j]
+                if slide:
+                    self.slide.append((name, a, b, self.rows.add(lo_a, hi_a, pa.frame[1], blo[j], pb.frame[1], bhi[j], pb.frame[1], 1.0 / Rl)))
+                else:
+                    self.net.add(Conduction(name, a, b, float(omax[j]) / Rl))
+
+    def _radiation(self, rule, where):
+        if not self.radiation:
+            for k in ("a", "b"):
+                self._part_or_fluid(rule.get(k), where)
+            return
+        pa, sa = self._part_or_fluid(rule.get("a"), where)
+        pb, sb = self._part_or_fluid(rule.get("b"), where)
+        fluid = self.R.fluids.get(rule.get("through"))
+        if fluid is None or pa.frame[1] != pb.frame[1]:
+            raise ConfigError(f"layout {self.R.name!r}: {where}: radiation needs 'through' = a fluid space and two parts of one frame")
+        F = self.ev(rule["exchange"], where + ".exchange")
+        ra = pa.r_out if sa == "outer" else pa.r_in
+        for i in range(pa.segments.n):
+            for j in range(pb.segments.n):
+                lo = max(pa.edges[i] + pa.frame[0], pb.edges[j] + pb.frame[0])
+                hi = min(pa.edges[i + 1] + pa.frame[0], pb.edges[j + 1] + pb.frame[0])
+                if hi <= lo:
+                    continue
+                _, omax = overlap_extrema(lo, hi, pa.frame[1], fluid.lo[0], fluid.lo[1], fluid.hi[0], fluid.hi[1], *self.R.stroke)
+                if omax > _EPS:
+                    perim = self.ev(rule["perimeter"], where + ".perimeter") if "perimeter" in rule else 2 * math.pi * float(ra[i])
+                    row = self.rows.add(lo, hi, pa.frame[1], fluid.lo[0], fluid.lo[1], fluid.hi[0], fluid.hi[1], perim)
+                    self.rad.append((f"rad:{pa.names[i]}-{pb.names[j]}", pa.names[i], pb.names[j], F, row))
+
+    # ------------------------------------------------------------ streams, power, clamps
+    def _streams(self):
+        names = [f.name for f in self.liquids]
+        self.streams = []
+        net_rate = {n: 0.0 for n in names}
+        for i, s in enumerate(self.R.rules.get("stream", [])):
+            w = f"layout {self.R.name!r}: stream[{i}] {s.get('name')!r}"
+            if s.get("from") not in names or s.get("to") not in names or s["from"] == s["to"]:
+                raise ConfigError(f"{w}: joins {s.get('from')!r} -> {s.get('to')!r}; a stream joins two different oil spaces "
+                                  f"({', '.join(names)})")
+            rate = self.ev(s["rate"], f"stream[{i}].rate")
+            self.streams.append((s["name"], names.index(s["from"]), names.index(s["to"]), rate))
+            net_rate[s["to"]] += rate
+            net_rate[s["from"]] -= rate
+        for f in self.liquids:  # continuity: the streams must fill and empty every chamber exactly as its volume moves
+            if not math.isclose(net_rate[f.name], f.dV_dx, rel_tol=1e-9, abs_tol=1e-12):
+                raise ConfigError(f"layout {self.R.name!r}: the streams into {f.name!r} give dV/dx = {net_rate[f.name]:.6g} m^2, its "
+                                  f"volume moves by {f.dV_dx:.6g} m^2 (continuity); check the streams' rates")
+        for s in self.streams:
+            self.net.add(Advection(s[0], names[s[1]], names[s[2]], mdot=0.0))
+        for f in self.liquids:
+            self.net.add(Source(f"power:{f.name}", f.name, Q=0.0))
+        pw = self.R.rules.get("power", {})
+        self.friction_targets = []
+        f = self.cfg.get("force")
+        if f["friction_deposit"] == "solids" and self.force.friction > 0:
+            for ref in pw.get("friction", []):
+                part, side = self._part_or_fluid(ref, "power.friction")
+                vol = part.names[self._face_index(part, side, None, "power.friction") if side in ("top", "bottom") else 0]
+                self.friction_targets.append(vol)
+                self.net.add(Source(f"friction:{vol}", vol, Q=0.0))
+            if not self.friction_targets:
+                raise ConfigError(f"force.friction_deposit = 'solids': layout {self.R.name!r} names no power.friction parts")
+
+    def _clamps(self):
+        R = self.R
+        raw = self.cfg.get("clamp", []) or []
+        extents = {n: (float(p.edges[0]), float(p.edges[-1])) for n, p in R.parts.items()}
+        try:
+            clamps = clamping.validate_clamps(clamping.clamps_from_dicts(raw), extents)
+        except ValueError as exc:
+            raise ConfigError("clamp: " + "; ".join(line.strip() for line in str(exc).splitlines() if line.strip())) from None
+        for c in clamps:
+            part = R.parts[c.target]
+            Gs = c.series_conductance(2 * float(part.r_out[0]))
+            if isinstance(c.machine, clamping.MachineMass):
+                mname = f"clamp.{c.name}.machine"
+                self.net.add(Solid(mname, c.machine.heat_capacity))
+                self.net.add(Conduction(f"clamp.{c.name}.room", mname, self.amb.name, c.machine.hA_room))
+            else:
+                mname = f"clamp.{c.name}"
+                self.net.add(Boundary(mname, c.machine.temperature(self.T_amb)))
+            w = c.distribute(part.edges) if c.is_axial else np.eye(1, part.segments.n)[0]
+            for nm, wi in zip(part.names, w):
+                if wi > 0:
+                    self.net.add(Conduction(f"clamp.{c.name}:{nm}", nm, mname, Gs * wi))
+            self.clamps.append(c)
+
+    def _attach(self, group, sig):
+        net = self.net
+        self.classes = ConvectionClasses(len(self.conv))
+        for i, (name, a, b, method, prm, _) in enumerate(self.conv):
+            self.classes.add(method, path=i, **prm)
+            net.add(Convection(name, a, b, h=group[sig.off_h + i], area=group[sig.off_A + i]))
+        self.classes.freeze()
+        for i, (name, a, b, _) in enumerate(self.slide):
+            net.add(Conduction(name, a, b, G=group[sig.off_G + i]))
+        for i, (name, a, b, F, _) in enumerate(self.rad):
+            net.add(Radiation(name, a, b, area=group[sig.off_rad + i], exchange_factor=float(F)))
+        liq = [f.name for f in self.liquids]
+        for i, (name, u, d, _) in enumerate(self.streams):
+            net.paths[name] = Advection(name, liq[u], liq[d], mdot=group[sig.off_mdot + i])
+        for j, ch in enumerate(liq):
+            net.paths[f"power:{ch}"] = Source(f"power:{ch}", ch, Q=group[sig.off_src + j])
+        for j, vol in enumerate(self.friction_targets):
+            net.paths[f"friction:{vol}"] = Source(f"friction:{vol}", vol, Q=group[sig.off_src + len(liq) + j])
+        if self.gas is not None:
+            species, Rg, cv, m = self.gas_props
+            net.volumes[self.gas.name] = Gas(self.gas.name, mass=m, cv=cv, R=Rg, volume=group[sig.off_gas],
+                                             volume_rate=group[sig.off_gas + 1])
+        self.info.update(n_convection=len(self.conv), n_sliding=len(self.slide), n_radiation=len(self.rad), signal_size=sig.size)

@@ -1,0 +1,77 @@
+"""Layout files: the built-in ones (``fvthermal/data/layouts/*.toml``) and a user's own.
+
+``layout = "twintube"`` (the default), ``layout = "monotube"`` or
+``layout = "path/to/file.toml"`` in a configuration selects one; the CLI's
+``--layout NAME|FILE`` does the same and ``fvthermal layouts`` lists them
+(:func:`describe_layouts`). The format is described in docs/model.md §11 and
+in the comments of ``twintube.toml``.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+import geometry as geo
+from geometry.components import layout_from_dict
+
+from ..errors import ConfigError
+
+__all__ = ["load_layout", "builtin_layouts", "describe_layouts", "DEFAULT_LAYOUT"]
+
+DEFAULT_LAYOUT = "twintube"
+_CACHE: dict = {}
+
+
+def builtin_layouts() -> list:
+    """Names of the layouts shipped with fvthermal."""
+    d = resources.files("fvthermal").joinpath("data/layouts")
+    return sorted(p.name[:-5] for p in d.iterdir() if p.name.endswith(".toml"))
+
+
+def _read(text: str, where: str):
+    try:
+        tree = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"layout {where}: not valid TOML: {exc}") from None
+    try:
+        return layout_from_dict(tree, f"layout {where}")
+    except geo.GeometryError as exc:
+        raise ConfigError(str(exc)) from None
+
+
+def load_layout(ref: str | None = None):
+    """The :class:`geometry.components.LayoutSpec` of a built-in name or a file path (cached)."""
+    ref = ref or DEFAULT_LAYOUT
+    if not isinstance(ref, str) or not ref:
+        raise ConfigError(f"layout = {ref!r}: allowed: a built-in name ({', '.join(builtin_layouts())}) or a .toml path")
+    if ref in builtin_layouts():
+        key = ("builtin", ref)
+        if key not in _CACHE:
+            text = resources.files("fvthermal").joinpath(f"data/layouts/{ref}.toml").read_text(encoding="utf-8")
+            _CACHE[key] = _read(text, repr(ref))
+        return _CACHE[key]
+    p = Path(ref)
+    if p.suffix != ".toml" or not p.is_file():
+        raise ConfigError(f"layout = {ref!r}: no built-in layout of that name and no such .toml file; "
+                          f"built-in: {', '.join(builtin_layouts())}")
+    key = ("file", str(p.resolve()), p.stat().st_mtime_ns)
+    if key not in _CACHE:
+        _CACHE[key] = _read(p.read_text(encoding="utf-8"), repr(str(p)))
+    return _CACHE[key]
+
+
+def describe_layouts() -> list:
+    """One dict per built-in layout: name, description, source, parts and the volumes at its default subdivision."""
+    from .config import load_config
+    from .model import build_model
+
+    out = []
+    for name in builtin_layouts():
+        spec = load_layout(name)
+        model = build_model(load_config().with_overrides(layout=name))
+        out.append({"name": name, "description": spec.description, "source": spec.source,
+                    "parts": spec.part_names(), "fluids": [f["name"] for f in spec.fluids],
+                    "volumes": model.volume_names, "n_volumes": len(model.volume_names)})
+    return out

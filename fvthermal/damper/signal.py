@@ -1,0 +1,240 @@
+"""The damper's one vectorised signal: every time- and temperature-dependent coefficient of a compiled layout.
+
+Layout of the signal vector: ``[h | A | G_sliding | A_radiation | mdot | sources | gas V, dV/dt]``.
+
+* areas and sliding conductances are multiplier × overlap(x) of a row
+  ``[s_lo + s1 x, s_hi + s1 x] ∩ [a0 + a1 x, b0 + b1 x]`` (docs/model.md §3);
+  rows whose overlap cannot change over the stroke are evaluated once, the
+  moving ones per sample (and cached per sample grid: the averaged solvers
+  re-use the same period samples, so the time-only part is computed once);
+* h from :class:`fvthermal.damper.heat.ConvectionClasses` at the current
+  temperatures (oil properties at each chamber's bulk temperature, the gas at
+  its temperature and mean-volume pressure);
+* the streams ``mdot = rho · rate · ẋ`` (docs/model.md §4: mean or upstream density);
+* the dissipated power ``P = F ẋ`` (F from the force tables at the upstream
+  chamber's temperature, or prescribed by the excitation), deposited by the
+  paper's rule with the β / α_bv alternative, plus the kinetic-energy transfer
+  ``K ṁ (r_o ẋ)²/2`` (docs/model.md §5) and seal/band friction;
+* the gas volume ``V = A (L0 + L1 x)`` and ``dV/dt = A L1 ẋ``, exact.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import correlations as cr
+
+from ..errors import ConfigError
+
+__all__ = ["DamperSignal", "Rows", "P_ATM"]
+
+P_ATM = 101325.0  # [Pa]
+
+
+class Rows:
+    """Overlap rows ``(s_lo, s_hi, s1, a0, a1, b0, b1, multiplier)``, appended one by one, frozen to arrays."""
+
+    def __init__(self):
+        self.data = []
+
+    def add(self, *row):
+        self.data.append(tuple(float(v) for v in row))
+        return len(self.data) - 1
+
+    def arrays(self, order):
+        a = np.array([self.data[i] for i in order], dtype=float).reshape(-1, 8)
+        return [a[:, k].copy() for k in range(8)]
+
+
+class DamperSignal:
+    """Callable ``(t, T) -> (size,)`` or ``(K, size)``: the coefficients of a compiled layout."""
+
+    _CACHE_BUDGET = 5e7  # floats kept for the time-only quantities of the averaging samples
+
+    def __init__(self, c):
+        from geometry.components import overlap_extrema
+
+        self.c = c
+        nc, ns, nr = len(c.conv), len(c.slide), len(c.rad)
+        nl = len(c.liquids)
+        self.off_h, self.off_A = 0, nc
+        self.off_G = 2 * nc
+        self.off_rad = self.off_G + ns
+        self.off_mdot = self.off_rad + nr
+        self.off_src = self.off_mdot + len(c.streams)
+        self.off_gas = self.off_src + nl + len(c.friction_targets)
+        self.size = max(1, self.off_gas + (2 if c.gas is not None else 0))
+        order = [r[-1] for r in c.conv] + [r[-1] for r in c.slide] + [r[-1] for r in c.rad]
+        self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, self.mult = c.rows.arrays(order)
+        omin, omax = overlap_extrema(self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, *c.R.stroke)
+        const = (omax - omin) <= 1e-15 * np.maximum(1.0, omax)
+        self.const_val = omax * self.mult
+        self.var = np.flatnonzero(~const)
+        self._tcache = {}
+        # temperature indices and constants
+        net = c.net
+        self.idx_ch = np.array([net.index_of(f.name) for f in c.liquids], dtype=int)
+        self.idx_gas = net.index_of(c.gas.name) if c.gas is not None else None
+        self.rates = np.array([s[3] for s in c.streams])
+        self.up = np.array([s[1] for s in c.streams], dtype=int)
+        self.down = np.array([s[2] for s in c.streams], dtype=int)
+        cfg = c.cfg
+        ht = cfg.get("heat_transfer")
+        self.consts = dict(C_int=float(ht["internal_C"]), m_int=float(ht["internal_m"]), C_ext=float(ht["external_C"]),
+                           m_ext=float(ht["external_m"]), fan=float(ht["fan_air_speed_m_s"]), gap_model=ht["gas_gap"])
+        scale = {"internal": 1.0, "disc": 1.0, "external": 1.0, "free": 1.0, "gas_gap": 1.0}
+        for k, v in (ht.get("scale") or {}).items():
+            if k not in scale:
+                raise ConfigError(f"heat_transfer.scale.{k}: unknown group; allowed: {', '.join(scale)}")
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 <= v <= 100):
+                raise ConfigError(f"heat_transfer.scale.{k} = {v!r}: allowed 0..100")
+            scale[k] = float(v)
+        self.scale = scale
+        self._power_rule(cfg)
+
+    def _power_rule(self, cfg):
+        c = self.c
+        pw = c.R.rules.get("power", {})
+        names = [s[0] for s in c.streams]
+        d = cfg.get("dissipation")
+        beta = float(d["beta"])
+        nl = len(c.liquids)
+        self.has_power = bool(pw.get("stream")) and nl > 0
+        self.coef = np.zeros((2, nl))  # rows: rebound, bump; deposition of P per chamber
+        self.kin = None
+        if not self.has_power:
+            return
+        if pw["stream"] not in names:
+            raise ConfigError(f"layout {c.R.name!r}: power.stream = {pw['stream']!r}: no such stream; streams: {', '.join(names)}")
+        ip = names.index(pw["stream"])
+        self.p_up, self.p_down = int(self.up[ip]), int(self.down[ip])
+        alpha_bv = d.get("alpha_bv")  # dissipation.alpha_bv, else the layout's alpha_bv_default
+        if alpha_bv is None:
+            alpha_bv = float(c.R.ns["alpha_bv_default"]) if "alpha_bv_default" in c.R.ns else 0.0
+        shares_raw = pw.get("shares", {})
+        for row, sgn in ((0, 1), (1, -1)):
+            u = self.p_up if sgn > 0 else self.p_down
+            self.coef[row, u] += 1.0 - beta
+            leaving = [i for i in range(len(names)) if (self.up[i] if sgn > 0 else self.down[i]) == u]
+            rest = 1.0
+            for i in leaving:
+                if names[i] in shares_raw and i != ip:
+                    sh = c.ev(shares_raw[names[i]], f"power.shares.{names[i]}", alpha_bv=alpha_bv)
+                    dest = self.down[i] if sgn > 0 else self.up[i]
+                    self.coef[row, dest] += beta * sh
+                    rest -= sh
+            self.coef[row, self.p_down if sgn > 0 else self.p_up] += beta * rest
+        if pw.get("kinetic"):
+            ik = names.index(pw["kinetic"])
+            self.kin = (ik, float(d["kinetic_K"]), float(d["orifice_velocity_ratio"]))
+        self.stream_density = d["stream_density"]
+        f = cfg.get("force")
+        self.includes_gas = bool(f["includes_gas_force"])
+        self.gas_force_area = c.ev(pw["gas_force_area"], "power.gas_force_area") if self.includes_gas else 0.0
+        if self.includes_gas and c.gas is None:
+            raise ConfigError(f"force.includes_gas_force = true: layout {c.R.name!r} has no gas space")
+
+    # ------------------------------------------------------------ time-only part
+    def overlaps_rows(self, x, rows):
+        """Multiplier × overlap of ``rows`` at extensions ``x`` (K, 1): shape (K, len(rows))."""
+        s1 = self.s1[rows] * x
+        lo = np.maximum(self.s_lo[rows] + s1, self.a0[rows] + self.a1[rows] * x)
+        hi = np.minimum(self.s_hi[rows] + s1, self.b0[rows] + self.b1[rows] * x)
+        return np.maximum(hi - lo, 0.0) * self.mult[rows]
+
+    def _time_part(self, ta):
+        key = (ta.size, float(ta[0]), float(ta[-1]))
+        hit = self._tcache.get(key) if ta.size > 1 else None
+        if hit is not None and np.array_equal(hit[0], ta):
+            return hit[1]
+        ex = self.c.ex
+        x = np.asarray(ex.x(ta), dtype=float)[:, None]
+        v = np.asarray(ex.v(ta), dtype=float)[:, None]
+        ov = self.overlaps_rows(x, self.var) if len(self.var) else np.zeros((ta.size, 0))
+        F_given = np.asarray(ex.force(ta), dtype=float).reshape(v.shape) if getattr(ex, "has_force", False) else None
+        value = (x, v, ov, F_given)
+        used = sum(h[1][2].size for h in self._tcache.values())
+        if ta.size > 1 and used + ov.size <= self._CACHE_BUDGET:
+            self._tcache[key] = (ta.copy(), value)
+        return value
+
+    # ------------------------------------------------------------ the signal
+    def __call__(self, t, T):
+        c = self.c
+        scalar = np.ndim(t) == 0
+        ta = np.atleast_1d(np.asarray(t, dtype=float))
+        K = ta.size
+        out = np.empty((K, self.size))
+        x, v, ov, F_given = self._time_part(ta)
+        out[:, self.off_A:self.off_mdot] = self.const_val
+        if len(self.var):
+            out[:, self.off_A + self.var] = ov
+        T = np.asarray(T, dtype=float)
+        oil = c.oil
+        Tch = T[self.idx_ch]
+        ctx = _Ctx(K, v, T, oil.kinematic_viscosity(Tch, check=False), oil.conductivity(Tch, check=False),
+                   oil.prandtl(Tch, check=False), oil.expansion_coefficient(Tch, check=False), c.T_amb, scale=self.scale,
+                   **self.consts)
+        if c.gas is not None:
+            species, R, cv, m_gas = c.gas_props
+            Tg = T[self.idx_gas]
+            p_gas = m_gas * R * Tg / float(c.gas.volume(0.0))  # mean-volume pressure for the properties
+            mod = ("nitrogen" if species == "N2" else "air")
+            ctx.T_gas = Tg
+            ctx.gas_nu = float(getattr(cr, f"{mod}_kinematic_viscosity")(Tg, p_gas, check=False))
+            ctx.gas_k = float(getattr(cr, f"{mod}_conductivity")(Tg, check=False))
+            ctx.gas_Pr = float(getattr(cr, f"{mod}_prandtl")(Tg, check=False))
+        nc = len(c.conv)
+        if nc:
+            out[:, self.off_h:self.off_h + nc] = c.classes.h(ctx)
+        ns = len(self.rates)
+        if ns:
+            if self.stream_density == "mean":
+                rho = float(oil.density(float(np.mean(Tch)), check=False))
+            else:
+                rho = oil.density(np.where(v >= 0, Tch[self.up], Tch[self.down]), check=False)
+            out[:, self.off_mdot:self.off_mdot + ns] = rho * self.rates * v
+        nl = len(self.idx_ch)
+        q = np.zeros((K, nl))
+        if self.has_power:
+            reb = v >= 0
+            if F_given is not None:
+                F = F_given
+            else:
+                F = c.force.force(v, np.where(reb, Tch[self.p_up], Tch[self.p_down]))
+            if self.includes_gas:  # the gas pushes the rod out: hydraulic = measured + (p - p_atm) A_r (docs/model.md §5)
+                V = c.gas.volume(x)
+                F = F + (m_gas * R * Tg / V - P_ATM) * self.gas_force_area
+            F_h = F
+            fr = c.force.friction if c.friction_targets else 0.0
+            if fr:
+                F_h = F - fr * np.where(reb, 1.0, -1.0) * (np.abs(v) > 0)
+            P = np.maximum(F_h * v, 0.0)
+            q = np.where(reb, self.coef[0], self.coef[1]) * P
+            if self.kin is not None:
+                ik, Kk, r_o = self.kin
+                ek = Kk * np.abs(out[:, [self.off_mdot + ik]]) * 0.5 * (r_o * v) ** 2
+                u, d = self.up[ik], self.down[ik]
+                q[:, [u]] += np.where(reb, -ek, ek)
+                q[:, [d]] += np.where(reb, ek, -ek)
+            if fr:
+                pf = fr * np.abs(v[:, 0]) * (np.abs(v[:, 0]) > 0) / len(c.friction_targets)
+                for j in range(len(c.friction_targets)):
+                    out[:, self.off_src + nl + j] = pf
+        out[:, self.off_src:self.off_src + nl] = q
+        if c.gas is not None:
+            out[:, self.off_gas] = c.gas.volume(x[:, 0])
+            out[:, self.off_gas + 1] = c.gas.dV_dx * v[:, 0]
+        return out[0] if scalar else out
+
+
+class _Ctx:
+    """What :meth:`ConvectionClasses.h` reads: speeds, temperatures, fluid properties, constants."""
+
+    def __init__(self, K, v, T, oil_nu, oil_k, oil_Pr, oil_beta, T_amb, *, scale, C_int, m_int, C_ext, m_ext, fan, gap_model):
+        self.K, self.v, self.T = K, v, T
+        self.oil_nu, self.oil_k, self.oil_Pr, self.oil_beta = oil_nu, oil_k, oil_Pr, oil_beta
+        self.T_amb, self.scale = T_amb, scale
+        self.C_int, self.m_int, self.C_ext, self.m_ext, self.fan, self.gap_model = C_int, m_int, C_ext, m_ext, fan, gap_model
+        self.T_gas = self.gas_nu = self.gas_k = self.gas_Pr = None
+        self.air = None
