@@ -47,7 +47,7 @@ try:  # optional: the extra "road"
     import numba as _nb
 
     HAVE_NUMBA = True
-    _jit = _nb.njit(cache=True, nogil=True)
+    _jit = _nb.njit(cache=True, nogil=True, error_model="numpy")
 except ImportError:  # pragma: no cover - exercised where numba is absent
     HAVE_NUMBA = False
 
