@@ -52,13 +52,14 @@ __all__ = [
     "read_measured_csv",
     "refine_profiles_figure",
     "save_figure",
+    "source_label",
     "write_plots",
 ]
 
 _ZERO_C = 273.15
 _MINUTES_BEYOND_S = 1200.0
 _PROFILE_PARTS = (("rod", "rod", "-", "o"), ("pressure_tube", "pressure tube", ":", "s"),
-                  ("reserve_tube", "reserve tube", "--", "^"))
+                  ("reserve_tube", "reserve tube", "--", "^"), ("rod_guide", "rod guide", "-.", "d"))
 
 
 class PlotDependencyError(ImportError):
@@ -294,8 +295,37 @@ def _profile_rows(loaded: LoadedResult, times) -> list:
     return rows
 
 
+def _probe_marks(loaded: LoadedResult) -> list:
+    """``[(name, part, position_m)]`` of the result's configured probes (positions in the part's frame)."""
+    out = []
+    for p in (loaded.config or {}).get("probe") or []:
+        if isinstance(p, dict) and {"name", "part", "position_m"} <= set(p):
+            out.append((str(p["name"]), str(p["part"]), float(p["position_m"])))
+    return out
+
+
+def _draw_part(ax, centres_mm, extents_mm, T_C, colour, ls):
+    """A part's finite-volume profile: each volume's temperature drawn over its extent (a thick bar), and a thin line
+    through the volume centres (the data line, so that a single-volume part is a bar, not a marker)."""
+    line, = ax.plot(centres_mm, T_C, color=colour, ls=ls, lw=1.0)
+    if extents_mm is not None:
+        ax.hlines(T_C, extents_mm[:, 0], extents_mm[:, 1], colors=colour, linestyles="solid", lw=2.6, alpha=0.55)
+    elif len(centres_mm) < 60:
+        line.set_marker(".")
+    return line
+
+
 def profiles_figure(result, times=None):
-    """The figure of :func:`plot_profiles` (a :class:`matplotlib.figure.Figure`)."""
+    """The figure of :func:`plot_profiles` (a :class:`matplotlib.figure.Figure`).
+
+    Two panels: the tubes (and the rod guide) in the body frame, z from the
+    base's outer bottom; the rod in its own frame, s from the piston's top (the
+    rod moves with the stroke, so in the body frame its profile would shift).
+    Each volume is drawn over its extent, so a part of one volume (the pressure
+    tube by default) is a bar across its length. Colours are the times and line
+    styles the parts, in one legend beside the panels; the probes are marked
+    by dotted vertical lines at their positions.
+    """
     loaded = _as_loaded(result)
     prof = loaded.profiles
     parts = [p for p in _PROFILE_PARTS if p[0] in prof]
@@ -306,35 +336,53 @@ def profiles_figure(result, times=None):
     sol = loaded.solution
     idx = {n: i for i, n in enumerate(sol.names)}
     rows = _profile_rows(loaded, times)
-    fig = _figure()
-    ax = fig.add_subplot()
-    for k, (tt, T_row) in enumerate(rows):
-        c = f"C{k % 10}"
-        for part, _, ls, mk in parts:
-            z_mm = 1e3 * np.asarray(prof[part]["z_m"], dtype=float)
-            T_C = np.array([T_row[idx[n]] for n in prof[part]["names"]]) - _ZERO_C
-            ax.plot(z_mm, T_C, color=c, ls=ls, marker=mk, ms=3 if len(z_mm) < 60 else 0)
-    time_handles = [Line2D([], [], color=f"C{k % 10}", label=_time_label(tt)) for k, (tt, _) in enumerate(rows)]
-    part_handles = [Line2D([], [], color="0.3", ls=ls, marker=mk, ms=3, label=label) for _, label, ls, mk in parts]
-    leg = ax.legend(handles=time_handles, loc="upper left", fontsize="small")
-    ax.add_artist(leg)
-    ax.legend(handles=part_handles, loc="upper right", fontsize="small")
-    ax.set_xlabel("axial position z [mm] (from the base's outer bottom; rod at mid-stroke)")
-    ax.set_ylabel("temperature [°C]")
-    ax.set_title(_title(loaded, "axial profiles"))
-    ax.grid(True, alpha=0.3)
+    body_parts = [p for p in parts if p[0] != "rod"]
+    rod_part = [p for p in parts if p[0] == "rod"]
+    fig = _figure(8.5, 6.4 if body_parts and rod_part else 4.8)
+    panels = []
+    if body_parts:
+        panels.append(("body", body_parts, "z [mm], body frame: from the base's outer bottom"))
+    if rod_part:
+        panels.append(("rod", rod_part, "s [mm], rod frame: from the piston's top along the rod"))
+    axes = fig.subplots(len(panels), 1, squeeze=False)[:, 0]
+    for ax, (kind, pparts, xlabel) in zip(axes, panels):
+        for k, (tt, T_row) in enumerate(rows):
+            c = f"C{k % 10}"
+            for part, _, ls, _mk in pparts:
+                entry = prof[part]
+                x = np.asarray(entry["s_m"] if kind == "rod" and "s_m" in entry else entry["z_m"], dtype=float)
+                ext = entry.get("s_extent_m" if kind == "rod" else "extent_m")
+                ext = None if ext is None else 1e3 * np.asarray(ext, dtype=float).reshape(-1, 2)
+                T_C = np.array([T_row[idx[n]] for n in entry["names"]]) - _ZERO_C
+                _draw_part(ax, 1e3 * x, ext, T_C, c, ls)
+        for name, part, pos in _probe_marks(loaded):
+            if (part == "rod") == (kind == "rod") and any(part == p[0] for p in pparts):
+                ax.axvline(1e3 * pos, color="0.35", ls=":", lw=1.0, gid="probe")
+                ax.annotate(name, (1e3 * pos, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
+                            textcoords="offset points", fontsize="x-small", color="0.35")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("temperature [°C]")
+        ax.grid(True, alpha=0.3)
+    axes[0].set_title(_title(loaded, "axial profiles"))
+    handles = [Line2D([], [], color=f"C{k % 10}", lw=2.0, label=_time_label(tt)) for k, (tt, _) in enumerate(rows)]
+    handles += [Line2D([], [], color="0.3", ls=ls, label=label) for _, label, ls, _ in parts]
+    if _probe_marks(loaded):
+        handles.append(Line2D([], [], color="0.35", ls=":", lw=1.0, label="probe position"))
+    fig.legend(handles=handles, loc="outside right upper", fontsize="small")
     return fig
 
 
 def plot_profiles(loaded, out_png, times=None) -> Path:
-    """Axial temperature profiles [°C] of the rod, the pressure tube and the reserve tube against position [mm].
+    """Axial temperature profiles [°C] of the tubes, the rod guide and the rod against position [mm].
 
     Parameters
     ----------
     loaded : LoadedResult or path
         A saved result with profiles (``write_result(profiles=...)``:
-        ``{part: {"z_m": [...], "names": [...]}}``; the temperatures are those
-        of the named volumes in the solution).
+        ``{part: {"z_m": [...], "names": [...], "extent_m": [[lo, hi], ...]}}``,
+        the rod also ``"s_m"`` and ``"s_extent_m"`` in its own frame; the
+        temperatures are those of the named volumes in the solution; without
+        extents the volumes are drawn as points).
     out_png : str or Path
     times : sequence of float, optional
         Times [s] to draw (an output time is used as is, others interpolated);
@@ -350,20 +398,42 @@ def plot_profiles(loaded, out_png, times=None) -> Path:
 
 # ------------------------------------------------------------------------------ ledger
 _GROUPS = (("oil", re.compile(r"rco|bco|reco")), ("gas", re.compile(r"air")), ("rod", re.compile(r"r\d+")),
-           ("tubes", re.compile(r"pt\d*|rt\d+")))
+           ("tubes", re.compile(r"pt\d*|rt\d+")), ("piston and band", re.compile(r"p|ptfe")),
+           ("rod guide", re.compile(r"g\d+")), ("base valve", re.compile(r"bv")),
+           ("test machine", re.compile(r"clamp\..+\.machine")))
 
 
 def ledger_groups(stored_by_volume_J: dict) -> dict:
-    """Energy stored [J] per group: oil (rco, bco, reco), gas (air), rod (r*), tubes (pt*, rt*), other.
+    """Energy stored [J] per group: oil (rco, bco, reco), gas (air), rod (r*), tubes (pt*, rt*), piston and band
+    (p, ptfe), rod guide (g*), base valve (bv), test machine (clamp.*.machine); any other volume under its own name.
 
-    >>> ledger_groups({"rco": 1.0, "air": 2.0, "r1": 3.0, "r2": 1.0, "pt": 4.0, "rt1": 1.0, "g1": 5.0})
-    {'oil': 1.0, 'gas': 2.0, 'rod': 4.0, 'tubes': 5.0, 'other': 5.0}
+    >>> ledger_groups({"rco": 1.0, "air": 2.0, "r1": 3.0, "r2": 1.0, "pt": 4.0, "rt1": 1.0, "g1": 5.0, "fp": 0.5})
+    {'oil': 1.0, 'gas': 2.0, 'rod': 4.0, 'tubes': 5.0, 'rod guide': 5.0, 'fp': 0.5}
     """
-    out = {g: 0.0 for g, _ in _GROUPS} | {"other": 0.0}
+    out = {}
     for name, E in stored_by_volume_J.items():
-        group = next((g for g, rx in _GROUPS if rx.fullmatch(name)), "other")
-        out[group] += float(E)
-    return out
+        group = next((g for g, rx in _GROUPS if rx.fullmatch(name)), name)
+        out[group] = out.get(group, 0.0) + float(E)
+    order = [g for g, _ in _GROUPS]
+    return dict(sorted(out.items(), key=lambda kv: order.index(kv[0]) if kv[0] in order else len(order)))
+
+
+def _species(loaded: LoadedResult) -> str | None:
+    gas = (loaded.config or {}).get("gas") or {}
+    sp = gas.get("species") if isinstance(gas, dict) else None
+    return str(sp) if sp else None
+
+
+def source_label(name: str, species: str | None, n_gas_work: int = 1) -> str:
+    """A source's label in the ledger: a gas volume's compression work by the gas's species.
+
+    >>> source_label("air.work", "N2"), source_label("air.work", "N2", 2), source_label("power:rco", "N2")
+    ('N2.work', 'N2.work (air)', 'power:rco')
+    """
+    if species and name.endswith(".work"):
+        volume = name[: -len(".work")]
+        return f"{species}.work" if n_gas_work == 1 else f"{species}.work ({volume})"
+    return name
 
 
 def _stack(ax, x, items, width=0.6):
@@ -392,10 +462,14 @@ def ledger_figure(result):
         k += 1
         return f"C{(k - 1) % 10}"
 
+    species = _species(loaded)
+    n_work = sum(1 for n in led.sources_J if n.endswith(".work"))
     scale, unit = (1e3, "kJ") if max(abs(led.input_J), abs(led.stored_J), 1.0) > 1e4 else (1.0, "J")
     bars = [
-        ("input", [(f"in: {n}", v / scale, colour()) for n, v in led.sources_J.items() if v != 0.0]),
-        ("stored", [(f"stored: {g}", v / scale, colour()) for g, v in ledger_groups(led.stored_by_volume_J).items() if v != 0.0]),
+        ("input", [(f"in: {source_label(n, species, n_work)}", v / scale, colour()) for n, v in led.sources_J.items()
+                   if v != 0.0]),
+        ("stored", [(f"stored: {g if g != 'gas' or not species else f'gas ({species})'}", v / scale, colour())
+                    for g, v in ledger_groups(led.stored_by_volume_J).items() if v != 0.0]),
         ("lost", [(f"lost: {n}", v / scale, colour()) for n, v in led.boundaries_J.items() if v != 0.0]),
     ]
     for x, (name, items) in enumerate(bars):

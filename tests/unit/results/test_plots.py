@@ -92,23 +92,52 @@ def test_bad_measured_files_are_refused(tmp_path, saved_result):
 
 def test_profiles_at_chosen_times(saved_result, tmp_path):
     fig = P.profiles_figure(saved_result, times=[0.0, 90.0, 600.0])
-    ax = fig.axes[0]
-    assert len(ax.get_lines()) == 3 * 3  # 3 times x rod, pressure tube, reserve tube
+    body, rod_ax = fig.axes[:2]  # the tubes in the body frame, the rod in its own frame
+    data = lambda ax: [ln for ln in ax.get_lines() if ln.get_gid() != "probe"]  # noqa: E731
+    assert len(data(body)) == 3 * 3  # 3 times x pressure tube, reserve tube, rod guide
+    assert len(data(rod_ax)) == 3
     loaded = load_result(saved_result)
-    rod = ax.get_lines()[3]  # t = 90 s (interpolated), rod
+    rod = data(rod_ax)[1]  # t = 90 s (interpolated)
     T90 = loaded.solution.at(90.0)
     idx = {n: i for i, n in enumerate(loaded.solution.names)}
     np.testing.assert_allclose(rod.get_ydata(), [T90[idx[n]] - 273.15 for n in loaded.profiles["rod"]["names"]])
-    np.testing.assert_allclose(rod.get_xdata(), 1e3 * np.asarray(loaded.profiles["rod"]["z_m"]))
+    np.testing.assert_allclose(rod.get_xdata(), 1e3 * np.asarray(loaded.profiles["rod"]["s_m"]))  # rod frame
+    assert "rod frame" in rod_ax.get_xlabel() and "body frame" in body.get_xlabel()
     assert_png(P.plot_profiles(loaded, tmp_path / "p.png", times=[600.0]), 3000)
 
 
-def test_default_profile_times_include_the_end(saved_result):
+def test_single_volume_pressure_tube_is_drawn_over_its_length(saved_result):
+    """The pressure tube of one volume is a bar across the tube, not a single marker."""
+    loaded = load_result(saved_result)
+    pt = loaded.profiles["pressure_tube"]
+    assert len(pt["names"]) == 1
+    lo, hi = pt["extent_m"][0]
+    assert hi - lo > 0.3  # the whole tube
+    fig = P.profiles_figure(saved_result, times=[600.0])
+    body = fig.axes[0]
+    spans = [seg[:, 0] for coll in body.collections for seg in coll.get_segments()]
+    assert any(abs(x[0] - 1e3 * lo) < 1e-9 and abs(x[1] - 1e3 * hi) < 1e-9 for x in spans)
+
+
+def test_profiles_have_one_combined_legend_and_the_probes(saved_result):
     fig = P.profiles_figure(saved_result)
-    legends = [c for c in fig.axes[0].get_children() if type(c).__name__ == "Legend"]
-    texts = [t.get_text() for leg in legends for t in leg.get_texts()]
+    assert len(fig.legends) == 1
+    assert all(ax.get_legend() is None for ax in fig.axes)
+    texts = [t.get_text() for t in fig.legends[0].get_texts()]
     assert "t = 0 s" in texts and "t = 10 min" in texts
     assert len([s for s in texts if s.startswith("t = ")]) == 4
+    assert {"rod", "pressure tube", "reserve tube", "probe position"} <= set(texts)
+    marks = [t.get_text() for ax in fig.axes for t in ax.texts]
+    assert sorted(marks) == ["T_int", "T_low", "T_rod", "T_top"]
+
+
+def test_ledger_labels_the_gas_work_by_its_species_and_names_every_store(saved_result):
+    fig = P.ledger_figure(saved_result)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "in: N2.work" in labels and not any("air.work" in t for t in labels)
+    assert "stored: gas (N2)" in labels
+    assert not any("other" in t for t in labels)
+    assert {"stored: piston and band", "stored: rod guide", "stored: base valve"} <= set(labels)
 
 
 def test_steady_state_result_plots(steady_run, tmp_path):
@@ -132,8 +161,9 @@ def test_result_without_probes_or_profiles(damper_run, tmp_path):
 
 def test_ledger_groups():
     g = P.ledger_groups({"rco": 1.0, "bco": 2.0, "reco": 3.0, "air": 0.5, "r1": 1.0, "r12": 1.0, "pt1": 2.0, "rt1": 1.0,
-                         "g1": 4.0, "p": 1.0, "clamp.base.machine": 1.0})
-    assert g == {"oil": 6.0, "gas": 0.5, "rod": 2.0, "tubes": 3.0, "other": 6.0}
+                         "g1": 4.0, "p": 1.0, "ptfe": 0.5, "bv": 0.25, "clamp.base.machine": 1.0, "fp": 7.0})
+    assert g == {"oil": 6.0, "gas": 0.5, "rod": 2.0, "tubes": 3.0, "piston and band": 1.5, "rod guide": 4.0,
+                 "base valve": 0.25, "test machine": 1.0, "fp": 7.0}
 
 
 def test_missing_matplotlib_raises_a_clear_error(monkeypatch, saved_result, tmp_path):
