@@ -29,7 +29,7 @@ def test_affine_fast_path_matches_general_path():
     t_eval = np.linspace(0, 200, 11)
     fast = fv.solve_explicit(_net(False), (0, 200), 310.0, dt=0.05, t_eval=t_eval)
     slow = fv.solve_explicit(_net(True), (0, 200), 310.0, dt=0.05, t_eval=t_eval)
-    assert fast.stats.extra.get("path") == "affine" and slow.stats.extra.get("path") is None
+    assert fast.stats.extra.get("path") == "affine" and slow.stats.extra.get("path") == "kernel"
     np.testing.assert_allclose(fast.T, slow.T, rtol=0, atol=1e-9)
     np.testing.assert_allclose(fast.M, slow.M, rtol=1e-12)
     np.testing.assert_allclose(fast.Q, slow.Q, rtol=1e-9, atol=1e-9)

@@ -142,3 +142,31 @@ def test_factorisation_cache_does_not_change_the_result():
     b = fv.solve_implicit(s, (0.0, 200.0), 300.0, 1.0, max_dT=0.5)
     np.testing.assert_allclose(a.T, b.T, rtol=0, atol=1e-8)
     assert b.stats.factorizations <= a.stats.factorizations
+
+
+# ---------------------------------------------------------------- the explicit kernel is the reference loop, faster
+def test_explicit_kernel_equals_the_reference_loop():
+    w = 2 * np.pi * 4.0
+    g = fv.SignalGroup("s", lambda t, T: np.stack([np.asarray(5.0 + 2.0 * np.sin(w * np.asarray(t))),
+                                                     np.asarray(0.01 * np.cos(w * np.asarray(t))),
+                                                     np.asarray(30.0 * (1 + np.sin(w * np.asarray(t)) ** 2))], -1), 3,
+                       vectorized_time=True)
+    gm = fv.SignalGroup("m", lambda t, T: (0.01 / w * np.sin(w * np.asarray(t)))[..., None], 1, vectorized_time=True)
+    net = fv.Network("all kinds")
+    net.extend([fv.Solid("s", C=200.0), fv.Liquid("l1", mass0=0.2, c0=1900.0, c1=3.0), fv.Liquid("l2", mass0=0.3, c0=1900.0, c1=3.0),
+                fv.Gas("gas", mass=1e-3, cv=743.0, R=296.8, volume=lambda t, T: 1e-4 * (1 + 0.1 * np.sin(w * t)),
+                       volume_rate=lambda t, T: 1e-5 * w * np.cos(w * t)),
+                fv.Boundary("amb", T=300.0),
+                fv.Conduction("k", "s", "amb", G=2.0), fv.Convection("h", "l1", "s", h=g[0], area=0.5),
+                fv.Radiation("r", "s", "amb", area=0.05, exchange_factor=0.8),
+                fv.Advection("a", "l1", "l2", mdot=g[1], transferred=gm[0]),
+                fv.Conduction("lg", "l2", "gas", G=0.5), fv.Conduction("ga", "gas", "amb", G=0.1), fv.Source("q", "l1", Q=g[2])])
+    t_eval = np.linspace(0.0, 30.0, 16)
+    a = fv.solve_explicit(net, (0.0, 30.0), 310.0, 0.01, t_eval)
+    b = fv.solve_explicit(net, (0.0, 30.0), 310.0, 0.01, t_eval, _path="reference")
+    assert a.stats.extra["path"] == "kernel"
+    np.testing.assert_allclose(a.T, b.T, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(a.M, b.M, rtol=1e-13)
+    np.testing.assert_allclose(a.Q, b.Q, rtol=1e-9, atol=1e-10)
+    assert a.ledger.boundaries_J["amb"] == pytest.approx(b.ledger.boundaries_J["amb"], rel=1e-10)
+    assert abs(a.ledger.residual) < 1e-12
