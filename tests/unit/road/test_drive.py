@@ -102,3 +102,19 @@ def test_a_stroke_too_short_for_the_road_is_an_error():
     with pytest.raises(FvthermalError, match=r"corner (fl|fr|rl|rr): the damper's stroke is exceeded on road 'E' at 20 "
                                              r"m/s .*allowed within \[-0.09, 0.09\] m"):
         run_drive(None, speed=20.0, duration=3.0, road="E", seed=1, window=3.0)
+
+
+def test_paper_mode_reproduces_the_papers_trends():
+    """Demić & Diligenski's Table 2 trends on their road: less heat at higher speed (their amplitudes fall as 1/v),
+    less with 75 % load, and 17 % less with 200 000 km dampers (their Table 2 ratios: k = 0.83)."""
+    paper_car = {"damping": {"degradation_in_dynamics": False}}
+
+    def powers(**kw):
+        args = dict(speed=5.0, load=1.0, mileage=0.0, duration=4.0, road="paper", seed=1, vehicle=paper_car)
+        args.update(kw)
+        return np.array([d["mean_power_W"] for d in run_drive(None, **args).summary()["dampers"]])
+
+    base = powers()
+    assert np.all(powers(speed=30.0) < 0.5 * base)
+    assert np.all(powers(load=0.75) < base)
+    np.testing.assert_allclose(powers(mileage=200000.0) / base, 0.83, rtol=0.01)  # not exact: the oil warms less
