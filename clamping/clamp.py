@@ -115,7 +115,7 @@ def _real(owner: str, field: str, value: Any, unit: str) -> float:
     """Coerce ``value`` to a finite float, refusing bools, strings, NaN, inf."""
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise ClampError(
-            f"{owner}: {field} = {_fmt(value)} is not a real number; "
+            f"{owner}: {field} = {_fmt(value)} is not a number; "
             f"allowed: a finite number [{unit}]"
         )
     out = float(value)
@@ -130,7 +130,7 @@ def _positive(owner: str, field: str, value: Any, unit: str) -> float:
     out = _real(owner, field, value, unit)
     if out <= 0.0:
         raise ClampError(
-            f"{owner}: {field} = {_fmt(value)} {unit} is not allowed; allowed: finite and > 0 [{unit}]"
+            f"{owner}: {field} = {_fmt(value)} {unit}; allowed: finite and > 0 {unit}"
         )
     return out
 
@@ -139,8 +139,8 @@ def _non_negative(owner: str, field: str, value: Any, unit: str, hint: str = "")
     out = _real(owner, field, value, unit)
     if out < 0.0:
         raise ClampError(
-            f"{owner}: {field} = {_fmt(value)} {unit} is not allowed; "
-            f"allowed: finite and >= 0 [{unit}]{hint}"
+            f"{owner}: {field} = {_fmt(value)} {unit}; "
+            f"allowed: finite and >= 0 {unit}{hint}"
         )
     return out
 
@@ -657,7 +657,7 @@ def validate_clamps(
     Raises
     ------
     ClampError
-        Listing every problem, each naming the clamps concerned: duplicate
+        Listing every problem (one line, joined by "; "), each naming the clamps concerned: duplicate
         names; a clamp on a part that is not there (target missing from
         ``part_extents``); a contact outside its part; two contacts that
         overlap on the same target by more than :data:`ABS_TOL_M` (touching
@@ -707,9 +707,14 @@ def validate_clamps(
             )
         z_lo, z_hi = c.interval()
         if z_lo < z_min - ABS_TOL_M or z_hi > z_max + ABS_TOL_M:
+            half = 0.5 * float(c.contact_length or 0.0)
+            lo_ok, hi_ok = z_min + half, z_max - half
+            allowed = (f"{_g(lo_ok)} <= position_m <= {_g(hi_ok)} m" if lo_ok <= hi_ok
+                       else f"contact_length_m <= {_g(z_max - z_min)} m")
             problems.append(
-                f"{c.owner}: contact [{z_lo!r}, {z_hi!r}] m is outside the {c.target!r} part's "
-                f"extent [{z_min!r}, {z_max!r}] m"
+                f"{c.owner}: position_m = {_g(c.position)} m with contact_length_m = {_g(c.contact_length)} m puts "
+                f"the contact at [{_g(z_lo)}, {_g(z_hi)}] m, outside the {c.target!r} part's extent "
+                f"[{_g(z_min)}, {_g(z_max)}] m; allowed: {allowed}"
             )
 
     for i, a in enumerate(clamps):
@@ -730,5 +735,10 @@ def validate_clamps(
                     f"by {overlap!r} m on {a.target!r}: two clamps claiming the same surface twice"
                 )
     if problems:
-        raise ClampError("invalid clamps:\n  " + "\n  ".join(problems))
+        raise ClampError("; ".join(problems))
     return clamps
+
+
+def _g(x) -> str:
+    """A length for a message: 6 significant digits, no float noise (``0.3875``, not ``0.38749999999999996``)."""
+    return f"{float(x):.6g}"

@@ -21,6 +21,8 @@ TOML has no null: an optional value is written by leaving its key out, and
 
 from __future__ import annotations
 
+import re
+
 from collections.abc import Mapping
 from typing import Any
 
@@ -94,9 +96,28 @@ def _check_keys(
         )
 
 
+# attribute of the Python objects -> key of the [[clamp]] table, for messages in the table's terms
+_CLAMP_FIELDS = {"position": "position_m", "contact_length": "contact_length_m",
+                 "contact_conductance": "contact_conductance_W_m2K", "contact_perimeter": "contact_perimeter_m",
+                 "contact_area_override": "contact_area_m2"}
+_FIXTURE_FIELDS = {"length": "length_m", "area": "area_m2", "conductivity": "conductivity_W_mK"}
+_MACHINE_FIELDS = {"T": "T_K", "heat_capacity": "heat_capacity_J_K", "hA_room": "hA_room_W_K",
+                   "T_initial": "T_initial_K"}
+_OWNER = re.compile(r"^(?:fixture(?: '[^']*')?|clamp '[^']*'|Clamp|FixturePath|MachineMass|MachineBoundary): ")
+
+
+def _in_table_terms(where: str, exc: ClampError, fields: dict, prefix: str = "") -> ClampError:
+    """``exc`` of a clamping object re-worded for a ``[[clamp]]`` table: its own owner prefix replaced by
+    ``where`` and its attribute names by the table's keys (``fixture: length = -0.1 m`` ->
+    ``clamp 'a': fixture.length_m = -0.1 m``)."""
+    msg = _OWNER.sub("", str(exc), count=1)
+    for attr in sorted(fields, key=len, reverse=True):
+        msg = re.sub(rf"(?<![\w.]){re.escape(attr)}(?= = | is missing| and )", prefix + fields[attr], msg)
+    return ClampError(f"{where}: {msg}")
+
+
 def _fixture_from_dict(where: str, d: Any) -> FixturePath:
-    where = f"{where}: fixture"
-    _check_keys(where, d, FIXTURE_KEYS, _FIXTURE_REQUIRED)
+    _check_keys(f"{where}: fixture", d, FIXTURE_KEYS, _FIXTURE_REQUIRED)
     try:
         return FixturePath(
             length=d["length_m"],
@@ -105,10 +126,11 @@ def _fixture_from_dict(where: str, d: Any) -> FixturePath:
             name=d.get("name", ""),
         )
     except ClampError as exc:
-        raise ClampError(f"{where}: {exc}") from None
+        raise _in_table_terms(where, exc, _FIXTURE_FIELDS, "fixture.") from None
 
 
 def _machine_from_dict(where: str, d: Any) -> Machine:
+    clamp_where = where
     where = f"{where}: machine"
     if not isinstance(d, Mapping):
         raise ClampError(f"{where}: expected a table (dict), got {d!r}")
@@ -133,7 +155,7 @@ def _machine_from_dict(where: str, d: Any) -> Machine:
             T_initial=d.get("T_initial_K"),
         )
     except ClampError as exc:
-        raise ClampError(f"{where}: {exc}") from None
+        raise _in_table_terms(clamp_where, exc, _MACHINE_FIELDS, "machine.") from None
 
 
 def clamp_from_dict(d: Mapping[str, Any]) -> Clamp:
@@ -188,17 +210,20 @@ def clamp_from_dict(d: Mapping[str, Any]) -> Clamp:
     kwargs: dict[str, Any] = {}
     if "contact_conductance_W_m2K" in d:
         kwargs["contact_conductance"] = d["contact_conductance_W_m2K"]
-    return Clamp(
-        name,  # type: ignore[arg-type]
-        target,
-        position=d.get("position_m"),
-        contact_length=d.get("contact_length_m"),
-        fixture=fixture,
-        machine=machine,
-        contact_perimeter=d.get("contact_perimeter_m"),
-        contact_area_override=d.get("contact_area_m2"),
-        **kwargs,
-    )
+    try:
+        return Clamp(
+            name,  # type: ignore[arg-type]
+            target,
+            position=d.get("position_m"),
+            contact_length=d.get("contact_length_m"),
+            fixture=fixture,
+            machine=machine,
+            contact_perimeter=d.get("contact_perimeter_m"),
+            contact_area_override=d.get("contact_area_m2"),
+            **kwargs,
+        )
+    except ClampError as exc:
+        raise _in_table_terms(where, exc, _CLAMP_FIELDS) from None
 
 
 def clamps_from_dicts(tables: Any) -> tuple[Clamp, ...]:
