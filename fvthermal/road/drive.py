@@ -90,6 +90,7 @@ class _Corner:
     sources: dict = field(default_factory=dict)
     stored: dict = field(default_factory=dict)
     boundaries: dict = field(default_factory=dict)
+    M0_build: object = None
     work: float = 0.0
     unrepresented: float = 0.0
     stats: dict = field(default_factory=dict)
@@ -220,6 +221,7 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
     wall0 = time.perf_counter()
     tree = load_vehicle_tree(None if isinstance(vehicle, dict) else vehicle, vehicle if isinstance(vehicle, dict) else None)
     damping, corner_d, drive_d = tree["damping"], tree["corner"], tree["drive"]
+    _check_options(damping, corner_d, drive_d)
     per_km = float(damping.get("degradation_per_km", 8.5e-5))
     k = check_drive_inputs(speed, load, mileage, duration, road, seed, per_km)
     if solver not in SOLVERS:
@@ -272,7 +274,7 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
         motion.set_limits(*_stroke(model))
         system = model.compile()
         T0 = np.full(system.n, float(model.T_initial))
-        corners.append(_Corner(name, c_cfg, model, motion, system, T0, system.M0.copy()))
+        corners.append(_Corner(name, c_cfg, model, motion, system, T0, system.M0.copy(), M0_build=system.M0))
     notes = []
     if not _kernel_compiled():
         notes.append("numba is not installed: the car ran as pure Python (pip install 'fvthermal[road]' for speed)")
@@ -285,9 +287,7 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
         t0, t1 = step0 * dt, (step0 + n) * dt
         forces = []
         for c in corners:
-            ix = c.model.volume_names
-            T_reb, T_com = c.T[ix.index("rco")], c.T[ix.index("bco")]
-            forces.append(damper_force_law(c.model, T_reb, T_com, mr))
+            forces.append(damper_force_law(c.model, *_force_temperatures(c.model, c.T), mr))
         tv = time.perf_counter()
         wm = sim.advance(z_road[:, 2 * step0: 2 * (step0 + n) + 1], forces)
         t_vehicle += time.perf_counter() - tv
@@ -340,6 +340,8 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
         step0 += n
         if progress:
             progress(t1, n_total * dt)
+    for c in corners:
+        c.system.M0 = c.M0_build  # the compiled model as built
     road_dec = max(1, int(round(0.01 / (0.5 * dt))))
     info = {
         "duration_s": n_total * dt, "steps": n_total, "step_s": dt, "window_s": n_win * dt, "seed": int(seed),
@@ -353,6 +355,45 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
     }
     return DriveResult(corners, spec, z_road[:, ::road_dec].copy(), np.arange(z_road.shape[1])[::road_dec] * 0.5 * dt,
                        np.asarray(power_bins_t), info)
+
+
+def _check_options(damping: dict, corner: dict, drive: dict) -> None:
+    """The vehicle file's [damping], [corner] and [drive] values: types and ranges, the key named."""
+    def num(sec, d, key, lo, hi=math.inf, lo_open=False):
+        if key not in d:
+            return
+        v = d[key]
+        ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v <= hi
+        ok = ok and (v > lo if lo_open else v >= lo)
+        if not ok:
+            rng = f"{'>' if lo_open else '>='} {lo}" + (f" and <= {hi}" if hi < math.inf else "")
+            raise ConfigError(f"{sec}.{key} = {v!r}: allowed: a number {rng}")
+
+    num("damping", damping, "off_fraction", 0.0, 1.0)
+    num("damping", damping, "control_period_s", 0.0, lo_open=True)
+    num("damping", damping, "degradation_per_km", 0.0)
+    num("corner", corner, "motion_ratio", 0.0, lo_open=True)
+    num("corner", corner, "stroke_offset_m", -math.inf)
+    num("corner", corner, "air_speed_factor", 0.0)
+    for key in ("step_s", "window_s", "thermal_step_s", "average_window_s"):
+        num("drive", drive, key, 0.0, lo_open=True)
+    for key in ("degradation_in_dynamics",):
+        if key in damping and not isinstance(damping[key], bool):
+            raise ConfigError(f"damping.{key} = {damping[key]!r}: allowed: true or false")
+    if "control" in damping and damping["control"] not in ("skyhook", "passive"):
+        raise ConfigError(f"damping.control = {damping['control']!r}: allowed: 'skyhook', 'passive'")
+
+
+def _force_temperatures(model, T) -> tuple:
+    """The oil temperatures [K] the force follows: rebound at the rebound chamber's, compression at the
+    compression chamber's (the upstream chambers, docs/model.md §5); a layout without ``rco``/``bco`` uses the
+    mean of its liquids for both."""
+    names = model.volume_names
+    if "rco" in names and "bco" in names:
+        return float(T[names.index("rco")]), float(T[names.index("bco")])
+    liq = [i for i, n in enumerate(names) if model.network.volumes[n].kind == "liquid"]
+    Tm = float(np.mean(np.asarray(T)[liq])) if liq else float(np.mean(T))
+    return Tm, Tm
 
 
 def _stroke(model) -> tuple:

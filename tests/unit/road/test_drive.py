@@ -118,3 +118,26 @@ def test_paper_mode_reproduces_the_papers_trends():
     assert np.all(powers(speed=30.0) < 0.5 * base)
     assert np.all(powers(load=0.75) < base)
     np.testing.assert_allclose(powers(mileage=200000.0) / base, 0.83, rtol=0.01)  # not exact: the oil warms less
+
+
+@pytest.mark.parametrize("tree, match", [
+    ({"damping": {"off_fraction": 1.5}}, r"damping.off_fraction = 1.5: allowed: a number >= 0.0 and <= 1.0"),
+    ({"damping": {"degradation_in_dynamics": "no"}}, r"damping.degradation_in_dynamics = 'no': allowed: true or false"),
+    ({"corner": {"motion_ratio": 0.0}}, r"corner.motion_ratio = 0.0: allowed: a number > 0.0"),
+    ({"drive": {"step_s": -1e-3}}, r"drive.step_s = -0.001"),
+    ({"damping": {"control": "semi"}}, r"damping.control = 'semi'"),
+])
+def test_bad_vehicle_options_are_refused(tree, match):
+    with pytest.raises(ConfigError, match=match):
+        run_drive(None, vehicle=tree, duration=1.0)
+
+
+def test_one_corner_can_carry_another_damper():
+    """Any damper at any corner: a damper with twice the force at the rear left takes more power there (though it moves less)."""
+    f = load_config().resolved()["force"]
+    stiff = load_config().with_overrides(**{"force.rebound_N": [2 * v for v in f["rebound_N"]],
+                                            "force.compression_N": [2 * v for v in f["compression_N"]]})
+    same = run_drive(None, duration=3.0, road="C", seed=9).summary()["dampers"]
+    mixed = run_drive(None, duration=3.0, road="C", seed=9, corner_configs={"rl": stiff}).summary()["dampers"]
+    assert mixed[2]["mean_power_W"] > 1.05 * same[2]["mean_power_W"]
+    assert abs(mixed[1]["mean_power_W"] / same[1]["mean_power_W"] - 1) < 0.2  # the front right barely notices
