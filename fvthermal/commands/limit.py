@@ -103,6 +103,10 @@ def run(args) -> int:
             print(f"  scale {c['scale']:.4f} (+{c['over_percent']:g} %): {c['note']}")
             continue
         crossed = {n: t for n, t in c["first_crossed_s"].items() if t is not None}
-        what = ", ".join(f"{n} crossed at {t:.0f} s" for n, t in crossed.items()) or f"no limit crossed in {c['duration_s']:g} s"
+        if c["over_percent"] == 0 and all(-c["margin_K"][n] <= found["tol_K"] for n in crossed):
+            what = (f"every limit kept within the tolerance (smallest margin over the history "
+                    f"{min(c['margin_K'].values()):+.3f} K)")
+        else:
+            what = ", ".join(f"{n} crossed at {t:.0f} s" for n, t in crossed.items()) or f"no limit crossed in {c['duration_s']:g} s"
         print(f"  transient at scale {c['scale']:.4f} (+{c['over_percent']:g} %): {what}")
     return 0

@@ -26,8 +26,8 @@ when a point failed).
 subdivision.rod, layout, test.segment[0].amplitudes_m[0], ...) or an alias
 (test.amplitude_scale, test.frequency_scale, force.scale); SPEC is a list
 a,b,c, a range lo:hi:n or lo:hi:n:log, or (with --lhs) a distribution
-normal(mu,sigma) or uniform(lo,hi). --grid (the default) runs every
-combination; --lhs N draws N Latin-hypercube points (--seed S).
+normal(mu,sigma) or uniform(lo,hi) (quote it in a shell). --grid (the
+default) runs every combination; --lhs N draws N Latin-hypercube points (--seed S).
 
 Locally the points run on a process pool (--jobs, default the cores); with
 --scheduler tcp://host:port on a Dask distributed cluster (pip install
@@ -36,7 +36,7 @@ Locally the points run on a process pool (--jobs, default the cores); with
 Examples:
   fvthermal sweep --param heat_transfer.fan_air_speed_m_s=0,2,5 --param subdivision.rod=3,6,12
   fvthermal sweep --param geometry.rod.d_m=0.018:0.026:5 --duration 3000 --out rod-study
-  fvthermal sweep --param oil.nu40_cSt=uniform(10,30) --param test.amplitude_scale=0.8:1.2:3 --lhs 50 --seed 1
+  fvthermal sweep --param 'oil.nu40_cSt=uniform(10,30)' --param test.amplitude_scale=0.8:1.2:3 --lhs 50 --seed 1
   fvthermal sweep --param subdivision.rod=3:96:6:log --scheduler tcp://10.0.0.5:8786 --out big --resume"""
 
 

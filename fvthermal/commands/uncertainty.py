@@ -26,9 +26,9 @@ close to linear. Writes uncertainty.json and bands.csv (kelvin) into --out, and
 with --plot uncertainty.png (°C).
 
 Examples:
-  fvthermal uncertainty --param heat_transfer.internal_C=normal(0.023,0.003) \\
-      --param heat_transfer.external_C=normal(0.664,0.08) --samples 40 --plot
-  fvthermal uncertainty --param heat_transfer.contact_resistance_m2K_W=uniform(0,2e-4) --method linear --json"""
+  fvthermal uncertainty --param 'heat_transfer.scale.external=normal(1,0.15)' \\
+      --param 'heat_transfer.contact_resistance_m2K_W=uniform(0,2e-4)' --samples 40 --plot
+  fvthermal uncertainty --param 'oil.nu40_cSt=normal(15,1)' --method linear --json"""
 
 
 def add_arguments(parser) -> None:

@@ -30,8 +30,9 @@ Keys of a limit:
 
 Temperatures are the solver's: for ``periodic`` and ``periodic-steady`` the
 period means, not the peaks within a stroke cycle (the gas swings by tens of
-kelvin within a cycle of the reference test; see docs/model.md §9 on the
-averaging).
+kelvin within a cycle of the reference test; docs/model.md §8 describes the
+period averaging); with a resolved solver they are the instantaneous values at the
+saved output times.
 
 :func:`limit_report` gives, for a run, each limit's margin [K] (``max_K``
 minus the highest temperature over the history; negative when exceeded) and the
@@ -328,9 +329,11 @@ def crossing_runs(cfg, found: dict, over_percent=(0.0, 5.0, 10.0, 20.0), duratio
     and above it: ``scale = found["scale"] * (1 + p/100)`` for each ``p`` in ``over_percent``.
 
     Each entry: ``{over_percent, scale, duration_s, first_crossed_s: {limit: t or None}, margin_K: {limit: m}}``
-    (or ``note`` when the wave does not fit the stroke). At the answer itself (``p = 0``) no limit should be
-    crossed: its steady state is below every limit, and it approaches it from below; above it, the binding
-    limit is crossed after ``first_crossed_s`` s. ``duration`` defaults to 10 times the configured test.
+    (or ``note`` when the wave does not fit the stroke). At the answer itself (``p = 0``) the steady state is
+    within ``tol_K`` below the binding limit; the transient approaches it and may touch the limit by the
+    BDF2 steps' overshoot of a few hundredths of a kelvin (``margin_K`` says by how much; it is within the
+    tolerance). Above it the binding limit is crossed after ``first_crossed_s`` s. ``duration`` defaults to
+    10 times the configured test.
     """
     from ..damper.model import build_model
     from ..damper.run import run_model

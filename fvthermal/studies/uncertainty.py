@@ -229,12 +229,14 @@ def plot_bands(result: dict, path, title: str | None = None):
                         color=line.get_color(), alpha=0.22, lw=0)
     ax.set_xlabel("time [min]")
     ax.set_ylabel("temperature [°C]")
+    import textwrap
+
     what = "Latin hypercube, N = %d" % result["samples"] if result["method"] == "lhs" else "linearised"
     top = ", ".join(f"{r['key']} {100 * r['share']:.0f} %" for r in result["ranking_overall"][:3])
-    ax.set_title(title or "Probe temperatures: mean and 5–95 % band", fontsize=11)
-    ax.text(0.01, 0.98, f"{what}; band driven by {top}", transform=ax.transAxes, va="top", fontsize=8)
+    note = textwrap.fill(f"{what}; the band at the end is driven by {top}", 95)
+    ax.set_title((title or "Probe temperatures: mean and 5–95 % band") + "\n" + note, fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right")
+    ax.legend(loc="lower right", title="mean (line), 5–95 % (band)", title_fontsize=8, fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
