@@ -386,11 +386,12 @@ def _check_options(damping: dict, corner: dict, drive: dict) -> None:
 
 def _force_temperatures(model, T) -> tuple:
     """The oil temperatures [K] the force follows: rebound at the rebound chamber's, compression at the
-    compression chamber's (the upstream chambers, docs/model.md §5); a layout without ``rco``/``bco`` uses the
-    mean of its liquids for both."""
+    compression chamber's (the upstream chambers, docs/model.md §5): ``rco`` and ``bco`` (twin-tube) or ``cco``
+    (monotube); a layout without them uses the mean of its liquids for both."""
     names = model.volume_names
-    if "rco" in names and "bco" in names:
-        return float(T[names.index("rco")]), float(T[names.index("bco")])
+    comp = "bco" if "bco" in names else "cco"
+    if "rco" in names and comp in names:
+        return float(T[names.index("rco")]), float(T[names.index(comp)])
     liq = [i for i, n in enumerate(names) if model.network.volumes[n].kind == "liquid"]
     Tm = float(np.mean(np.asarray(T)[liq])) if liq else float(np.mean(T))
     return Tm, Tm
