@@ -86,6 +86,6 @@ def run(args) -> int:
         else:
             print(f"heat through {b}: {v / 1e3:.1f} kJ" + (f" (mean {w:.2f} W)" if w is not None else ""))
     print()
-    print("without clamps: " + energy_line(report["energy_without"]).replace("Energy: ", ""))
-    print("with clamps:    " + energy_line(report["energy_with"]).replace("Energy: ", ""))
+    print("without clamps: " + energy_line(report["energy_without"], clamps=False).replace("Energy: ", ""))
+    print("with clamps:    " + energy_line(report["energy_with"], clamps=False).replace("Energy: ", ""))
     return 0

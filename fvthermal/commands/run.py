@@ -80,7 +80,7 @@ def probe_table(result, rows: int = 12) -> str:
     return "\n".join(lines)
 
 
-def energy_line(e: dict) -> str:
+def energy_line(e: dict, clamps: bool = True) -> str:
     """``Energy: input ..., stored ... (damper ..., machines ...), to amb ..., to clamp.x ..., residual ...``."""
     kj = lambda v: f"{v / 1e3:.1f} kJ"  # noqa: E731
     stored = f"stored {kj(e['stored_J'])}"
@@ -89,8 +89,9 @@ def energy_line(e: dict) -> str:
     parts = [f"input {kj(e['input_J'])}", stored]
     parts += [f"to {b} {kj(v)}" for b, v in e["boundaries_J"].items()]
     line = "Energy: " + ", ".join(parts) + f", residual {e['residual']:.1e}"
-    if e.get("clamps_J"):
-        line += "\nHeat through the clamps: " + ", ".join(f"{c} {kj(v)}" for c, v in e["clamps_J"].items())
+    if clamps and e.get("clamps_J"):
+        line += "\nHeat through the clamps: " + ", ".join(f"{c} {'not recorded' if v is None else kj(v)}"
+                                                          for c, v in e["clamps_J"].items())
     return line
 
 
