@@ -342,6 +342,11 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
             progress(t1, n_total * dt)
     for c in corners:
         c.system.M0 = c.M0_build  # the compiled model as built
+        if c.lift_off_steps:
+            notes.append(f"{c.name}: the tyre left the road for {c.lift_off_steps * dt:.3g} s (the force clipped at lift-off)")
+        if c.beyond_steps:
+            notes.append(f"{c.name}: the tyre was compressed beyond the polynomial's range (tyre.linear_below_m) for "
+                         f"{c.beyond_steps * dt:.3g} s (continued linearly)")
     road_dec = max(1, int(round(0.01 / (0.5 * dt))))
     info = {
         "duration_s": n_total * dt, "steps": n_total, "step_s": dt, "window_s": n_win * dt, "seed": int(seed),
