@@ -132,6 +132,7 @@ def _refine_level(payload):
         "rod_probes_s_m": rod_probes,
         "wall_s": res.solution.stats.wall_s,
         "residual": res.solution.ledger.residual,
+        "t_end_s": float(res.solution.t[-1]),
     }
 
 
