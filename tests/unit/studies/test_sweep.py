@@ -116,3 +116,46 @@ def test_an_unreachable_scheduler_is_a_clear_error_within_seconds(short_cfg, tmp
         run_sweep(short_cfg, parse_params(PARAMS), out=tmp_path / "s", scheduler="tcp://127.0.0.1:9", connect_timeout=1.0)
     assert time.perf_counter() - t0 < 10.0
     assert not (tmp_path / "s").exists()  # nothing started, nothing written
+
+
+def test_sampled_values_outside_a_keys_range_are_failed_points(short_cfg, tmp_path):
+    # a normal fan speed around 0.2 m/s draws negative speeds, which the configuration refuses: those points
+    # fail with the key named, the others run
+    summary = run_sweep(short_cfg, parse_params(["heat_transfer.fan_air_speed_m_s=normal(0.2,1)"]), out=tmp_path / "l",
+                        method="lhs", n=4, seed=0, jobs=1)
+    rows = _table(tmp_path / "l")
+    speeds = [float(r["heat_transfer.fan_air_speed_m_s"]) for r in rows]
+    assert len(rows) == 4 and any(v < 0 for v in speeds) and any(v >= 0 for v in speeds)
+    for r, v in zip(rows, speeds):
+        assert r["status"] == ("failed" if v < 0 else "ok")
+        if v < 0:
+            assert "heat_transfer.fan_air_speed_m_s" in r["error"]
+    assert summary["failed"] == sum(v < 0 for v in speeds)
+
+
+def test_a_sweep_killed_by_a_signal_resumes_to_the_same_table(short_cfg, tmp_path):
+    """A real kill (SIGKILL of the CLI process after its first point), then --resume."""
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    args = ["sweep", "--param", "heat_transfer.fan_air_speed_m_s=0,3,6", "--solver", "implicit", "--duration", "10",
+            "--jobs", "1", "--quiet"]
+    killed = tmp_path / "killed"
+    proc = subprocess.Popen([sys.executable, "-c", "import sys; from fvthermal.cli import main; sys.exit(main(sys.argv[1:]))",
+                             *args, "--out", str(killed)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    lines = killed / "points.jsonl"
+    t0 = time.perf_counter()
+    while not (lines.exists() and lines.read_text().count("\n") >= 1) and proc.poll() is None and time.perf_counter() - t0 < 60:
+        time.sleep(0.02)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    done = len(read_points(lines))
+    assert 1 <= done < 3  # killed midway
+    from fvthermal.cli import main
+
+    assert main([*args, "--out", str(killed), "--resume", "--json"]) == 0
+    assert main([*args, "--out", str(tmp_path / "whole"), "--json"]) == 0
+    assert _table(killed) == _table(tmp_path / "whole")
+    assert len(lines.read_text().splitlines()) == 3
