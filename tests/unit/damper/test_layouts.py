@@ -118,3 +118,26 @@ def test_cli_refuses_a_bad_layout_in_one_line(tmp_path, capsys):
     assert main(["run", "--layout", str(f), "--quiet", "--out", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and re.search(r"method 'fan'", err[0]) and not (tmp_path / "r").exists()
+
+
+@pytest.mark.parametrize("layout", ["twintube", "monotube"])
+def test_equations_document_lists_volumes_paths_rules_and_compiles(tmp_path, layout, capsys):
+    import shutil
+    import subprocess
+
+    doc = tmp_path / "eq.tex"
+    assert main(["equations", "--layout", layout, "--format", "latex", "--document", str(doc)]) == 0
+    text = doc.read_text()
+    model = build_model(load_config().with_overrides(layout=layout))
+    for v in model.volume_names:
+        assert "% " + v in text  # each volume's equation
+    for p in model.network.paths:
+        assert p.replace("_", r"\_") in text  # each path's row
+    assert "overlap([" in text and "(constant)" in text and r"\frac{Nu\,k}{D_h}" in text
+    engine = shutil.which("pdflatex")
+    if engine is None:
+        pytest.skip("no LaTeX engine installed: the document is written, not compiled")
+    run = subprocess.run([engine, "-interaction=nonstopmode", "-halt-on-error", doc.name], cwd=tmp_path,
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stdout[-2000:]
+    assert (tmp_path / "eq.pdf").stat().st_size > 1000
