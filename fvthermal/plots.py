@@ -195,12 +195,13 @@ def check_measured_csv(path, probes=None) -> tuple:
             raise ValueError(f"measured data {p}: column {h!r} repeats {base!r}; allowed: one column per probe")
         seen.add(base)
         col_of[base] = j
-    for k, tk in enumerate(t):
+    for k, tk in enumerate(t.tolist()):
         line = data[k][0]
         if not math.isfinite(tk) or tk < 0:
             raise ValueError(f"measured data {p}:{line}: time_s = {tk!r}; allowed: a finite time >= 0 s")
         if k and not tk > t[k - 1]:
-            raise ValueError(f"measured data {p}:{line}: time_s = {tk!r} after {t[k - 1]!r}; allowed: strictly increasing times")
+            raise ValueError(f"measured data {p}:{line}: time_s = {tk!r} after {float(t[k - 1])!r}; "
+                             f"allowed: strictly increasing times")
     for name, T_C in temps.items():
         j = col_of[name]
         col = header[j]
