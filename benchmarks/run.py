@@ -76,8 +76,11 @@ MODES = {
         scaling_N=(10, 100, 1000, 10_000, 100_000), scaling_span=6000.0,
         scaling_bdf_max_N=100, scaling_bdf_span=30.0,
         same_physics_N=(1000, 10_000), same_physics_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8),
-        fit_range=(1000, 100_000),
-        budgets=dict(reference=4800.0, explicit=2400.0, implicit=3000.0, bdf=1200.0, scaling_case=2400.0, same_physics=1200.0),
+        fit_range=(1000, 100_000), memory_guard=True, scaling_alt_samples=1024, scaling_alt_N=(1000, 10_000, 100_000),
+        signal_span=300.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
+        chain_tols=(1e-2, 1e-3, 1e-4, 1e-5), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), synth_steps=20000,
+        budgets=dict(reference=4800.0, explicit=2400.0, implicit=3000.0, bdf=1200.0, scaling_case=2400.0, same_physics=1200.0,
+                     signal=600.0, chain=300.0),
     ),
     "quick": dict(
         baseline_span=60.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=15.0, bdf_span=15.0,
@@ -85,8 +88,11 @@ MODES = {
         scaling_N=(10, 100, 1000), scaling_span=300.0,
         scaling_bdf_max_N=100, scaling_bdf_span=3.0,
         same_physics_N=(1000,), same_physics_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7),
-        fit_range=(100, 1000),
-        budgets=dict(reference=120.0, explicit=120.0, implicit=120.0, bdf=120.0, scaling_case=120.0, same_physics=120.0),
+        fit_range=(100, 1000), memory_guard=True, scaling_alt_samples=1024, scaling_alt_N=(1000,),
+        signal_span=30.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
+        chain_tols=(1e-2, 1e-3, 1e-4), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6), synth_steps=5000,
+        budgets=dict(reference=120.0, explicit=120.0, implicit=120.0, bdf=120.0, scaling_case=120.0, same_physics=120.0,
+                     signal=60.0, chain=60.0),
     ),
     "smoke": dict(
         baseline_span=20.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=15.0, bdf_span=1.0,
@@ -94,8 +100,11 @@ MODES = {
         scaling_N=(10, 100), scaling_span=60.0,
         scaling_bdf_max_N=10, scaling_bdf_span=0.5,
         same_physics_N=(100,), same_physics_rtols=(1e-3, 1e-5),
-        fit_range=(10, 100),
-        budgets=dict(reference=None, explicit=None, implicit=None, bdf=None, scaling_case=None, same_physics=None),
+        fit_range=(10, 100), memory_guard=False, scaling_alt_samples=512, scaling_alt_N=(100,),
+        signal_span=4.0, signal_window=1.0, chain_N=50, chain_span=600.0,
+        chain_tols=(1e-2,), chain_rtols=(1e-3, 1e-5), synth_steps=200,
+        budgets=dict(reference=None, explicit=None, implicit=None, bdf=None, scaling_case=None, same_physics=None,
+                     signal=None, chain=None),
     ),
 }
 
@@ -105,6 +114,10 @@ TARGETS = {
     "growth_exponent_max": 1.1,  # wall ~ n^p from 1e3 to 1e5 volumes
     "build_s_max": 5.0,  # build + compile of the 1e5 network
     "per_volume_step_vs_tridiagonal_max": 3.0,  # ns per volume-step at 1e5 / ns per unknown of solve_banded
+    "signal_realtime_min": 100.0,  # windowed averaging of a recorded signal: simulated s per wall s
+    "signal_max_dev_K": 0.1,  # ... within this of the resolved run (window means, every probe)
+    "chain_ratio_min": 3.0,  # pyrc_chain: scipy BDF wall / ours at matched accuracy
+    "explicit_engine_us_max": 25.0,  # explicit Euler, engine share per step, 17 volumes (synthetic signal)
 }
 
 BDF_OPTS = dict(method="BDF", rtol=1e-6, atol=1e-4, max_step=0.02)  # run_model's "bdf", max_step resolves 10 Hz
@@ -497,10 +510,10 @@ class _TimedMean:
     def __enter__(self):
         orig = type(self.system).coefficients_mean.__get__(self.system)
 
-        def timed(ts, T):
+        def timed(ts, T, **kw):
             t0 = time.perf_counter()
             try:
-                return orig(ts, T)
+                return orig(ts, T, **kw)
             finally:
                 self.s += time.perf_counter() - t0
                 self.calls += 1
@@ -613,87 +626,168 @@ def same_physics(model, system, span, rtols, budget):
     return out
 
 
-def bench_scaling(mode: dict, report: dict):
-    span = float(mode["scaling_span"])
-    budgets = mode["budgets"]
-    rows, same, breakdown = [], [], None
-    for N in mode["scaling_N"]:
-        _log(f"scaling: rod N = {N}: build + compile")
-        gc.collect()
-        try:
-            with time_budget(budgets["scaling_case"], f"N = {N}"):
-                t0 = time.perf_counter()
-                model = _model(n_rod=N, duration=span)
-                system = model.compile()
-                build_s = time.perf_counter() - t0
-                n = system.n
-                _log(f"scaling: N = {N} ({n} volumes, built in {build_s:.2f} s): periodic over {span:g} s")
-                timer = _TimedMean(system)
-                with timer:
-                    res = run_model(model, "periodic")
-        except BudgetExceeded as exc:
-            rows.append({"n_rod": N, "n_volumes": None, "solver": "periodic", "wall_s": None, "build_s": None,
-                         "ns_per_volume_step": None, "skipped": str(exc), "peak_rss_MB": _peak_rss_MB()})
-            _log(f"scaling: N = {N} skipped: {exc}")
-            model = system = res = None
-            gc.collect()
-            continue
-        st = res.solution.stats
-        rows.append({"n_rod": N, "n_volumes": n, "solver": "periodic", "wall_s": float(st.wall_s), "build_s": build_s,
-                     "ns_per_volume_step": float(st.wall_s) / (st.steps * n) * 1e9, "steps": int(st.steps),
-                     "averagings": int(st.extra.get("averagings", 0)), "averaging_s": timer.s,
-                     "lu_decompositions": int(st.factorizations), "newton_iterations": int(st.newton_iterations),
-                     "n_paths": int(system.n_exchange), "span_s": span, "extrapolated": False, "peak_rss_MB": _peak_rss_MB()})
-        # solve_ivp BDF on the same (resolved) network
-        if N <= mode["scaling_bdf_max_N"]:
-            Sb = min(float(mode["scaling_bdf_span"]), span)
-            _log(f"scaling: N = {N}: solve_ivp BDF over {Sb:g} s")
-            try:
-                with time_budget(budgets["bdf"], f"solve_ivp BDF at N = {N}"):
-                    bsol, nsteps = _solve_ivp_damper(system, (0.0, Sb), model.T_initial, np.array([0.0, Sb]))
-                w = bsol.stats.wall_s
-                rows.append({"n_rod": N, "n_volumes": n, "solver": "solve_ivp BDF", "wall_s": w * span / Sb, "build_s": build_s,
-                             "ns_per_volume_step": (w / (nsteps * n) * 1e9) if nsteps else None, "steps": nsteps,
-                             "extrapolated": Sb < span, "span_s": Sb, "measured_wall_s": float(w),
-                             "rhs_evaluations": int(bsol.stats.rhs_evaluations),
-                             "jacobian_evaluations": int(bsol.stats.extra.get("njev", 0)),
-                             "note": f"resolved (max_step 0.02 s); measured on {Sb:g} s, wall scaled by {span / Sb:g}" if Sb < span else ""})
-            except BudgetExceeded as exc:
-                rows.append({"n_rod": N, "n_volumes": n, "solver": "solve_ivp BDF", "wall_s": None, "build_s": build_s,
-                             "ns_per_volume_step": None, "skipped": str(exc)})
-        else:
-            prev = [r for r in rows if r["solver"] == "solve_ivp BDF" and r.get("wall_s")]
-            est = ""
-            if prev:
-                p = prev[-1]
-                est = (f"; at {p['n_volumes']} volumes it needs ~{_duration(p['wall_s'])} for the {span:g} s test, and its cost "
-                       "grows at least linearly with the volumes (the Jacobian is estimated by finite differences and the "
-                       "chamber and ledger rows couple every volume, so each estimate costs ~n rhs evaluations)")
-            rows.append({"n_rod": N, "n_volumes": n, "solver": "solve_ivp BDF", "wall_s": None, "build_s": build_s,
-                         "ns_per_volume_step": None, "skipped": f"not run above N = {mode['scaling_bdf_max_N']}: resolving the "
-                                                                f"10 Hz forcing needs >= {span / 0.02:.0f} steps{est}"})
-        if N in mode["same_physics_N"]:
-            same.append(same_physics(model, system, span, mode["same_physics_rtols"], budgets["same_physics"]))
-        if N == max(mode["scaling_N"]):
-            breakdown = cost_breakdown(model, system, res)
+def _mem_total_bytes():
+    try:
+        with open("/proc/meminfo", encoding="utf-8") as fh:
+            for line in fh:
+                if line.startswith("MemTotal:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return None
+
+
+@contextlib.contextmanager
+def memory_limit(limit_bytes):
+    """Cap the address space (RLIMIT_AS) so that a case too big for the machine raises MemoryError, not the OOM killer."""
+    try:
+        import resource
+    except ImportError:  # pragma: no cover - non-POSIX
+        yield None
+        return
+    if not limit_bytes:
+        yield None
+        return
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    new = int(limit_bytes) if hard == resource.RLIM_INFINITY else min(int(limit_bytes), hard)
+    resource.setrlimit(resource.RLIMIT_AS, (new, hard))
+    try:
+        yield new
+    finally:
+        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
+
+
+def _periodic_case(N, span, budget, samples=None, label="periodic"):
+    """Build the damper with an N-volume rod and run the default periodic solver; returns (row, model, system, result, timer)."""
+    over = {} if samples is None else {"solver.samples_per_period": int(samples)}
+    _log(f"scaling: rod N = {N}{'' if samples is None else f', {samples} samples'}: build + compile")
+    gc.collect()
+    row = {"n_rod": N, "n_volumes": None, "solver": label, "wall_s": None, "build_s": None, "ns_per_volume_step": None}
+    model = system = res = None
+    try:
+        with time_budget(budget, f"N = {N} ({label})"):
+            t0 = time.perf_counter()
+            cfg = load_config().with_overrides(**{"subdivision.rod": int(N), "test.duration_s": float(span), **over})
+            model = build_model(cfg)
+            system = model.compile()
+            row["build_s"] = time.perf_counter() - t0
+            row["n_volumes"] = n = system.n
+            row["samples"] = solver_defaults(model)["samples"]
+            _log(f"scaling: N = {N} ({n} volumes, built in {row['build_s']:.2f} s): {label} over {span:g} s")
+            timer = _TimedMean(system)
+            with timer:
+                res = run_model(model, "periodic")
+    except (BudgetExceeded, MemoryError) as exc:
+        why = str(exc) if isinstance(exc, BudgetExceeded) else (
+            f"MemoryError: the run needs more memory than the {_gb(_current_as_limit())} GB the benchmark allows "
+            f"(machine: {_gb(_mem_total_bytes())} GB)")
+        row.update(skipped=why, peak_rss_MB=_peak_rss_MB())
+        _log(f"scaling: N = {N} ({label}) skipped: {why}")
+        del exc
         model = system = res = None
         gc.collect()
-    report["scaling"] = rows
-    report["scaling_info"] = {"span_s": span, "note": "wall_s of the periodic rows: the solver's own wall time of the whole test; "
-                                                      "ns_per_volume_step = wall_s / (steps x n_volumes)"}
-    report["same_physics"] = same
-    report["cost_breakdown"] = breakdown
-    # growth exponent
-    lo, hi = mode["fit_range"]
-    pts = [(r["n_volumes"], r["wall_s"]) for r in rows
-           if r["solver"] == "periodic" and r.get("wall_s") and lo <= r["n_rod"] <= hi]
-    fit = {"range_N": [lo, hi], "points": len(pts)}
+        return row, None, None, None, None
+    st = res.solution.stats
+    row.update({"wall_s": float(st.wall_s), "ns_per_volume_step": float(st.wall_s) / (st.steps * n) * 1e9, "steps": int(st.steps),
+                "averagings": int(st.extra.get("averagings", 0)), "averaging_s": timer.s,
+                "lu_decompositions": int(st.factorizations), "newton_iterations": int(st.newton_iterations),
+                "ns_per_volume_newton_iteration_excl_averaging": (float(st.wall_s) - timer.s) / max(1, st.newton_iterations) / n * 1e9,
+                "n_paths": int(system.n_exchange), "span_s": span, "extrapolated": False, "peak_rss_MB": _peak_rss_MB()})
+    return row, model, system, res, timer
+
+
+def _gb(b):
+    return None if not b else round(b / 2**30, 1)
+
+
+def _current_as_limit():
+    try:
+        import resource
+
+        soft = resource.getrlimit(resource.RLIMIT_AS)[0]
+        return None if soft == resource.RLIM_INFINITY else soft
+    except ImportError:  # pragma: no cover
+        return None
+
+
+def _fit(rows, label, lo, hi):
+    pts = [(r["n_volumes"], r["wall_s"]) for r in rows if r["solver"] == label and r.get("wall_s") and lo <= r["n_rod"] <= hi]
+    fit = {"series": label, "range_N": [lo, hi], "points": len(pts), "n_volumes": [p[0] for p in pts]}
     if len(pts) >= 2:
         x, y = np.log([p[0] for p in pts]), np.log([p[1] for p in pts])
         fit["exponent"] = float(np.polyfit(x, y, 1)[0])
         if len(pts) > 2:
             fit["exponent_last_decade"] = float((y[-1] - y[-2]) / (x[-1] - x[-2]))
-    report["growth"] = fit
+    return fit
+
+
+def bench_scaling(mode: dict, report: dict, mem_limit=None):
+    span = float(mode["scaling_span"])
+    budgets = mode["budgets"]
+    rows, same, breakdown = [], [], None
+    alt = mode.get("scaling_alt_samples")
+    alt_label = f"periodic-{alt}" if alt else None
+    total = _mem_total_bytes()
+    limit = mem_limit if mem_limit is not None else (int(0.9 * total) if (total and mode.get("memory_guard")) else None)
+    with memory_limit(limit) as applied:
+        for N in mode["scaling_N"]:
+            row, model, system, res, timer = _periodic_case(N, span, budgets["scaling_case"])
+            rows.append(row)
+            n = row["n_volumes"]
+            # solve_ivp BDF on the same (resolved) network
+            if system is not None and N <= mode["scaling_bdf_max_N"]:
+                Sb = min(float(mode["scaling_bdf_span"]), span)
+                _log(f"scaling: N = {N}: solve_ivp BDF over {Sb:g} s")
+                try:
+                    with time_budget(budgets["bdf"], f"solve_ivp BDF at N = {N}"):
+                        bsol, nsteps = _solve_ivp_damper(system, (0.0, Sb), model.T_initial, np.array([0.0, Sb]))
+                    w = bsol.stats.wall_s
+                    rows.append({"n_rod": N, "n_volumes": n, "solver": "solve_ivp BDF", "wall_s": w * span / Sb, "build_s": row["build_s"],
+                                 "ns_per_volume_step": (w / (nsteps * n) * 1e9) if nsteps else None, "steps": nsteps,
+                                 "extrapolated": Sb < span, "span_s": Sb, "measured_wall_s": float(w),
+                                 "rhs_evaluations": int(bsol.stats.rhs_evaluations),
+                                 "jacobian_evaluations": int(bsol.stats.extra.get("njev", 0)),
+                                 "note": f"resolved (max_step 0.02 s); measured on {Sb:g} s, wall scaled by {span / Sb:g}" if Sb < span else ""})
+                except BudgetExceeded as exc:
+                    rows.append({"n_rod": N, "n_volumes": n, "solver": "solve_ivp BDF", "wall_s": None, "build_s": row["build_s"],
+                                 "ns_per_volume_step": None, "skipped": str(exc)})
+            elif N > mode["scaling_bdf_max_N"]:
+                prev = [r for r in rows if r["solver"] == "solve_ivp BDF" and r.get("wall_s")]
+                est = ""
+                if prev:
+                    p = prev[-1]
+                    est = (f"; at {p['n_volumes']} volumes it needs ~{_duration(p['wall_s'])} for the {span:g} s test, and its cost "
+                           "grows at least linearly with the volumes (the Jacobian is estimated by finite differences and the "
+                           "chamber and ledger rows couple every volume, so each estimate costs ~n rhs evaluations)")
+                rows.append({"n_rod": N, "n_volumes": n, "solver": "solve_ivp BDF", "wall_s": None, "build_s": row["build_s"],
+                             "ns_per_volume_step": None, "skipped": f"not run above N = {mode['scaling_bdf_max_N']}: resolving the "
+                                                                    f"10 Hz forcing needs >= {span / 0.02:.0f} steps{est}"})
+            if system is not None and N in mode["same_physics_N"]:
+                same.append(same_physics(model, system, span, mode["same_physics_rtols"], budgets["same_physics"]))
+            if system is not None and N == max(mode["scaling_N"]):
+                breakdown = cost_breakdown(model, system, res)
+            model = system = res = timer = None
+            gc.collect()
+            # the same networks with fewer averaging samples (the default before it became 2048)
+            if alt and N in mode.get("scaling_alt_N", ()):
+                arow, model, system, res, timer = _periodic_case(N, span, budgets["scaling_case"], samples=alt, label=alt_label)
+                rows.append(arow)
+                if system is not None and breakdown is None and N == max(mode["scaling_N"]):
+                    breakdown = cost_breakdown(model, system, res)
+                model = system = res = timer = None
+                gc.collect()
+    report["scaling"] = rows
+    report["scaling_info"] = {"span_s": span, "memory_limit_GB": _gb(applied) if limit else None, "machine_memory_GB": _gb(total),
+                              "note": "wall_s of the periodic rows: the solver's own wall time of the whole test; "
+                                      "ns_per_volume_step = wall_s / (steps x n_volumes)"
+                                      + (f"; rows '{alt_label}' rerun the default solver with solver.samples_per_period = {alt}"
+                                         if alt else "")}
+    report["same_physics"] = same
+    report["cost_breakdown"] = breakdown
+    lo, hi = mode["fit_range"]
+    report["growth"] = _fit(rows, "periodic", lo, hi)
+    if alt:
+        report["growth_alt"] = _fit(rows, alt_label, lo, hi)
 
 
 def cost_breakdown(model, system, res):
@@ -790,6 +884,179 @@ def bench_tridiagonal(n: int, repeats: int = 5) -> dict:
 
 
 # ---------------------------------------------------------------------------- targets
+# ---------------------------------------------------------------------------- 3. recorded signal: resolved vs windowed
+def recorded_displacement(model, span, dt=1e-3):
+    """A non-periodic 1-ms displacement inside the damper's stroke: body (1.2 Hz), an incommensurate one, wheel hop (9.7 Hz)."""
+    lo, hi = model.excitation.x_range()
+    mid, amp = 0.5 * (lo + hi), 0.45 * (hi - lo)
+    phi = (1 + 5**0.5) / 2
+    t = np.arange(0.0, span + 2.0 + 1e-9, dt)
+    x = mid + amp * (0.5 * np.sin(2 * np.pi * 1.2 * t) + 0.3 * np.sin(2 * np.pi * 1.2 * phi * t + 0.5)
+                     + 0.2 * np.sin(2 * np.pi * 9.7 * t + 1.0))
+    return t, x
+
+
+def bench_resolved_signal(mode: dict, report: dict):
+    """The 17-volume damper driven by a recorded (non-periodic) 1-ms signal: resolved explicit Euler vs windowed averaging."""
+    from fvthermal.excitation import RecordedSignal
+    from fvthermal.windowed import solve_windowed_averaged, windowed_error_estimate
+
+    span, W = float(mode["signal_span"]), float(mode["signal_window"])
+    out = {"span_s": span, "window_s": W, "signal_dt_s": 1e-3, "rows": []}
+    try:
+        with time_budget(mode["budgets"]["signal"], "recorded signal"):
+            base = _model(duration=span)
+            t, x = recorded_displacement(base, span)
+            model = build_model(load_config().with_overrides(**{"test.duration_s": span}), excitation=RecordedSignal(t, x))
+            system = model.compile()
+            T0 = model.T_initial
+            t_out = _grid(0.0, span, min(W, span / 4))
+            dd = 0.01
+            _log(f"resolved signal: explicit Euler dt = {dd} s over {span:g} s (the resolved reference)")
+            res = sv.solve_explicit(system, (0.0, span + W), T0, dd, _grid(0.0, span + W, dd), save_heat_rates=False)
+            _log(f"resolved signal: windowed averaging, window {W:g} s, {int(W / 1e-3)} samples")
+            win = solve_windowed_averaged(system, (0.0, span), T0, t_out, window_s=W, samples_per_window=int(round(W / 1e-3)),
+                                          save_heat_rates=False)
+            times = t_out[t_out >= W - 1e-9]
+            ref_c = window_means(res.t, res.T, times, W, "centred")
+            c_win = compare(model, times, _rows_at(win.t, win.T, times), ref_c)
+            out["rows"].append({"solver": "explicit (resolved)", "wall_s": float(res.stats.wall_s), "steps": int(res.stats.steps),
+                                "realtime_factor": (span + W) / float(res.stats.wall_s), "max_dev_K": 0.0, "reference": True})
+            out["rows"].append({"solver": "windowed", "wall_s": float(win.stats.wall_s), "steps": int(win.stats.steps),
+                                "realtime_factor": span / float(win.stats.wall_s), "max_dev_K": c_win["max_dev_K"],
+                                "windows_evaluated": int(win.stats.extra["windows_evaluated"]), "detail": c_win,
+                                "speedup_vs_resolved": float(res.stats.wall_s) * span / (span + W) / float(win.stats.wall_s)})
+            tk = float(times[len(times) // 2])
+            est = windowed_error_estimate(system, tk, win.at(tk), window_s=W, samples_per_window=int(round(W / 1e-3)), dt=dd)
+            out["error_estimate"] = {"t_s": tk, "max_abs_K": est["max_abs_K"], "max_volume": est["max_volume"],
+                                     "probes_K": model.read_probes(np.abs(est["dT_K"]))}
+            out["compared"] = "window means centred on each output time (resolved) against the windowed state"
+    except BudgetExceeded as exc:
+        out["skipped"] = str(exc)
+    report["resolved_signal"] = out
+
+
+# ---------------------------------------------------------------------------- 4. a rod chain built as an engine network
+def rod_chain(N, *, L=1.0, k=50.0, A=1e-4, rho_c=3.8e6, h=10.0, perimeter=0.01, T_amb=293.15, q=2.0):
+    """PyRC's rod chain: N solids in series, each convecting to ambient, a heater at one end (SI)."""
+    import fvthermal as fv
+
+    net = fv.Network("rod chain")
+    dx = L / N
+    for i in range(N):
+        net.add(fv.Solid(f"n{i}", C=rho_c * A * dx))
+    net.add(fv.Boundary("amb", T_amb))
+    for i in range(N - 1):
+        net.add(fv.Conduction(f"k{i}", f"n{i}", f"n{i + 1}", G=k * A / dx))
+    for i in range(N):
+        net.add(fv.Convection(f"h{i}", f"n{i}", "amb", h=h, area=perimeter * dx))
+    net.add(fv.Source("heater", "n0", Q=q))
+    return net
+
+
+def bench_pyrc_chain(mode: dict, report: dict):
+    """Ours (BDF2, LTE step control, banded LU) against scipy's solve_ivp BDF on the same chain, setup included."""
+    import scipy.sparse as sps
+    from scipy.integrate import solve_ivp
+
+    N, span = int(mode["chain_N"]), float(mode["chain_span"])
+    out = {"n_volumes": N, "span_s": span, "ours": [], "solve_ivp": [], "matched": None,
+           "error_metric": "max |T - T_tight| over the output times and all volumes [K]; T_tight: solve_ivp BDF rtol 1e-10"}
+    t_eval = np.linspace(0.0, span, 61)
+    try:
+        with time_budget(mode["budgets"]["chain"], "pyrc chain"):
+            def scipy_run(rtol, atol=1e-8):
+                t0 = time.perf_counter()
+                s = rod_chain(N).compile()
+                T0 = np.full(s.n, 293.15)
+                coefs = s.coefficients(0.0, T0)
+                C = s.M0 * s.c0
+                J = (sps.diags(1.0 / C) @ s.jacobian(coefs, s.extended(0.0, T0))).tocsc()
+
+                def rhs(t, T):
+                    return s.energy_rate(coefs, s.extended(t, T))[0] / C
+
+                r = solve_ivp(rhs, (0.0, span), T0, method="BDF", t_eval=t_eval, rtol=rtol, atol=atol, jac=J)
+                return r, time.perf_counter() - t0
+
+            tight, tight_w = scipy_run(1e-10, 1e-10)
+            ref = tight.y.T
+            out["tight_reference"] = {"wall_s": tight_w, "rhs_evaluations": int(tight.nfev)}
+            for tol in mode["chain_tols"]:
+                t0 = time.perf_counter()
+                s = rod_chain(N).compile()
+                sol = sv.solve_implicit(s, (0.0, span), 293.15, 1.0, t_eval, error_tol_K=tol, save_heat_rates=False)
+                w = time.perf_counter() - t0
+                out["ours"].append({"error_tol_K": tol, "wall_s": w, "steps": int(sol.stats.steps),
+                                    "lu_decompositions": int(sol.stats.factorizations),
+                                    "newton_iterations": int(sol.stats.newton_iterations),
+                                    "max_err_K": float(np.max(np.abs(sol.T - ref)))})
+            for rtol in mode["chain_rtols"]:
+                r, w = scipy_run(rtol)
+                out["solve_ivp"].append({"rtol": rtol, "atol": 1e-8, "wall_s": w, "rhs_evaluations": int(r.nfev),
+                                         "lu_decompositions": int(r.nlu), "max_err_K": float(np.max(np.abs(r.y.T - ref)))})
+            # matched accuracy: for each of our runs, the cheapest scipy run at least as accurate
+            best = None
+            for o in out["ours"]:
+                ok = [r for r in out["solve_ivp"] if r["max_err_K"] <= o["max_err_K"]]
+                if ok:
+                    r = min(ok, key=lambda r: r["wall_s"])
+                    ratio = r["wall_s"] / o["wall_s"]
+                    if best is None or ratio > best["wall_ratio_ivp_over_ours"]:
+                        best = {"ours": o, "solve_ivp": r, "wall_ratio_ivp_over_ours": ratio}
+            out["matched"] = best
+    except BudgetExceeded as exc:
+        out["skipped"] = str(exc)
+    report["pyrc_chain"] = out
+
+
+def bench_explicit_engine(mode: dict, report: dict):
+    """The explicit Euler's engine share per step: a 17-volume network shaped like the damper with a cheap synthetic signal."""
+    import fvthermal as fv
+
+    rng = np.random.default_rng(0)
+    net = fv.Network("synthetic 17")
+    liq = ["l0", "l1", "l2"]
+    for nm in liq:
+        net.add(fv.Liquid(nm, mass0=0.1, c0=1900.0, c1=3.0))
+    sol = [f"s{i}" for i in range(13)]
+    for nm in sol:
+        net.add(fv.Solid(nm, C=float(rng.uniform(50, 500))))
+    net.add(fv.Gas("gas", mass=1e-3, cv=743.0, R=296.8, volume=1e-4))
+    net.add(fv.Boundary("amb", 300.0))
+    pairs = [(liq[i % 3], sol[i]) for i in range(13)] + [(sol[i], sol[i + 1]) for i in range(12)] + [(x, "amb") for x in sol[-4:]]
+    size = 2 * len(pairs) + 3
+    base = rng.uniform(0.5, 2.0, size)
+    base[size - 3] = 2e-3  # the stream's mass flow [kg/s]
+    w = 2 * np.pi * 10.0
+
+    def f(t, T):
+        return base * (1.0 + 0.5 * np.sin(w * np.asarray(t, float))[..., None])
+
+    g = fv.SignalGroup("signal", f, size, vectorized_time=True)
+    for i, (a, b) in enumerate(pairs):
+        net.add(fv.Convection(f"p{i}", a, b, h=g[2 * i], area=g[2 * i + 1]))
+    net.add(fv.Conduction("gas-l0", "gas", "l0", G=0.05))
+    net.add(fv.Advection("stream", "l0", "l1", mdot=g[size - 3]))
+    net.add(fv.Source("q0", "l0", Q=g[size - 2]))
+    net.add(fv.Source("q1", "l1", Q=g[size - 1]))
+    s = net.compile()
+    nsteps = int(mode["synth_steps"])
+    span = nsteps * 0.01
+    t0 = time.perf_counter()
+    for _ in range(nsteps):
+        f(0.1, None)
+    sig_us = (time.perf_counter() - t0) / nsteps * 1e6
+    res = {}
+    for path in ("kernel", "reference"):
+        r = sv.solve_explicit(s, (0.0, span), 300.0, 0.01, np.linspace(0.0, span, 11), save_heat_rates=False, _path=path)
+        res[path] = r.stats.wall_s / nsteps * 1e6
+    report["explicit_engine"] = {"n_volumes": s.n, "n_paths": s.n_exchange, "steps": nsteps, "us_per_step": res["kernel"],
+                                 "us_per_step_reference_loop": res["reference"], "signal_us_per_call": sig_us,
+                                 "engine_us_per_step": res["kernel"] - sig_us,
+                                 "note": "stability checked at every step; the damper's own signal function comes on top"}
+
+
 def evaluate_targets(report: dict, mode_name: str) -> list:
     out = []
     full = mode_name == "full"
@@ -801,25 +1068,55 @@ def evaluate_targets(report: dict, mode_name: str) -> list:
                     "binding": full})
         out.append({"target": "default solver: every probe within 0.05 K of the reference (whole history)", "value": p["max_dev_K"],
                     "limit": TARGETS["default_max_dev_K"], "met": p["max_dev_K"] <= TARGETS["default_max_dev_K"], "binding": full})
-    g = report.get("growth", {})
-    if "exponent" in g:
-        out.append({"target": f"growth exponent of wall time, N = {g['range_N'][0]:g}..{g['range_N'][1]:g}", "value": g["exponent"],
-                    "limit": TARGETS["growth_exponent_max"], "met": g["exponent"] <= TARGETS["growth_exponent_max"],
-                    "binding": full and g["points"] >= 3})
-    per_rows = [r for r in report.get("scaling", []) if r["solver"] == "periodic"]
-    big = max(per_rows, key=lambda r: r["n_rod"]) if per_rows else None
-    if big is not None and big.get("build_s") is not None:
-        out.append({"target": f"build + compile of the N = {big['n_rod']} network < 5 s", "value": big["build_s"],
-                    "limit": TARGETS["build_s_max"], "met": big["build_s"] < TARGETS["build_s_max"],
-                    "binding": full and big["n_rod"] == 100_000})
+    for key in ("growth", "growth_alt"):
+        g = report.get(key) or {}
+        if "exponent" in g:
+            full_range = g["points"] >= 3
+            out.append({"target": f"growth exponent of wall time ({g['series']}), volumes {min(g['n_volumes'])}..{max(g['n_volumes'])}",
+                        "value": g["exponent"], "limit": TARGETS["growth_exponent_max"],
+                        "met": g["exponent"] <= TARGETS["growth_exponent_max"], "binding": full and full_range,
+                        "detail": "" if full_range else "fewer than 3 sizes ran: not the 1e3..1e5 fit"})
+    rows = report.get("scaling", [])
+    nmax = max((r["n_rod"] for r in rows), default=None)
+    built = [r for r in rows if r["n_rod"] == nmax and r.get("build_s") is not None and r["solver"].startswith("periodic")]
+    if built:
+        b_s = built[0]["build_s"]
+        out.append({"target": f"build + compile of the N = {nmax} network < 5 s", "value": b_s, "limit": TARGETS["build_s_max"],
+                    "met": b_s < TARGETS["build_s_max"], "binding": full and nmax == 100_000})
+    rs = report.get("resolved_signal") or {}
+    wrow = next((r for r in rs.get("rows", []) if r["solver"] == "windowed"), None)
+    if wrow:
+        out.append({"target": "recorded signal, 17 volumes: windowed >= 100x real time", "value": wrow["realtime_factor"],
+                    "limit": TARGETS["signal_realtime_min"], "met": wrow["realtime_factor"] >= TARGETS["signal_realtime_min"],
+                    "binding": full})
+        out.append({"target": "recorded signal: windowed within 0.1 K of resolved (every probe, window means)", "value": wrow["max_dev_K"],
+                    "limit": TARGETS["signal_max_dev_K"], "met": wrow["max_dev_K"] <= TARGETS["signal_max_dev_K"], "binding": full})
+    pc = (report.get("pyrc_chain") or {}).get("matched")
+    if pc:
+        out.append({"target": "rod chain N = 1000: scipy BDF / ours at matched accuracy >= 3", "value": pc["wall_ratio_ivp_over_ours"],
+                    "limit": TARGETS["chain_ratio_min"], "met": pc["wall_ratio_ivp_over_ours"] >= TARGETS["chain_ratio_min"],
+                    "binding": full})
+    ee = report.get("explicit_engine")
+    if ee:
+        out.append({"target": "explicit Euler, 17 volumes: engine share <= 25 us/step", "value": ee["engine_us_per_step"],
+                    "limit": TARGETS["explicit_engine_us_max"], "met": ee["engine_us_per_step"] <= TARGETS["explicit_engine_us_max"],
+                    "binding": full})
     tri = report.get("tridiagonal")
-    if big is not None and big.get("ns_per_volume_step") and tri:
-        ratio = big["ns_per_volume_step"] / tri["solve_banded_ns_per_unknown"]
-        out.append({"target": f"time per step per volume at N = {big['n_rod']} within 3x of a tridiagonal solve of that size",
+    for r in [r for r in rows if r["n_rod"] == nmax and r["solver"].startswith("periodic")]:
+        if not tri:
+            break
+        if not r.get("ns_per_volume_step"):
+            out.append({"target": f"time per step per volume at N = {nmax} ({r['solver']}) within 3x of a tridiagonal solve",
+                        "value": None, "limit": TARGETS["per_volume_step_vs_tridiagonal_max"], "met": False,
+                        "binding": full and nmax == 100_000, "detail": "not measured: " + str(r.get("skipped"))})
+            continue
+        ratio = r["ns_per_volume_step"] / tri["solve_banded_ns_per_unknown"]
+        out.append({"target": f"time per step per volume at N = {nmax} ({r['solver']}) within 3x of a tridiagonal solve",
                     "value": ratio, "limit": TARGETS["per_volume_step_vs_tridiagonal_max"],
-                    "met": ratio <= TARGETS["per_volume_step_vs_tridiagonal_max"], "binding": full and big["n_rod"] == 100_000,
-                    "detail": f"{big['ns_per_volume_step']:.0f} ns per volume-step vs {tri['solve_banded_ns_per_unknown']:.1f} ns "
-                              f"per unknown (solve_banded)"})
+                    "met": ratio <= TARGETS["per_volume_step_vs_tridiagonal_max"], "binding": full and nmax == 100_000,
+                    "detail": f"{r['ns_per_volume_step']:.0f} ns per volume-step vs {tri['solve_banded_ns_per_unknown']:.1f} ns "
+                              f"per unknown (solve_banded); excluding the averaging, "
+                              f"{r['ns_per_volume_newton_iteration_excl_averaging']:.0f} ns per volume per Newton iteration"})
     return out
 
 
@@ -897,15 +1194,17 @@ def render(doc: dict) -> str:
                 notes.append(f"extrapolated from {r['span_s']:g} s")
             if r.get("skipped"):
                 notes.append("SKIPPED: " + r["skipped"][:150] + ("..." if len(r["skipped"]) > 150 else ""))
-            if r.get("solver") == "periodic" and r.get("averaging_s") is not None and r.get("wall_s"):
-                notes.append(f"averaging {100 * r['averaging_s'] / r['wall_s']:.0f}% of wall; peak RSS {r.get('peak_rss_MB')} MB")
+            if r.get("solver", "").startswith("periodic") and r.get("averaging_s") is not None and r.get("wall_s"):
+                notes.append(f"{r.get('samples')} samples; averaging {100 * r['averaging_s'] / r['wall_s']:.0f}% of wall; "
+                             f"process peak RSS {r.get('peak_rss_MB')} MB")
             L.append(f"  {_f(r.get('n_volumes'), '{:d}'):>10}  {r['solver']:<15}{_f(r.get('wall_s'), '{:.3f}'):>10}"
                      f"{_f(r.get('build_s'), '{:.3f}'):>9}{_f(r.get('steps'), '{:d}'):>8}{_f(r.get('ns_per_volume_step'), '{:.0f}'):>13}"
                      f"{_f(r.get('averagings'), '{:d}'):>11}  {'; '.join(notes)}")
-        g = doc.get("growth", {})
-        if "exponent" in g:
-            L.append(f"  growth exponent of wall time (periodic), N = {g['range_N'][0]:g}..{g['range_N'][1]:g}: {g['exponent']:.3f}"
-                     + (f" (last decade {g['exponent_last_decade']:.3f})" if "exponent_last_decade" in g else ""))
+        for key in ("growth", "growth_alt"):
+            g = doc.get(key) or {}
+            if "exponent" in g:
+                L.append(f"  growth exponent of wall time ({g.get('series', 'periodic')}), volumes {min(g['n_volumes'])}..{max(g['n_volumes'])}: "
+                         f"{g['exponent']:.3f}" + (f" (last decade {g['exponent_last_decade']:.3f})" if "exponent_last_decade" in g else ""))
         tri = doc.get("tridiagonal")
         if tri:
             L.append(f"  tridiagonal, n = {tri['n']}: solve_banded {tri['solve_banded_ns_per_unknown']:.1f} ns/unknown"
@@ -933,12 +1232,42 @@ def render(doc: dict) -> str:
                          f"{mt['stepping_ratio_ivp_over_ours']:.2f} (excluding the averaging)")
             else:
                 L.append(f"    {sp.get('note', '')}")
+    rs = doc.get("resolved_signal")
+    if rs:
+        L.append("")
+        L.append(f"recorded signal (17 volumes, {rs['span_s']:g} s of a 1-ms signal, window {rs['window_s']:g} s):")
+        if rs.get("skipped"):
+            L.append(f"  SKIPPED: {rs['skipped']}")
+        for r in rs.get("rows", []):
+            L.append(f"  {r['solver']:<20} wall {r['wall_s']:.3f} s, {r['steps']} steps, {r['realtime_factor']:.0f}x real time, "
+                     f"max probe dev {r['max_dev_K']:.3f} K")
+        if rs.get("error_estimate"):
+            e = rs["error_estimate"]
+            L.append(f"  windowed error estimate at t = {e['t_s']:g} s: max {e['max_abs_K']:.3f} K ({e['max_volume']})")
+    pc = doc.get("pyrc_chain")
+    if pc:
+        L.append("")
+        L.append(f"rod chain (engine network, N = {pc['n_volumes']}, {pc['span_s']:g} s, setup included):")
+        if pc.get("skipped"):
+            L.append(f"  SKIPPED: {pc['skipped']}")
+        for o in pc.get("ours", []):
+            L.append(f"  ours tol {o['error_tol_K']:.0e} K : wall {o['wall_s']:.3f} s, {o['steps']} steps, err {o['max_err_K']:.2e} K")
+        for r in pc.get("solve_ivp", []):
+            L.append(f"  solve_ivp rtol {r['rtol']:.0e}: wall {r['wall_s']:.3f} s, {r['rhs_evaluations']} rhs, err {r['max_err_K']:.2e} K")
+        m = pc.get("matched")
+        if m:
+            L.append(f"  matched: scipy / ours = {m['wall_ratio_ivp_over_ours']:.2f}")
+    ee = doc.get("explicit_engine")
+    if ee:
+        L.append("")
+        L.append(f"explicit Euler engine share ({ee['n_volumes']} volumes, synthetic signal): {ee['us_per_step']:.1f} us/step "
+                 f"(signal {ee['signal_us_per_call']:.1f} us; reference loop {ee['us_per_step_reference_loop']:.1f} us/step)")
     tg = doc.get("targets")
     if tg:
         L.append("")
         L.append("targets (printed, not asserted" + ("" if doc.get("mode") == "full" else "; this is not the full benchmark") + "):")
         for t in tg:
-            L.append(f"  [{'met   ' if t['met'] else 'MISSED'}] {t['target']}: {t['value']:.4g} (limit {t['limit']:g})"
+            L.append(f"  [{'met   ' if t['met'] else 'MISSED'}] {t['target']}: {_f(t['value'], '{:.4g}')} (limit {t['limit']:g})"
                      + (f" -- {t['detail']}" if t.get("detail") else ""))
     return "\n".join(L)
 
@@ -959,7 +1288,10 @@ def _jsonable(x):
     return x
 
 
-def run(mode_name: str = "full", sections=("baseline", "scaling"), partial_out=None) -> dict:
+SECTIONS = ("baseline", "scaling", "resolved_signal", "pyrc_chain", "explicit_engine")
+
+
+def run(mode_name: str = "full", sections=SECTIONS, partial_out=None, mem_limit=None) -> dict:
     """Run the sections of a mode; with ``partial_out`` the document so far is written there after each section."""
     mode = MODES[mode_name]
     doc = {"schema": SCHEMA_VERSION, "mode": mode_name, "machine": machine_info(), "targets_definition": TARGETS, "complete": False}
@@ -973,11 +1305,17 @@ def run(mode_name: str = "full", sections=("baseline", "scaling"), partial_out=N
         bench_baseline(mode, doc)
         checkpoint()
     if "scaling" in sections:
-        bench_scaling(mode, doc)
+        bench_scaling(mode, doc, mem_limit=mem_limit)
         checkpoint()
         biggest = max((r["n_volumes"] for r in doc["scaling"] if r.get("n_volumes")), default=1000)
         _log(f"tridiagonal solve, n = {biggest}")
         doc["tridiagonal"] = bench_tridiagonal(int(biggest))
+    for name, fn in (("resolved_signal", bench_resolved_signal), ("pyrc_chain", bench_pyrc_chain),
+                     ("explicit_engine", bench_explicit_engine)):
+        if name in sections:
+            _log(f"section {name}")
+            fn(mode, doc)
+            checkpoint()
     doc["targets"] = evaluate_targets(doc, mode_name)
     doc["total_wall_s"] = time.perf_counter() - t0
     try:
@@ -996,8 +1334,10 @@ def main(argv=None):
     g.add_argument("--smoke", action="store_true", help="tiny version for the CI import test (a few seconds)")
     ap.add_argument("--json", action="store_true", help="print one JSON document instead of the table")
     ap.add_argument("--out", metavar="FILE", help="also write the JSON document to FILE")
-    ap.add_argument("--sections", default="baseline,scaling", help="comma-separated subset of: baseline, scaling")
+    ap.add_argument("--sections", default=",".join(SECTIONS), help=f"comma-separated subset of: {', '.join(SECTIONS)}")
     ap.add_argument("--from-json", metavar="FILE", help="print the table of a saved JSON document and exit")
+    ap.add_argument("--mem-limit-GB", type=float, default=None,
+                    help="address-space cap of the scaling cases (default: 90%% of the machine's memory in the full and quick modes)")
     a = ap.parse_args(argv)
     if a.from_json:
         doc = json.loads(Path(a.from_json).read_text(encoding="utf-8"))
@@ -1005,10 +1345,10 @@ def main(argv=None):
         return doc
     mode = "quick" if a.quick else "smoke" if a.smoke else "full"
     sections = tuple(s.strip() for s in a.sections.split(",") if s.strip())
-    bad = set(sections) - {"baseline", "scaling"}
+    bad = set(sections) - set(SECTIONS)
     if bad:
-        ap.error(f"--sections: unknown {sorted(bad)}; allowed: baseline, scaling")
-    doc = run(mode, sections, partial_out=a.out)
+        ap.error(f"--sections: unknown {sorted(bad)}; allowed: {', '.join(SECTIONS)}")
+    doc = run(mode, sections, partial_out=a.out, mem_limit=None if a.mem_limit_GB is None else int(a.mem_limit_GB * 2**30))
     text = json.dumps(doc, indent=1)
     if a.out:
         Path(a.out).write_text(text + "\n", encoding="utf-8")

@@ -316,6 +316,12 @@ class CompiledNetwork:
         self._j_which = np.concatenate(jwhich) if nexch else np.zeros(0, np.int64)
         self._j_path = np.concatenate(jpath) if nexch else np.zeros(0, np.int64)
         self.nnz = pattern.nnz
+        # bandwidth of the pattern in the volume order (a chain numbered along itself is tridiagonal)
+        pcol = np.repeat(np.arange(n), np.diff(pattern.indptr))
+        off = pattern.indices - pcol
+        self.band = (int(max(0, off.max())) if len(off) else 0, int(max(0, -off.min())) if len(off) else 0)  # (kl, ku)
+        kl, ku = self.band
+        self._band_flat = (kl + ku + off) * n + pcol  # position of each pattern entry in LAPACK's (2kl+ku+1, n) storage
         # the Jacobian's diagonal from (dQ/dT_a, dQ/dT_b) of every path: one small operator (dense for small networks)
         ia, ib = np.flatnonzero(A < n), np.flatnonzero(B < n)
         dop = sps.csr_matrix((np.concatenate([-np.ones(len(ia)), np.ones(len(ib))]),
@@ -585,6 +591,10 @@ class CompiledNetwork:
 
     def jacobian(self, coefs: Coefs, Tx) -> sps.csc_matrix:
         """Sparse ``d(dE/dt)/dT`` [W/K] from the templates' symbolic derivatives."""
+        return sps.csc_matrix((self.jacobian_data(coefs, Tx), self._pat_indices, self._pat_indptr), shape=(self.n, self.n))
+
+    def jacobian_data(self, coefs: Coefs, Tx) -> np.ndarray:
+        """The Jacobian's values in the fixed CSC pattern (``_pat_indices``, ``_pat_indptr``); diagonal at ``_j_diagpos``."""
         dq = np.empty((2, self.n_exchange))
         for k in _EXCHANGE:
             s = self.kind_slices[k]
@@ -597,7 +607,7 @@ class CompiledNetwork:
         if len(self.gas_idx):
             m, R, V, Vd = coefs.gas
             np.add.at(data, self._j_diagpos[self.gas_idx], -m * R * Vd / V)
-        return sps.csc_matrix((data, self._pat_indices, self._pat_indptr), shape=(self.n, self.n))
+        return data
 
     def jacobian_diagonal_sum(self, coefs: Coefs, Tx) -> np.ndarray:
         """|d(dE_i/dt)/dT_i| per volume: the explicit stability measure.

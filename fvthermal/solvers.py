@@ -576,7 +576,38 @@ class LinearSolver:
             except RuntimeError as exc:
                 raise SolverError(f"sparse LU failed ({exc}): the system matrix is singular") from None
 
+    def factor_pattern(self, system: CompiledNetwork, data: np.ndarray):
+        """Factorise the matrix given by its values in the system's fixed Jacobian pattern.
+
+        Banded networks (a chain numbered along itself: ``system.band`` small)
+        go to LAPACK's banded LU (``gbtrf``, O(n b^2)), small ones to dense LU,
+        the rest to ``splu``; no sparse matrix arithmetic is done.
+        """
+        n = system.n
+        kl, ku = system.band
+        if n > 64 and kl + ku <= 8:
+            from scipy.linalg import lapack
+
+            self.factorizations += 1
+            ab = np.zeros((2 * kl + ku + 1, n))
+            ab.flat[system._band_flat] = data
+            lu, piv, info = lapack.dgbtrf(ab, kl, ku)
+            if info != 0:
+                raise SolverError(f"banded LU failed (info = {info}): the system matrix is singular")
+            self._band = (lu, piv, kl, ku)
+            self._dense = None
+            self.lu = None
+            return
+        self._band = None
+        self.factor(sps.csc_matrix((data, system._pat_indices, system._pat_indptr), shape=(n, n)))
+
     def solve(self, b):
+        if getattr(self, "_band", None) is not None:
+            from scipy.linalg import lapack
+
+            lu, piv, kl, ku = self._band
+            x, info = lapack.dgbtrs(lu, kl, ku, b, piv)
+            return x
         if self._dense is not None:
             import scipy.linalg as sla
 
@@ -585,7 +616,7 @@ class LinearSolver:
 
     @property
     def ready(self):
-        return self.lu is not None or self._dense is not None
+        return self.lu is not None or self._dense is not None or getattr(self, "_band", None) is not None
 
 
 # ---------------------------------------------------------------- implicit
@@ -614,6 +645,7 @@ def solve_implicit(
     method: Literal["backward_euler", "bdf2"] = "bdf2",
     coefficients: Literal["lagged", "newton"] = "lagged",
     max_dT: float | None = None,
+    error_tol_K: float | None = None,
     dt_min: float | None = None,
     dt_max: float | None = None,
     newton_tol: float = 1e-9,
@@ -644,6 +676,14 @@ def solve_implicit(
     step whose Newton iteration fails is retried at a quarter, then the step
     returns to ``dt``).
 
+    With ``error_tol_K`` [K] the step is controlled by an estimate of the
+    local truncation error instead (or as well, with ``max_dT``): the
+    difference between the new temperatures and their quadratic extrapolation
+    from the three previous steps, times the BDF2/predictor error-constant
+    ratio 2/11 (backward Euler: linear extrapolation, times 1/2), must stay
+    below ``error_tol_K`` in every volume; a step above it is rejected, and
+    the next step is ``h (0.9 tol / err)^(1/(p+1))``, at most doubled.
+
     ``reuse_lu`` keeps the LU factors across steps while the modified Newton
     iteration still contracts fast (default: for networks above 200 volumes,
     where factorising costs more than a few extra iterations); otherwise the
@@ -669,6 +709,8 @@ def solve_implicit(
         raise SolverError(f"implicit: t_span={t_span!r}, allowed: t_end > t_start")
     if max_dT is not None and not max_dT > 0:
         raise SolverError(f"implicit: max_dT={max_dT!r} K, allowed: > 0")
+    if error_tol_K is not None and not (np.isfinite(error_tol_K) and error_tol_K > 0):
+        raise SolverError(f"implicit: error_tol_K={error_tol_K!r} K, allowed: finite > 0")
     coef_fn = _coef_fn or system.coefficients
     T = _initial(system, T0)
     M = system.M0.copy() if _masses is None else np.asarray(_masses, float).copy()
@@ -689,7 +731,9 @@ def solve_implicit(
     transfer_where = np.ones(len(system.a["advection"]), bool) if _transfer is not None else None
     m_cur = transfer(t0, T) if transfer is not None else None
     m_prev = None
-    ladder = dt if max_dT is not None else None  # adaptive steps are dt * 2^(k/4)
+    adaptive = max_dT is not None or error_tol_K is not None
+    ladder = dt if adaptive else None  # adaptive steps are dt * 2^(k/4)
+    hist_T = []  # (t, T) of the last accepted states, for the error estimate's predictor
     coefs = coef_fn(t0, T) if _coef_interval is None else _coef_interval(t0, t0 + min(dt, t1 - t0), T)
     Tx = system.extended(t0, T)
     dE, Q = system.energy_rate(coefs, Tx)
@@ -765,9 +809,9 @@ def solve_implicit(
                 lus[ckey] = entry
                 lin = entry[0]
             if fresh or need_refactor:
-                J = system.jacobian(coefs, Tx)
-                A = sps.diags(Mn * system.specific_heat(Tk)) - bh * J
-                lin.factor(A.tocsc())
+                Ad = -bh * system.jacobian_data(coefs, Tx)
+                Ad[system._j_diagpos] += Mn * system.specific_heat(Tk)
+                lin.factor_pattern(system, Ad)
                 nfact[0] += 1
                 fresh = False
             delta = -lin.solve(F)
@@ -801,6 +845,25 @@ def solve_implicit(
             stats.rejected += 1
             h = max(h * max(0.2, 0.9 * max_dT / dTmax), dt_min)
             continue
+        err_ratio = None
+        if error_tol_K is not None:
+            pts = hist_T[-3:] if method == "bdf2" else hist_T[-2:]
+            need = 3 if method == "bdf2" else 2
+            if len(pts) >= need:
+                # Lagrange extrapolation of the previous states to tn
+                Tp = np.zeros_like(Tk)
+                for i, (ti, Ti) in enumerate(pts):
+                    li = 1.0
+                    for j, (tj, _) in enumerate(pts):
+                        if j != i:
+                            li *= (tn - tj) / (ti - tj)
+                    Tp = Tp + li * Ti
+                const = 2.0 / 11.0 if method == "bdf2" else 0.5
+                err_ratio = const * float(np.max(np.abs(Tk - Tp))) / error_tol_K
+                if err_ratio > 1.0 and h > dt_min * 1.0001:
+                    stats.rejected += 1
+                    h = max(h * max(0.2, 0.9 * err_ratio ** (-1.0 / need)), dt_min)
+                    continue
         Lr = _ledger_rates(system, coefs, Q, Tk)
         new = _Hist(system.energy(Mn, Tk), Mn.copy(), histL + bh * Lr)
         prev, cur = cur, new
@@ -808,12 +871,23 @@ def solve_implicit(
             m_prev, m_cur = m_cur, m_new
         T_prev = T
         h_prev = h
+        if not hist_T:
+            hist_T.append((t, T))
         T, M, t = Tk, Mn, tn
+        hist_T.append((t, T))
+        if len(hist_T) > 3:
+            hist_T.pop(0)
         stats.steps += 1
         rec.push(t, T, M, Q, coefs.source)
         prog(t)
-        if max_dT is not None:
-            h = min(dt_max, max(dt_min, h * min(2.0, max(0.2, 0.9 * max_dT / max(dTmax, 1e-300)))))
+        if adaptive:
+            grow = 2.0
+            if max_dT is not None:
+                grow = min(grow, max(0.2, 0.9 * max_dT / max(dTmax, 1e-300)))
+            if error_tol_K is not None and err_ratio is not None:
+                p1 = 3 if method == "bdf2" else 2
+                grow = min(grow, max(0.2, 0.9 * max(err_ratio, 1e-12) ** (-1.0 / p1)))
+            h = min(dt_max, max(dt_min, h * grow))
             if method == "bdf2" and h_prev and h / h_prev > 2.0:
                 h = 2.0 * h_prev
         else:

@@ -68,8 +68,12 @@ class WindowAverager:
     ``t_start``.
     """
 
-    def __init__(self, system: CompiledNetwork, t_start: float, window_s: float, samples_per_window: int):
+    def __init__(self, system: CompiledNetwork, t_start: float, window_s: float, samples_per_window: int,
+                 reaverage_dT: float = 0.0, max_cached: int = 64):
         _check_window(window_s, samples_per_window)
+        self.reaverage_dT = float(reaverage_dT)
+        self._cache = {}  # window -> (T, Coefs): a window's own mean, reused while T moved less than reaverage_dT
+        self._max_cached = int(max_cached)
         self.system = system
         self.t0 = float(t_start)
         self.W = float(window_s)
@@ -105,6 +109,8 @@ class WindowAverager:
             js, ov = js[:1], np.ones(1)
         else:
             js, ov = js[keep], ov[keep]
+        if self.reaverage_dT > 0:
+            return self._interval_cached(js, ov, np.asarray(T, float))
         ts = np.concatenate([self.window_samples(int(j)) for j in js])
         w = np.repeat(ov / ov.sum() / self.S, self.S)
         want = not self._exact and len(self.system.a["advection"]) > 0
@@ -116,6 +122,28 @@ class WindowAverager:
         self.evaluations += 1
         self.windows_evaluated += len(js)
         return coefs
+
+    def _interval_cached(self, js, ov, T):
+        """Overlap-weighted combination of per-window means, each reused while T moved < reaverage_dT."""
+        want = not self._exact and len(self.system.a["advection"]) > 0
+        parts = []
+        for j in js:
+            j = int(j)
+            hit = self._cache.get(j)
+            if hit is None or float(np.max(np.abs(T - hit[0]))) > self.reaverage_dT:
+                c = self.system.coefficients_mean(self.window_samples(j), T, want_mdot=want)
+                if want:
+                    self._store_window_flow(j, c.samples["mdot"])
+                hit = (T.copy(), c)
+                self._cache.pop(j, None)
+                while len(self._cache) >= self._max_cached:
+                    self._cache.pop(next(iter(self._cache)))
+                self._cache[j] = hit
+                self.windows_evaluated += 1
+            parts.append(hit[1])
+        self.evaluations += 1
+        w = ov / ov.sum()
+        return parts[0] if len(parts) == 1 else _combine(parts, w)
 
     def _store_window_flow(self, j: int, mdot_samples: np.ndarray):
         """Integrate a window's sampled flows (midpoint rule) once: m at its samples and at the next window's start."""
@@ -162,6 +190,25 @@ class WindowAverager:
         return np.concatenate(vals).mean(axis=0)
 
 
+def _combine(parts, w):
+    """Weighted sum of averaged coefficient sets (the same network): the mean over the union of their samples."""
+    from .compiled import Coefs
+
+    first = parts[0]
+    ex = {}
+    for k, vals in first.exchange.items():
+        if k == "advection":
+            mp = sum(wi * c.exchange[k][0] for c, wi in zip(parts, w))
+            mn = sum(wi * c.exchange[k][1] for c, wi in zip(parts, w))
+            ex[k] = (mp, mn) + tuple(vals[2:])
+        else:
+            ex[k] = (sum(wi * c.exchange[k][0] for c, wi in zip(parts, w)),) + tuple(vals[1:])
+    src = sum(wi * c.source for c, wi in zip(parts, w))
+    gas = first.gas[:3] + (sum(wi * c.gas[3] for c, wi in zip(parts, w)),)
+    mdot = sum(wi * c.mdot for c, wi in zip(parts, w))
+    return Coefs(ex, src, gas, mdot, averaged=True)
+
+
 def solve_windowed_averaged(
     system,
     t_span,
@@ -174,6 +221,7 @@ def solve_windowed_averaged(
     max_dT: float = 2.0,
     dt_max: float | None = None,
     method: str = "bdf2",
+    reaverage_dT: float = 0.25,
     save_heat_rates: bool = True,
     progress=None,
 ):
@@ -200,6 +248,10 @@ def solve_windowed_averaged(
         the slow content of a non-periodic signal is followed window by window;
         a periodic signal with ``W`` = period may take longer steps),
         ``"bdf2"`` or ``"backward_euler"`` (see :func:`~fvthermal.solvers.solve_implicit`).
+    reaverage_dT : float
+        A window's mean is kept and reused by later steps in the same window
+        while no temperature has moved more than this [K] since it was taken
+        (as the periodic solver's ``reaverage_dT``); 0 re-averages at every step.
 
     Returns
     -------
@@ -230,7 +282,7 @@ def solve_windowed_averaged(
         raise SolverError(f"windowed: t_span={t_span!r}, allowed: t_end > t_start")
     T = _initial(system, T0)
     wall0 = time.perf_counter()
-    avg = WindowAverager(system, t0, window_s, samples_per_window)
+    avg = WindowAverager(system, t0, window_s, samples_per_window, reaverage_dT=reaverage_dT)
     M_start = None
     transfer = None
     if len(system.a["advection"]) and system.liquid.any():
