@@ -180,7 +180,7 @@ def write_table(out: Path, columns: list, rows: list) -> dict:
     for c in columns:
         vals = [r.get(c) for r in rows]
         try:
-            data[c] = pa.array(vals)
+            data[c] = pa.array(vals, type=pa.string() if c in ("status", "error", "solver") else None)
         except (pa.ArrowInvalid, pa.ArrowTypeError):
             data[c] = pa.array([None if v is None else str(v) for v in vals], type=pa.string())
     tmp = out / f".sweep.parquet.tmp-{os.getpid()}"
