@@ -68,3 +68,14 @@ def test_outputs_and_bad_input(short_cfg, tmp_path):
         propagate(short_cfg, ps, method="mc")
     with pytest.raises(ConfigError, match="--samples"):
         propagate(short_cfg, ps, samples=1)
+
+
+def test_the_same_band_on_a_dask_cluster(short_cfg):
+    distributed = pytest.importorskip("dask.distributed")
+    ps = parse_params(["oil.nu40_cSt=normal(15,0.3)"])
+    local = propagate(short_cfg, ps, method="linear", jobs=1)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        remote = propagate(short_cfg, ps, method="linear", scheduler=cluster.scheduler_address)
+    for p in local["probes"]:
+        for q in ("mean_K", "p05_K", "p95_K"):
+            assert np.array_equal(local["probes"][p][q], remote["probes"][p][q])
