@@ -170,3 +170,37 @@ def test_explicit_kernel_equals_the_reference_loop():
     np.testing.assert_allclose(a.Q, b.Q, rtol=1e-9, atol=1e-10)
     assert a.ledger.boundaries_J["amb"] == pytest.approx(b.ledger.boundaries_J["amb"], rel=1e-10)
     assert abs(a.ledger.residual) < 1e-12
+
+
+# ---------------------------------------------------------------- banded LU and local-error step control
+def test_banded_factorisation_solves_like_a_sparse_direct_solve():
+    import scipy.sparse as sps
+    import scipy.sparse.linalg as spla
+
+    s = rod(200).compile()
+    assert s.band == (1, 1)  # the chain numbered along itself is tridiagonal
+    T = np.linspace(300.0, 400.0, s.n)
+    data = -3.7 * s.jacobian_data(s.coefficients(0.0, T), s.extended(0.0, T))
+    data[s._j_diagpos] += 1.0 + np.arange(s.n)
+    lin = fv.solvers.LinearSolver()
+    lin.factor_pattern(s, data)
+    assert lin._band is not None
+    b = np.sin(np.arange(s.n))
+    A = sps.csc_matrix((data, s._pat_indices, s._pat_indptr), shape=(s.n, s.n))
+    np.testing.assert_allclose(lin.solve(b), spla.spsolve(A, b), rtol=1e-12, atol=1e-14)
+
+
+def test_local_error_control_converges_at_second_order():
+    s = rod(40, G=0.5, C=20.0).compile()
+    t_eval = np.linspace(0.0, 2000.0, 21)
+    ref = fv.solve_implicit(s, (0.0, 2000.0), 300.0, 0.05, t_eval)  # fixed small steps
+    errs, steps = [], []
+    for tol in (1e-2, 1e-4):
+        sol = fv.solve_implicit(s, (0.0, 2000.0), 300.0, 1.0, t_eval, error_tol_K=tol)
+        errs.append(np.max(np.abs(sol.T - ref.T)))
+        steps.append(sol.stats.steps)
+        assert abs(sol.ledger.residual) < 1e-9
+    assert errs[1] < errs[0] / 10  # a hundredfold tighter tolerance: > tenfold smaller error
+    assert steps[0] < 200  # and the loose one takes large steps (2000 s span)
+    with pytest.raises(fv.SolverError, match=r"error_tol_K=0.0 K, allowed: finite > 0"):
+        fv.solve_implicit(s, (0.0, 10.0), 300.0, 1.0, error_tol_K=0.0)
