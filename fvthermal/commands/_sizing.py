@@ -18,7 +18,11 @@ bdf                 as explicit                        ~5 µs per volume-step (3
 ==================  ================================  =============================================
 
 plus ``MEM_BASE_B`` = 100 MB for the interpreter and its libraries and
-``T_BUILD_S`` = 60 µs per volume to build and compile the network. The period
+``T_BUILD_S`` = 60 µs per volume to build and compile the network
+(``MEM_BUILD_B`` = 5 kB per volume; ``fvthermal connections``). Writing
+every volume's equation with sympy (``fvthermal equations``) takes
+``T_EQUATIONS_S`` = 10 ms and ``MEM_EQUATIONS_B`` = 80 kB per volume
+(2014 volumes: 21 s, 266 MB peak). The period
 averaging holds ``solver.samples_per_period`` (2048) samples of every moving
 path, hence the periodic solver's memory; its constants scale with the sample
 count. Measured: 2014 volumes 650 MB / 11.7 s, 20 014 volumes 5.6 GB / 204 s
@@ -58,6 +62,9 @@ MEM_BASE_B = 100e6
 MEM_PERIODIC_B = 280e3
 MEM_RESOLVED_B = 15e3
 T_BUILD_S = 6e-5
+MEM_BUILD_B = 5e3  # build only (fvthermal connections)
+MEM_EQUATIONS_B = 80e3  # sympy equations of every volume (fvthermal equations)
+T_EQUATIONS_S = 1e-2
 T_PERIODIC_S = 1e-2  # per volume, for a 6000 s test (scales with the duration)
 T_STEP_S = {"explicit": 7e-7, "implicit": 1.7e-6, "bdf": 5e-6}  # per volume and time step
 SAMPLES_MEASURED = 2048
@@ -102,6 +109,11 @@ def estimate(n_volumes: int, solver: str, duration_s: float, dt_s: float | None 
     """``{"volumes", "memory_B", "time_s", "build_s"}`` for a run of ``n_volumes`` with ``solver``."""
     n = float(n_volumes)
     build = n * T_BUILD_S
+    if solver == "build":  # build the network only (connections)
+        return {"volumes": int(n_volumes), "memory_B": MEM_BASE_B + n * MEM_BUILD_B, "time_s": build, "build_s": build}
+    if solver == "equations":  # build, then write every volume's equation with sympy
+        return {"volumes": int(n_volumes), "memory_B": MEM_BASE_B + n * MEM_EQUATIONS_B,
+                "time_s": build + n * T_EQUATIONS_S, "build_s": build}
     if solver in ("periodic", "periodic-steady"):
         f = samples / SAMPLES_MEASURED
         mem = MEM_BASE_B + n * MEM_PERIODIC_B * f
@@ -172,12 +184,13 @@ def check_size(cfg, args, *, solver: str, runs: int = 1) -> dict:
     if getattr(args, "force_size", False):
         return est
     more = f" (x{runs} runs)" if runs > 1 else ""
+    more += {"build": " to build", "equations": " to build and write the equations"}.get(solver, f" with solver {solver}")
     if limit is not None and est["volumes"] > limit:
-        raise FvthermalError(f"model too large: {format_estimate(est)}{more} with solver {solver}; allowed: <= {limit} "
+        raise FvthermalError(f"model too large: {format_estimate(est)}{more}; allowed: <= {limit} "
                              f"volumes (--max-volumes N raises the limit, --force-size lifts it)")
     mem = machine_memory_B()
     if mem is not None and est["memory_B"] > MEMORY_FRACTION * mem:
-        raise FvthermalError(f"model too large for this machine: {format_estimate(est)}{more} with solver {solver}; "
+        raise FvthermalError(f"model too large for this machine: {format_estimate(est)}{more}; "
                              f"allowed: <= {_human_bytes(MEMORY_FRACTION * mem)} ({100 * MEMORY_FRACTION:.0f} % of the "
                              f"{_human_bytes(mem)} available now); use fewer segments, or --force-size to run anyway")
     return est

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from . import add_config_arguments, load_config_from_args
+from . import _sizing, add_config_arguments, load_config_from_args
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run"]
 
@@ -20,11 +20,14 @@ Examples:
 
 def add_arguments(parser) -> None:
     add_config_arguments(parser)
+    _sizing.add_size_arguments(parser)
 
 
 def run(args) -> int:
     from ..damper.model import build_model
 
-    model = build_model(load_config_from_args(args))
+    cfg = load_config_from_args(args)
+    _sizing.check_size(cfg, args, solver="build")
+    model = build_model(cfg)
     print(model.network.connection_table())
     return 0

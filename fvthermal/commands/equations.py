@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 from ..errors import FvthermalError
-from . import add_config_arguments, load_config_from_args
+from . import _sizing, add_config_arguments, load_config_from_args
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "FORMATS", "add_arguments", "run"]
 
@@ -27,6 +27,7 @@ FORMATS = ("latex", "markdown", "json")
 
 def add_arguments(parser) -> None:
     add_config_arguments(parser)
+    _sizing.add_size_arguments(parser)
     parser.add_argument("--format", choices=FORMATS, default="markdown", help="output format")
     parser.add_argument("--document", metavar="FILE",
                         help="with --format latex: write a compilable LaTeX document of the model (volumes, paths, "
@@ -61,7 +62,9 @@ def run(args) -> int:
     _check(args)
     from ..damper.model import build_model
 
-    model = build_model(load_config_from_args(args))
+    cfg = load_config_from_args(args)
+    _sizing.check_size(cfg, args, solver="equations")
+    model = build_model(cfg)
     if args.document is not None:
         text = _latex_document(model)
         doc = Path(args.document)
