@@ -91,9 +91,9 @@ def test_readme_command_table_lists_every_command():
     assert set(CORE) <= set(listed) <= set(_commands(_parser()))
 
 
-@pytest.mark.parametrize("cmd", ["run", "refine", "compare-clamps"])
+@pytest.mark.parametrize("cmd", ["run", "refine", "compare-clamps", "equations", "connections", "plot", "layouts"])
 def test_readme_options_agree_with_help(cmd):
     sp = _commands(_parser())[cmd]
     shared = set(re.findall(r"`(--[a-z-]+)", _block("Options shared by"))) & _options(sp)
-    own = set(re.findall(r"`(--[a-z-]+)", _block(f"Options of `{cmd}`")))
+    own = set(re.findall(r"`(--[a-z-]+)", _block(f"Options of `{cmd}`").split(". Options of", 1)[0]))
     assert shared | own == _options(sp), (cmd, sorted(_options(sp) ^ (shared | own)))
