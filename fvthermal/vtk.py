@@ -31,6 +31,7 @@ This module is part of the composition layer: it imports :mod:`geometry` and
 from __future__ import annotations
 
 import json
+import math
 import os
 import shutil
 import uuid
@@ -44,7 +45,7 @@ from geometry.mesh import damper_fluids, damper_solids
 
 from .results import ResultExistsError, jsonable
 
-__all__ = ["write_vtk_series", "merged_mesh", "KINDS"]
+__all__ = ["write_vtk_series", "merged_mesh", "layout_meshes", "KINDS"]
 
 #: ``kind`` cell values.
 KINDS = {"solid": 0, "liquid": 1, "gas": 2}
@@ -77,9 +78,14 @@ def merged_mesh(model, names, *, x: float = 0.0, sections: int = 32, include_flu
     kind : ndarray, shape (nc,)
         :data:`KINDS` value of each triangle (int32).
     """
-    meshes = dict(damper_solids(model.geometry, model.segments, x=x, sections=sections))
-    if include_fluids:
-        meshes.update({k: m for k, m in damper_fluids(model.geometry, x=x, sections=sections).items() if k in names})
+    g = model.geometry
+    if hasattr(g, "parts") and hasattr(g, "fluids"):  # a layout (fvthermal.damper.layouts): any damper
+        meshes = layout_meshes(g, x=x, sections=sections, include_fluids=include_fluids)
+        meshes = {k: m for k, m in meshes.items() if m.metadata.get("kind") == "solid" or k in names}
+    else:  # the former twin-tube geometry
+        meshes = dict(damper_solids(g, model.segments, x=x, sections=sections))
+        if include_fluids:
+            meshes.update({k: m for k, m in damper_fluids(g, x=x, sections=sections).items() if k in names})
     index = {n: i for i, n in enumerate(names)}
     missing = [n for n in meshes if n not in index]
     if missing:
@@ -98,6 +104,57 @@ def merged_mesh(model, names, *, x: float = 0.0, sections: int = 32, include_flu
         kind.append(np.full(len(f), KINDS["liquid"] if k == "liquid" else KINDS["gas"] if k == "gas" else KINDS["solid"],
                             dtype=np.int32))
     return np.vstack(pts), np.vstack(tris), np.concatenate(vid), np.concatenate(kind)
+
+
+def _ring(r_in: float, r_out: float, z0: float, z1: float, sections: int, kind: str):
+    """A solid cylinder (``r_in = 0``) or a ring between ``r_in`` and ``r_out`` over ``z0..z1`` [m]."""
+    import trimesh
+
+    seg = [[0.0, 0.0, float(z0)], [0.0, 0.0, float(z1)]]
+    if r_in > 0:
+        m = trimesh.creation.annulus(r_min=float(r_in), r_max=float(r_out), segment=seg, sections=sections)
+    else:
+        m = trimesh.creation.cylinder(radius=float(r_out), segment=seg, sections=sections)
+    m.metadata["kind"] = kind
+    return m
+
+
+def layout_meshes(layout, *, x: float = 0.0, sections: int = 32, include_fluids: bool = True) -> dict:
+    """Volume name -> trimesh of a resolved layout (:class:`geometry.components.ResolvedLayout`) at stroke ``x``.
+
+    Every segment of every part is a ring ``r_in .. r_out`` (a cylinder where
+    ``r_in = 0``) over its extent in the body frame, ``z = o0 + o1 x + s``.
+    A fluid space ``[lo, hi]`` (body frame, linear in x) of cross-section
+    ``area`` inside the part it lies ``within`` is the ring whose outer radius
+    is that part's bore there and whose inner radius gives the area,
+    ``r_i = sqrt(r_o^2 - area / pi)``; the ambient and fluids in no part are not drawn.
+    """
+    out = {}
+    for part in layout.parts.values():
+        o0, o1 = (float(v) for v in part.frame)
+        e = np.asarray(part.edges, dtype=float)
+        for i, name in enumerate(part.names):
+            z0, z1 = o0 + o1 * x + e[i], o0 + o1 * x + e[i + 1]
+            if z1 > z0 and float(part.r_out[i]) > float(part.r_in[i]):
+                out[name] = _ring(float(part.r_in[i]), float(part.r_out[i]), z0, z1, sections, "solid")
+    if not include_fluids:
+        return out
+    for f in layout.fluids.values():
+        host = layout.parts.get(f.within) if f.within else None
+        if host is None or f.kind not in ("oil", "liquid", "gas"):
+            continue
+        z0, z1 = f.lo[0] + f.lo[1] * x, f.hi[0] + f.hi[1] * x
+        if not z1 > z0:
+            continue
+        o0, o1 = (float(v) for v in host.frame)
+        e = o0 + o1 * x + np.asarray(host.edges, dtype=float)
+        j = int(np.clip(np.searchsorted(e, 0.5 * (z0 + z1), side="right") - 1, 0, len(host.names) - 1))
+        r_o = float(host.r_in[j])
+        r_i2 = r_o**2 - float(f.area) / np.pi
+        if r_o <= 0 or r_i2 < -1e-12 * r_o**2:
+            continue
+        out[f.name] = _ring(math.sqrt(max(r_i2, 0.0)), r_o, z0, z1, sections, "gas" if f.kind == "gas" else "liquid")
+    return out
 
 
 def _rows(solution, times) -> list:

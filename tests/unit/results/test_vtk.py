@@ -124,3 +124,32 @@ def test_model_and_solution_must_match(damper_run, tmp_path):
         merged_mesh(other, damper_run.solution.names)
     with pytest.raises(ValueError, match="not in the solution"):
         write_vtk_series(other, damper_run.solution, tmp_path / "vtk")
+
+
+@pytest.mark.parametrize("layout", ["twintube", "monotube"])
+def test_any_layout_is_meshed_from_its_parts(layout):
+    """Solids and chambers of a layout are rings of the right volume: a part's segment pi (r_out^2 - r_in^2) L,
+    a chamber its cross-section times its length (to the 64-gon's area, 0.16 %)."""
+    import math
+
+    from fvthermal.damper.config import load_config
+    from fvthermal.damper.model import build_model
+    from fvthermal.vtk import layout_meshes
+
+    model = build_model(load_config().with_overrides(layout=layout))
+    g = model.geometry
+    if not hasattr(g, "parts"):
+        pytest.skip("the model has no resolved layout")
+    meshes = layout_meshes(g, sections=64)
+    polygon = 64 / (2 * math.pi) * math.sin(2 * math.pi / 64)
+    for part in g.parts.values():
+        for i, name in enumerate(part.names):
+            L = part.edges[i + 1] - part.edges[i]
+            V = math.pi * (part.r_out[i] ** 2 - part.r_in[i] ** 2) * L
+            assert meshes[name].volume == pytest.approx(polygon * V, rel=1e-9), name
+    fluids = [f for f in g.fluids.values() if f.within]
+    assert fluids
+    for f in fluids:
+        L = f.hi[0] - f.lo[0]
+        assert meshes[f.name].volume == pytest.approx(polygon * f.area * L, rel=1e-9), f.name
+    assert set(model.volume_names) - {"amb"} <= set(meshes) | {n for n in model.volume_names if n.startswith("clamp.")}
