@@ -357,7 +357,7 @@ def profiles_figure(result, times=None):
                 T_C = np.array([T_row[idx[n]] for n in entry["names"]]) - _ZERO_C
                 _draw_part(ax, 1e3 * x, ext, T_C, c, ls)
         for name, part, pos in _probe_marks(loaded):
-            if (part == "rod") == (kind == "rod") and any(part == p[0] for p in pparts):
+            if (part == "rod") == (kind == "rod"):  # the other probes are on fixed parts: body frame
                 ax.axvline(1e3 * pos, color="0.35", ls=":", lw=1.0, gid="probe")
                 ax.annotate(name, (1e3 * pos, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
                             textcoords="offset points", fontsize="x-small", color="0.35")
