@@ -42,7 +42,7 @@ SURFACES = ("outer", "inner", "top", "bottom")
 _TOL = 1e-12
 
 _TOP_KEYS = {"layout", "defaults", "derived", "check", "kinematics", "part", "fluid", "wets", "contact", "radiation",
-             "stream", "power", "profiles", "adiabatic", "ranges"}
+             "stream", "power", "profiles", "adiabatic", "ranges", "expansion"}
 _PART_KEYS = {"name", "label", "frame", "extent", "r_in", "r_out", "material", "subdivision", "breakpoints", "names",
               "first_index", "single_name", "refinable"}
 _FLUID_KEYS = {"name", "label", "kind", "z", "area", "within"}

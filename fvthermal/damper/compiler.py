@@ -50,7 +50,7 @@ LAYOUT_FUNCTIONS = {
 }
 #: Parameters of each convection method written in a layout (the rest are filled in by the compiler).
 METHOD_PARAMS = {
-    "internal": {"D": None, "vfac": 1.0, "floor": None},
+    "internal": {"D": None, "vfac": 1.0, "floor": None, "L": 0.0},  # L: wetted length (default: the fluid's at x = 0)
     "disc": {"D": None, "vfac": 1.0},
     "free_air": {"L": None},
     "free_gas": {"L": None},
@@ -85,6 +85,33 @@ class LayoutCompiler:
             raise ConfigError(f"layout {R.name!r}: {len(gases)} gas spaces and {len(ambs)} ambient; allowed: at most one gas, one ambient")
         self.gas, self.amb = (gases[0] if gases else None), ambs[0]
         self.x0 = float(ex.x(0.0))
+        self._expansion_setup()
+
+    def _expansion_setup(self):
+        """Oil thermal expansion (docs/model.md §3, option): the reservoir's free surface (and the gas above it) moves
+        by dV_th / A, dV_th = sum_i V_i(x) (rho_0 / rho(T_i) - 1), refreshed whenever the coefficients are."""
+        self.expansion = None
+        if not self.cfg.get("oil.thermal_expansion"):
+            return
+        ex = self.R.rules.get("expansion")
+        if not ex or ex.get("reservoir") not in self.R.fluids:
+            raise ConfigError(f"oil.thermal_expansion = true: layout {self.R.name!r} declares no [expansion] reservoir (a free "
+                              f"oil surface); allowed: oil.thermal_expansion = false for this layout")
+        res = self.R.fluids[ex["reservoir"]]
+        gas = self.R.fluids.get(ex.get("gas")) if ex.get("gas") else None
+        V = sum(float(f.volume(0.0)) for f in self.liquids)
+        alpha = float(self.cfg.get("oil.alpha_per_K"))
+        # the largest level change that can occur (oil from the initial temperature to 300 K hotter): used only to
+        # decide which segments can ever meet the moving surface
+        dmax = V * alpha * 300.0 / res.area
+        self.expansion = {"reservoir": res.name, "gas": gas.name if gas is not None else None, "area": res.area, "dmax": dmax}
+
+    def _shift(self, fluid):
+        """(shift_lo, shift_hi) flags of a zone bounded by the expanding free surface."""
+        e = self.expansion
+        if e is None:
+            return 0.0, 0.0
+        return (1.0 if fluid.name == e["gas"] else 0.0), (1.0 if fluid.name == e["reservoir"] else 0.0)
 
     # ------------------------------------------------------------ helpers
     def ev(self, text, where, **extra):
@@ -113,11 +140,13 @@ class LayoutCompiler:
             return a0, a1, b0, b1
         return fluid.lo[0], fluid.lo[1], fluid.hi[0], fluid.hi[1]
 
-    def _lateral(self, part, a0, a1, b0, b1):
-        """Indices of the segments of ``part`` that can overlap [a0 + a1 x, b0 + b1 x], and their row bounds."""
+    def _lateral(self, part, a0, a1, b0, b1, shift=(0.0, 0.0)):
+        """Indices of the segments of ``part`` that can overlap [a0 + a1 x, b0 + b1 x] (widened by the largest
+        expansion shift where a bound is the free surface), and their row bounds."""
         o0, o1 = part.frame
         lo, hi = part.edges[:-1] + o0, part.edges[1:] + o0
-        _, omax = overlap_extrema(lo, hi, o1, a0, a1, b0, b1, *self.R.stroke)
+        d = self.expansion["dmax"] if self.expansion else 0.0
+        _, omax = overlap_extrema(lo, hi, o1, a0 - d * shift[0], a1, b0 + d * shift[1], b1, *self.R.stroke)
         return np.flatnonzero(omax > _EPS), lo, hi
 
     def _k(self, vol):
@@ -186,6 +215,8 @@ class LayoutCompiler:
             if k not in rule and default is None:
                 raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r} needs {k!r}")
             prm[k] = self.ev(rule.get(k, default), f"{where}.{k}")
+        if method == "internal" and "L" not in rule:
+            prm["L"] = float(fluid.length(0.0))
         if method in ("internal", "disc"):
             if fluid.kind != "oil":
                 raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r} needs an oil space, {fname!r} is {fluid.kind}")
@@ -197,11 +228,12 @@ class LayoutCompiler:
         idx = self.net.index_of
         if side in ("outer", "inner"):
             a0, a1, b0, b1 = self._zone(rule, fluid, where)
-            js, lo, hi = self._lateral(obj, a0, a1, b0, b1)
+            shift = (0.0, 0.0) if "z" in rule else self._shift(fluid)
+            js, lo, hi = self._lateral(obj, a0, a1, b0, b1, shift)
             r = obj.r_out if side == "outer" else obj.r_in
             for j in js:
                 perim = self.ev(rule["perimeter"], where + ".perimeter") if "perimeter" in rule else 2 * math.pi * float(r[j])
-                row = (lo[j], hi[j], obj.frame[1], a0, a1, b0, b1, perim)
+                row = (lo[j], hi[j], obj.frame[1], a0, a1, b0, b1, perim, *shift)
                 self._add_conv(fluid, obj.names[j], method, prm, row, eps)
         else:
             up = side == "top"
@@ -214,7 +246,7 @@ class LayoutCompiler:
             prm = dict(prm, up=up)
             if method == "disc":
                 prm["fluid"] = idx(fname)
-            self._add_conv(fluid, wall, method, prm, (0.0, 1.0, 0.0, -1e3, 0.0, 1e3, 0.0, area), eps)
+            self._add_conv(fluid, wall, method, prm, (0.0, 1.0, 0.0, -1e3, 0.0, 1e3, 0.0, area, 0.0, 0.0), eps)
 
     def _add_conv(self, fluid, wall, method, prm, row, eps):
         prm = dict(prm)
@@ -271,7 +303,8 @@ class LayoutCompiler:
                 Rl = self._half(pa, i, sa, where) + self._half(pb, j, sb, where) + self.Rc / (2 * math.pi * r_c)
                 name, a, b = f"{pa.names[i]}-{pb.names[j]}", pa.names[i], pb.names[j]
                 if slide:
-                    self.slide.append((name, a, b, self.rows.add(lo_a, hi_a, pa.frame[1], blo[j], pb.frame[1], bhi[j], pb.frame[1], 1.0 / Rl)))
+                    self.slide.append((name, a, b, self.rows.add(lo_a, hi_a, pa.frame[1], blo[j], pb.frame[1], bhi[j], pb.frame[1],
+                                                                 1.0 / Rl, 0.0, 0.0)))
                 else:
                     self.net.add(Conduction(name, a, b, float(omax[j]) / Rl))
 
@@ -293,10 +326,13 @@ class LayoutCompiler:
                 hi = min(pa.edges[i + 1] + pa.frame[0], pb.edges[j + 1] + pb.frame[0])
                 if hi <= lo:
                     continue
-                _, omax = overlap_extrema(lo, hi, pa.frame[1], fluid.lo[0], fluid.lo[1], fluid.hi[0], fluid.hi[1], *self.R.stroke)
+                shift = self._shift(fluid)
+                d = self.expansion["dmax"] if self.expansion else 0.0
+                _, omax = overlap_extrema(lo, hi, pa.frame[1], fluid.lo[0] - d * shift[0], fluid.lo[1], fluid.hi[0] + d * shift[1],
+                                          fluid.hi[1], *self.R.stroke)
                 if omax > _EPS:
                     perim = self.ev(rule["perimeter"], where + ".perimeter") if "perimeter" in rule else 2 * math.pi * float(ra[i])
-                    row = self.rows.add(lo, hi, pa.frame[1], fluid.lo[0], fluid.lo[1], fluid.hi[0], fluid.hi[1], perim)
+                    row = self.rows.add(lo, hi, pa.frame[1], fluid.lo[0], fluid.lo[1], fluid.hi[0], fluid.hi[1], perim, *shift)
                     self.rad.append((f"rad:{pa.names[i]}-{pb.names[j]}", pa.names[i], pb.names[j], F, row))
 
     # ------------------------------------------------------------ streams, power, clamps

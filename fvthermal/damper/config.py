@@ -23,7 +23,7 @@ from typing import Any
 
 from ..errors import ConfigError
 
-__all__ = ["DamperConfig", "load_config", "reference_config_text", "SCHEMA", "merge"]
+__all__ = ["DamperConfig", "load_config", "reference_config_text", "SCHEMA", "merge", "physics_preset"]
 
 REQ = object()  # marks a required value
 
@@ -32,6 +32,7 @@ _NUM = (int, float)
 SCHEMA: dict = {
     "title": (str, "damper", None, "free text"),
     "layout": (str, "twintube", None, "a built-in layout name (fvthermal layouts) or a layout .toml path"),
+    "physics": (str, "paper", ("paper", "recommended"), "a preset of physics choices (fvthermal/data/physics/*.toml)"),
     "geometry": "layout",  # validated against the layout's [defaults.geometry] (its keys, types and > 0 lengths)
     "subdivision": "layout",  # part name -> int, {n, ratio} or {fractions}: the layout's refinable parts
     "materials": "free",  # name -> {rho_kg_m3, cp_J_kgK, k_W_mK, emissivity}
@@ -42,6 +43,7 @@ SCHEMA: dict = {
         "rho15_kg_m3": (_NUM, 870.0, (500, 1500), ""),
         "alpha_per_K": (_NUM, 7.0e-4, (0, 0.01), "volumetric expansion coefficient"),
         "specific_gravity": (_NUM, 0.87, (0.5, 1.5), "for the Watson–Nelson specific heat"),
+        "thermal_expansion": (bool, False, None, "the reserve level and the gas follow the oil's volume m/rho(T) (paper: off)"),
     },
     "gas": {
         "species": (str, "N2", ("N2", "air"), ""),
@@ -83,6 +85,7 @@ SCHEMA: dict = {
         "emissivity_gap": (_NUM, 0.3, (0, 1), "oily steel inside the reserve chamber [A]"),
         "contact_resistance_m2K_W": (_NUM, 0.0, (0, 1), "R''_c of every solid contact (paper: 0)"),
         "gas_gap": (str, "conduction", ("conduction", "raithby_hollands"), "gas gap between the tubes: conduction (Nu ~ 1) or free convection"),
+        "correlations": (str, "paper", ("paper", "regime"), "paper: Colburn form and Sparrow-Geiger; regime: laminar/transition/turbulent branches"),
         "scale": (dict, {}, None, "multiply a correlation group: internal, disc, external, free, gas_gap"),
     },
     "test": {
@@ -261,6 +264,9 @@ def from_tree(tree: dict, source: str = "dict") -> DamperConfig:
     initial = tree["test"].get("initial_K")
     if initial is not None and initial <= 0:
         raise ConfigError(f"test.initial_K = {initial}: below absolute zero")
+    from ..studies.limits import parse_limits
+
+    parse_limits(tree.get("limits"))  # [limits.NAME] part, max_K, source: checked here, parts at build time
     return DamperConfig(tree, source, base=base)
 
 
@@ -282,11 +288,19 @@ def _with_layout_defaults(tree: dict) -> dict:
     for i, p in enumerate(tree.get("probe", [])):
         if isinstance(p, dict) and p.get("part") not in allowed:
             raise ConfigError(f"probe[{i}].part = {p.get('part')!r}: not a part of layout {spec.name!r}; allowed: {', '.join(allowed)}")
-    out = copy.deepcopy(tree)
+    out = merge(physics_preset(tree.get("physics", "paper")), tree)
     out["geometry"] = merge(d.get("geometry", {}), geo_user)
     if "probe" not in out:
         out["probe"] = copy.deepcopy(d.get("probe", []))
     return out
+
+
+def physics_preset(name: str) -> dict:
+    """The partial configuration of a physics preset (``paper`` or ``recommended``), validated."""
+    text = resources.files("fvthermal").joinpath(f"data/physics/{name}.toml").read_text(encoding="utf-8")
+    tree = tomllib.loads(text)
+    _validate(tree, SCHEMA, "physics preset: ")
+    return tree
 
 
 def _check_geometry(user: dict, ref: dict, prefix: str, layout: str, ranges: dict) -> None:

@@ -63,9 +63,10 @@ class ConvectionClasses:
         # internal-flow paths of a refined part share h: evaluate each distinct parameter set once
         if "internal" in self.arr:
             p = self.arr["internal"]
-            keys = np.stack([p["chamber"], p["D"], p["vfac"], p["floor"]], axis=1)
+            keys = np.stack([p["chamber"], p["D"], p["vfac"], p["floor"], p["L"]], axis=1)
             uniq, inv = np.unique(keys, axis=0, return_inverse=True)
-            p["u_chamber"], p["u_D"], p["u_vfac"], p["u_floor"] = uniq[:, 0].astype(int), uniq[:, 1], uniq[:, 2], uniq[:, 3]
+            p["u_chamber"], p["u_D"], p["u_vfac"], p["u_floor"], p["u_L"] = (uniq[:, 0].astype(int), uniq[:, 1], uniq[:, 2],
+                                                                             uniq[:, 3], uniq[:, 4])
             p["u_inv"] = inv.ravel()
         # air-film properties are evaluated once per call for every wall facing the ambient air
         walls = [self.arr[c]["wall"] for c in ("free_air", "tube_ext", "rod_ext") if c in self.arr]
@@ -97,14 +98,20 @@ class ConvectionClasses:
                 ci = p["u_chamber"]
                 nu, k, Pr = ctx.oil_nu[ci], ctx.oil_k[ci], ctx.oil_Pr[ci]
                 Re = p["u_vfac"] * av * p["u_D"] / nu
-                Nu = np.maximum(ctx.C_int * Re ** ctx.m_int * Pr ** (1 / 3), p["u_floor"])
+                if ctx.correlations == "regime":  # laminar (developing) / transition / turbulent (docs/model.md §7)
+                    Nu = cr.nusselt_internal_regime(Re, Pr, p["u_L"], p["u_D"], Nu_fd=p["u_floor"], check=False)
+                else:  # the paper's fitted Colburn form with the laminar floor
+                    Nu = np.maximum(ctx.C_int * Re ** ctx.m_int * Pr ** (1 / 3), p["u_floor"])
                 out[:, idx] = (hs["internal"] * Nu * k / p["u_D"])[:, p["u_inv"]]
             elif cls == "disc":
                 ci = p["chamber"]
                 nu, k, Pr, beta = ctx.oil_nu[ci], ctx.oil_k[ci], ctx.oil_Pr[ci], ctx.oil_beta[ci]
                 D = p["D"]
                 Re = p["vfac"] * av * D / nu
-                Nu_f = cr.nusselt_disc_in_uniform_stream(Re, Pr, check=False)
+                if ctx.correlations == "regime":  # a laminar stagnation-flow branch below Sparrow-Geiger's range
+                    Nu_f = cr.nusselt_disc_regime(Re, Pr, check=False)
+                else:
+                    Nu_f = cr.nusselt_disc_in_uniform_stream(Re, Pr, check=False)
                 dT = T[p["wall"]] - T[p["fluid"]]
                 L = D / 4
                 Ra = G_EARTH * beta * np.abs(dT) * L**3 / nu**2 * Pr

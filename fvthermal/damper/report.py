@@ -46,7 +46,7 @@ def path_rules(model) -> list:
     order = [("convection", e) for e in c.conv] + [("sliding", e) for e in c.slide] + [("radiation", e) for e in c.rad]
     for k, (kind, e) in enumerate(order):
         name = e[0]
-        moving = k in set(sig.var.tolist())
+        moving = k in set(sig.var.tolist()) | set(sig.var_T.tolist())
         if moving:
             rule = (f"{_num(sig.mult[k])} * overlap([{_num(sig.s_lo[k])}, {_num(sig.s_hi[k])}] + {_num(sig.s1[k])} x, "
                     f"[{_num(sig.a0[k])} + {_num(sig.a1[k])} x, {_num(sig.b0[k])} + {_num(sig.b1[k])} x])")

@@ -32,7 +32,8 @@ P_ATM = 101325.0  # [Pa]
 
 
 class Rows:
-    """Overlap rows ``(s_lo, s_hi, s1, a0, a1, b0, b1, multiplier)``, appended one by one, frozen to arrays."""
+    """Overlap rows ``(s_lo, s_hi, s1, a0, a1, b0, b1, multiplier, shift_lo, shift_hi)``, frozen to arrays; a shift flag
+    marks a zone bound that is the expanding oil's free surface."""
 
     def __init__(self):
         self.data = []
@@ -42,8 +43,8 @@ class Rows:
         return len(self.data) - 1
 
     def arrays(self, order):
-        a = np.array([self.data[i] for i in order], dtype=float).reshape(-1, 8)
-        return [a[:, k].copy() for k in range(8)]
+        a = np.array([self.data[i] for i in order], dtype=float).reshape(-1, 10)
+        return [a[:, k].copy() for k in range(10)]
 
 
 class DamperSignal:
@@ -65,11 +66,16 @@ class DamperSignal:
         self.off_gas = self.off_src + nl + len(c.friction_targets)
         self.size = max(1, self.off_gas + (2 if c.gas is not None else 0))
         order = [r[-1] for r in c.conv] + [r[-1] for r in c.slide] + [r[-1] for r in c.rad]
-        self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, self.mult = c.rows.arrays(order)
+        (self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, self.mult,
+         self.sh_lo, self.sh_hi) = c.rows.arrays(order)
         omin, omax = overlap_extrema(self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, *c.R.stroke)
         const = (omax - omin) <= 1e-15 * np.maximum(1.0, omax)
+        shifted = (self.sh_lo + self.sh_hi) > 0 if c.expansion else np.zeros(len(self.mult), dtype=bool)
         self.const_val = omax * self.mult
-        self.var = np.flatnonzero(~const)
+        self.var = np.flatnonzero(~const & ~shifted)  # time-only: cached per sample grid
+        self.var_T = np.flatnonzero(shifted)  # move with the oil's expansion too: evaluated every call
+        if c.expansion:
+            self.rho0 = float(c.oil.density(c.T_ini, check=False))
         self._tcache = {}
         # temperature indices and constants
         net = c.net
@@ -81,7 +87,8 @@ class DamperSignal:
         cfg = c.cfg
         ht = cfg.get("heat_transfer")
         self.consts = dict(C_int=float(ht["internal_C"]), m_int=float(ht["internal_m"]), C_ext=float(ht["external_C"]),
-                           m_ext=float(ht["external_m"]), fan=float(ht["fan_air_speed_m_s"]), gap_model=ht["gas_gap"])
+                           m_ext=float(ht["external_m"]), fan=float(ht["fan_air_speed_m_s"]), gap_model=ht["gas_gap"],
+                           correlations=ht["correlations"])
         scale = {"internal": 1.0, "disc": 1.0, "external": 1.0, "free": 1.0, "gas_gap": 1.0}
         for k, v in (ht.get("scale") or {}).items():
             if k not in scale:
@@ -135,12 +142,19 @@ class DamperSignal:
             raise ConfigError(f"force.includes_gas_force = true: layout {c.R.name!r} has no gas space")
 
     # ------------------------------------------------------------ time-only part
-    def overlaps_rows(self, x, rows):
-        """Multiplier × overlap of ``rows`` at extensions ``x`` (K, 1): shape (K, len(rows))."""
+    def overlaps_rows(self, x, rows, delta=0.0):
+        """Multiplier × overlap of ``rows`` at extensions ``x`` (K, 1) and free-surface shift ``delta``: (K, len(rows))."""
         s1 = self.s1[rows] * x
-        lo = np.maximum(self.s_lo[rows] + s1, self.a0[rows] + self.a1[rows] * x)
-        hi = np.minimum(self.s_hi[rows] + s1, self.b0[rows] + self.b1[rows] * x)
+        lo = np.maximum(self.s_lo[rows] + s1, self.a0[rows] + self.a1[rows] * x + delta * self.sh_lo[rows])
+        hi = np.minimum(self.s_hi[rows] + s1, self.b0[rows] + self.b1[rows] * x + delta * self.sh_hi[rows])
         return np.maximum(hi - lo, 0.0) * self.mult[rows]
+
+    def expansion_shift(self, x, Tch):
+        """Rise [m] of the free surface: dV_th / A, dV_th = sum_i V_i(x) (rho_0/rho(T_i) - 1) (docs/model.md §3);
+        the oil's mass is fixed, its volume follows rho(T). Shape of ``x``."""
+        rho = self.c.oil.density(Tch, check=False)
+        dV = sum(f.volume(x) * (self.rho0 / rho[i] - 1.0) for i, f in enumerate(self.c.liquids))
+        return dV / self.c.expansion["area"]
 
     def _time_part(self, ta):
         key = (ta.size, float(ta[0]), float(ta[-1]))
@@ -172,6 +186,11 @@ class DamperSignal:
         T = np.asarray(T, dtype=float)
         oil = c.oil
         Tch = T[self.idx_ch]
+        delta = 0.0
+        if c.expansion is not None:
+            delta = self.expansion_shift(x, Tch)
+            if len(self.var_T):
+                out[:, self.off_A + self.var_T] = self.overlaps_rows(x, self.var_T, delta)
         ctx = _Ctx(K, v, T, oil.kinematic_viscosity(Tch, check=False), oil.conductivity(Tch, check=False),
                    oil.prandtl(Tch, check=False), oil.expansion_coefficient(Tch, check=False), c.T_amb, scale=self.scale,
                    **self.consts)
@@ -223,7 +242,13 @@ class DamperSignal:
                     out[:, self.off_src + nl + j] = pf
         out[:, self.off_src:self.off_src + nl] = q
         if c.gas is not None:
-            out[:, self.off_gas] = c.gas.volume(x[:, 0])
+            V_gas = c.gas.volume(x[:, 0])
+            if c.expansion is not None and c.expansion["gas"] == c.gas.name:
+                V_gas = V_gas - c.gas.area * np.broadcast_to(delta, x.shape)[:, 0]  # quasi-static: dV/dt keeps A dL/dx x'
+                if np.any(V_gas <= 0):
+                    raise ConfigError(f"oil.thermal_expansion: the expanding oil fills the gas space {c.gas.name!r} "
+                                      f"(oil temperatures {np.round(Tch - 273.15, 1).tolist()} °C)")
+            out[:, self.off_gas] = V_gas
             out[:, self.off_gas + 1] = c.gas.dV_dx * v[:, 0]
         return out[0] if scalar else out
 
@@ -231,10 +256,11 @@ class DamperSignal:
 class _Ctx:
     """What :meth:`ConvectionClasses.h` reads: speeds, temperatures, fluid properties, constants."""
 
-    def __init__(self, K, v, T, oil_nu, oil_k, oil_Pr, oil_beta, T_amb, *, scale, C_int, m_int, C_ext, m_ext, fan, gap_model):
+    def __init__(self, K, v, T, oil_nu, oil_k, oil_Pr, oil_beta, T_amb, *, scale, C_int, m_int, C_ext, m_ext, fan, gap_model,
+                 correlations="paper"):
         self.K, self.v, self.T = K, v, T
         self.oil_nu, self.oil_k, self.oil_Pr, self.oil_beta = oil_nu, oil_k, oil_Pr, oil_beta
-        self.T_amb, self.scale = T_amb, scale
+        self.T_amb, self.scale, self.correlations = T_amb, scale, correlations
         self.C_int, self.m_int, self.C_ext, self.m_ext, self.fan, self.gap_model = C_int, m_int, C_ext, m_ext, fan, gap_model
         self.T_gas = self.gas_nu = self.gas_k = self.gas_Pr = None
         self.air = None

@@ -72,6 +72,7 @@ class _Ctx:
     scale: dict
     gap_model: str = "conduction"
     air: tuple | None = None
+    correlations: str = "paper"
 
 
 
@@ -261,7 +262,7 @@ class _Builder:
                 self.conduction(f"{nm}-{rs.names[j + 1]}", nm, rs.names[j + 1], L1 / (2 * k * A), L2 / (2 * k * A), self.Rc / A)
             ov = moving_rod(j, lo, hi, Z_RCO)
             if ov is not None:
-                self.add_conv(f"rco-{nm}", "rco", nm, "internal", dict(chamber=0, D=D_h, vfac=1.0, floor=floor_in), P, ov)
+                self.add_conv(f"rco-{nm}", "rco", nm, "internal", dict(chamber=0, D=D_h, vfac=1.0, floor=floor_in, L=0.0), P, ov)
             ov = moving_rod(j, lo, hi, Z_AMB)
             if ov is not None:
                 self.add_conv(f"{nm}-amb", nm, "amb", "rod_ext", dict(wall=net.index_of(nm), L=G.rod_exposed_mid_stroke, D=G.rod_d), P, ov)
@@ -311,13 +312,13 @@ class _Builder:
                 ov = self._moving(lo, hi, False, zone)
                 if ov is not None:
                     if ch == "rco":
-                        prm = dict(chamber=0, D=D_h_rco, vfac=1.0, floor=floor_out)
+                        prm = dict(chamber=0, D=D_h_rco, vfac=1.0, floor=floor_out, L=0.0)
                     else:
-                        prm = dict(chamber=1, D=G.pt_d_in, vfac=1.0, floor=cr.nusselt_laminar_tube_constant_wall_temperature())
+                        prm = dict(chamber=1, D=G.pt_d_in, vfac=1.0, floor=cr.nusselt_laminar_tube_constant_wall_temperature(), L=0.0)
                     self.add_conv(f"{ch}-{nm}", ch, nm, "internal", prm, P_in, ov)
             ov = self._moving(lo, hi, False, Z_RECO)
             if ov is not None:
-                self.add_conv(f"reco-{nm}", "reco", nm, "internal", dict(chamber=2, D=D_h_res, vfac=vres, floor=fl_res_in), P_out, ov)
+                self.add_conv(f"reco-{nm}", "reco", nm, "internal", dict(chamber=2, D=D_h_res, vfac=vres, floor=fl_res_in, L=0.0), P_out, ov)
             ov = self._moving(lo, hi, False, Z_AIR)
             if ov is not None:
                 self.add_conv(f"air-{nm}", "air", nm, "gap", dict(wall=wi, Lc=(G.rt_d_in - G.pt_d_out) / 2, D_i=G.pt_d_out, D_o=G.rt_d_in,
@@ -380,7 +381,7 @@ class _Builder:
                 self.conduction(f"{nm}-{rts.names[j + 1]}", nm, rts.names[j + 1], L1 / (2 * k * A_w), L2 / (2 * k * A_w), self.Rc / A_w)
             ov = self._moving(lo, hi, False, Z_RECO)
             if ov is not None:
-                self.add_conv(f"reco-{nm}", "reco", nm, "internal", dict(chamber=2, D=D_h_res, vfac=vres, floor=fl_res_out), P_in, ov)
+                self.add_conv(f"reco-{nm}", "reco", nm, "internal", dict(chamber=2, D=D_h_res, vfac=vres, floor=fl_res_out, L=0.0), P_in, ov)
             ov = self._moving(lo, hi, False, Z_AIR)
             if ov is not None:
                 self.add_conv(f"air-{nm}", "air", nm, "gap", dict(wall=wi, Lc=(G.rt_d_in - G.pt_d_out) / 2, D_i=G.pt_d_out, D_o=G.rt_d_in,
