@@ -71,28 +71,43 @@ SCALING_KEYS = ("n_volumes", "solver", "wall_s", "build_s", "ns_per_volume_step"
 # spans in s, budgets in s of wall time (None: no budget)
 MODES = {
     "full": dict(
-        baseline_span=6000.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=300.0, bdf_span=300.0,
-        contenders=("explicit", "implicit", "periodic", "periodic-steady", "bdf"), sample_sweep=(512, 1024, 2048, 4096, 8192),
-        scaling_N=(10, 100, 1000, 10_000, 100_000), scaling_span=6000.0,
-        scaling_bdf_max_N=100, scaling_bdf_span=30.0,
-        same_physics_N=(1000, 10_000), same_physics_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8),
-        fit_range=(1000, 100_000), memory_guard=True, scaling_alt_samples=1024, scaling_alt_N=(1000, 10_000, 100_000),
+        # <= 10 min on 2 cores: the explicit Euler run is the reference, the resolved implicit and solve_ivp are measured on
+        # shorter spans and scaled (labelled extrapolated), the rod goes to 1e4 volumes (1e5: --sections scaling --large)
+        baseline_span=6000.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=60.0, bdf_span=60.0, reference_solver="explicit",
+        implicit_span=300.0,
+        contenders=("explicit", "implicit", "periodic", "periodic-steady", "bdf"), sample_sweep=(1024, 2048, 4096),
+        scaling_N=(10, 100, 1000, 10_000), scaling_span=6000.0,
+        scaling_bdf_max_N=100, scaling_bdf_span=10.0,
+        same_physics_N=(1000,), same_physics_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7),
+        fit_range=(1000, 100_000), memory_guard=True, scaling_alt_samples=None, scaling_alt_N=(),
         signal_span=300.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
         chain_tols=(1e-2, 1e-3, 1e-4, 1e-5), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), synth_steps=20000,
         budgets=dict(reference=4800.0, explicit=2400.0, implicit=3000.0, bdf=1200.0, scaling_case=2400.0, same_physics=1200.0,
                      signal=600.0, chain=300.0),
     ),
     "quick": dict(
-        baseline_span=60.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=15.0, bdf_span=15.0,
-        contenders=("explicit", "implicit", "periodic", "periodic-steady", "bdf"), sample_sweep=(1024, 4096),
+        baseline_span=30.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=15.0, bdf_span=3.0, reference_solver="explicit",
+        implicit_span=15.0,
+        contenders=("explicit", "implicit", "periodic", "periodic-steady", "bdf"), sample_sweep=(),
         scaling_N=(10, 100, 1000), scaling_span=300.0,
-        scaling_bdf_max_N=100, scaling_bdf_span=3.0,
-        same_physics_N=(1000,), same_physics_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7),
-        fit_range=(100, 1000), memory_guard=True, scaling_alt_samples=1024, scaling_alt_N=(1000,),
+        scaling_bdf_max_N=10, scaling_bdf_span=2.0,
+        same_physics_N=(100,), same_physics_rtols=(1e-3, 1e-5, 1e-7),
+        fit_range=(100, 1000), memory_guard=True, scaling_alt_samples=None, scaling_alt_N=(),
         signal_span=30.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
         chain_tols=(1e-2, 1e-3, 1e-4), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6), synth_steps=5000,
         budgets=dict(reference=120.0, explicit=120.0, implicit=120.0, bdf=120.0, scaling_case=120.0, same_physics=120.0,
                      signal=60.0, chain=60.0),
+    ),
+    "large": dict(  # the 1e5-volume rod and the growth fit to it (not in the 10-minute full run): --large --sections scaling
+        baseline_span=6000.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=60.0, bdf_span=60.0, reference_solver="explicit",
+        implicit_span=300.0, contenders=("explicit", "periodic"), sample_sweep=(),
+        scaling_N=(1000, 10_000, 100_000), scaling_span=6000.0, scaling_bdf_max_N=0, scaling_bdf_span=1.0,
+        same_physics_N=(10_000,), same_physics_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7),
+        fit_range=(1000, 100_000), memory_guard=True, scaling_alt_samples=None, scaling_alt_N=(),
+        signal_span=1200.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
+        chain_tols=(1e-2, 1e-3, 1e-4, 1e-5), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), synth_steps=20000,
+        budgets=dict(reference=4800.0, explicit=2400.0, implicit=3000.0, bdf=1200.0, scaling_case=2400.0, same_physics=1200.0,
+                     signal=1200.0, chain=300.0),
     ),
     "smoke": dict(
         baseline_span=20.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=15.0, bdf_span=1.0,
@@ -337,16 +352,26 @@ def bench_baseline(mode: dict, report: dict):
 
     # ---- the reference: resolved BDF2 at dt = 0.005 s with dense output. It runs to D + P/2 so that the period window
     # centred on the last output time exists.
-    rdt = float(mode["ref_dt"])
-    _log(f"baseline: reference, resolved BDF2 dt={rdt:g} s over {D:g} + {P / 2:g} s (dense output every {dd:g} s)")
-    with time_budget(budgets["reference"], "the reference (BDF2)"):
-        ref = sv.solve_implicit(system, (0.0, D + P / 2), T0, rdt, _grid(0.0, D + P / 2, dd), method="bdf2",
-                                save_heat_rates=False, name="reference-bdf2")
+    ref_from_explicit = mode.get("reference_solver") == "explicit"
+    if ref_from_explicit:
+        # the paper's explicit Euler at dt = 0.01 s is both the reference and the baseline of the ratios (one resolved run:
+        # a BDF2 reference at dt = 0.005 s over the full test would alone take longer than the whole benchmark may)
+        rdt = 0.01
+        _log(f"baseline: reference = explicit Euler dt=0.01 s over {D:g} + {P / 2:g} s (dense output every {dd:g} s)")
+        with time_budget(budgets["explicit"], "explicit Euler (the reference)"):
+            ref = sv.solve_explicit(system, (0.0, D + P / 2), T0, rdt, _grid(0.0, D + P / 2, dd), save_heat_rates=False,
+                                    name="reference-explicit")
+    else:
+        rdt = float(mode["ref_dt"])
+        _log(f"baseline: reference, resolved BDF2 dt={rdt:g} s over {D:g} + {P / 2:g} s (dense output every {dd:g} s)")
+        with time_budget(budgets["reference"], "the reference (BDF2)"):
+            ref = sv.solve_implicit(system, (0.0, D + P / 2), T0, rdt, _grid(0.0, D + P / 2, dd), method="bdf2",
+                                    save_heat_rates=False, name="reference-bdf2")
     ref_centred = window_means(ref.t, ref.T, cmp_times, P, "centred")
     ref_trailing = window_means(ref.t, ref.T, cmp_times, P, "trailing")
     names = [p.name for p in model.probes]
     reference = {
-        "solver": "implicit BDF2 (resolved)", "dt_s": rdt, "dense_output_s": dd, "span_s": D + P / 2, "wall_s": float(ref.stats.wall_s),
+        "solver": "explicit Euler (resolved, the baseline)" if ref_from_explicit else "implicit BDF2 (resolved)", "dt_s": rdt, "dense_output_s": dd, "span_s": D + P / 2, "wall_s": float(ref.stats.wall_s),
         "window": "period means: centred (t - P/2, t + P/2) against the averaged solvers (which return period means), "
                   "trailing (t - P, t) against the resolved solvers (the same window of both)",
         "final_probes_period_mean_K": model.read_probes(ref_centred[-1]),
@@ -361,15 +386,22 @@ def bench_baseline(mode: dict, report: dict):
         return window_means(ref.t, ref.T, times, P, "trailing")
 
     # ---- explicit Euler, dt = 0.01 s (the paper's method): the baseline of the speed ratios
-    _log(f"baseline: explicit Euler dt=0.01 s over {D:g} s")
-    with time_budget(budgets["explicit"], "explicit Euler"):
-        exp = sv.solve_explicit(system, (0.0, D), T0, 0.01, t_dense, save_heat_rates=False)
-    explicit_wall = float(exp.stats.wall_s)
-    c = compare(model, cmp_times, window_means(exp.t, exp.T, cmp_times, P, "trailing"), ref_trailing)
-    rows.append(_row("explicit", explicit_wall, int(exp.stats.steps), max_dev_K=c["max_dev_K"], max_dev_end_K=c["max_dev_end_K"],
-                     speedup_vs_explicit=1.0, dt_s=0.01, baseline=True, extrapolated=False, span_s=D,
-                     compared="period means (trailing windows) of both", detail=c))
-    del exp
+    if ref_from_explicit:
+        explicit_wall = float(ref.stats.wall_s) * D / (D + P / 2)
+        c = compare(model, cmp_times, ref_trailing, ref_trailing)
+        rows.append(_row("explicit", explicit_wall, int(round(D / 0.01)), max_dev_K=c["max_dev_K"], max_dev_end_K=c["max_dev_end_K"],
+                         speedup_vs_explicit=1.0, dt_s=0.01, baseline=True, extrapolated=False, span_s=D,
+                         compared="it is the reference", detail=c, note="wall time of the reference run scaled to the test's span"))
+    else:
+        _log(f"baseline: explicit Euler dt=0.01 s over {D:g} s")
+        with time_budget(budgets["explicit"], "explicit Euler"):
+            exp = sv.solve_explicit(system, (0.0, D), T0, 0.01, t_dense, save_heat_rates=False)
+        explicit_wall = float(exp.stats.wall_s)
+        c = compare(model, cmp_times, window_means(exp.t, exp.T, cmp_times, P, "trailing"), ref_trailing)
+        rows.append(_row("explicit", explicit_wall, int(exp.stats.steps), max_dev_K=c["max_dev_K"], max_dev_end_K=c["max_dev_end_K"],
+                         speedup_vs_explicit=1.0, dt_s=0.01, baseline=True, extrapolated=False, span_s=D,
+                         compared="period means (trailing windows) of both", detail=c))
+        del exp
     gc.collect()
 
     def speedup(w):
@@ -377,20 +409,25 @@ def bench_baseline(mode: dict, report: dict):
 
     # ---- resolved BDF2, dt = 0.01 s; with the reference (dt / 2) it also gives the reference's own error
     if "implicit" in mode["contenders"]:
-        _log(f"baseline: implicit BDF2 dt=0.01 s over {D:g} s")
+        Si = min(float(mode.get("implicit_span", D)), D)
+        _log(f"baseline: implicit BDF2 dt=0.01 s over {Si:g} s")
         try:
             with time_budget(budgets["implicit"], "implicit BDF2"):
-                imp = sv.solve_implicit(system, (0.0, D), T0, 0.01, t_dense, method="bdf2", save_heat_rates=False)
-            c = compare(model, cmp_times, window_means(imp.t, imp.T, cmp_times, P, "trailing"), ref_trailing)
-            rows.append(_row("implicit", imp.stats.wall_s, int(imp.stats.steps), max_dev_K=c["max_dev_K"],
-                             max_dev_end_K=c["max_dev_end_K"], speedup_vs_explicit=speedup(imp.stats.wall_s), dt_s=0.01,
-                             extrapolated=False, span_s=D, compared="period means (trailing windows) of both",
+                imp = sv.solve_implicit(system, (0.0, Si), T0, 0.01, _grid(0.0, Si, dd), method="bdf2", save_heat_rates=False)
+            it_ = cmp_times[cmp_times <= Si + 1e-9] if Si < D else cmp_times
+            c = compare(model, it_, window_means(imp.t, imp.T, it_, P, "trailing"), ref_trailing_until(it_)) if len(it_) else None
+            w_i = float(imp.stats.wall_s) * D / Si
+            rows.append(_row("implicit", w_i, int(round(imp.stats.steps * D / Si)), max_dev_K=None if c is None else c["max_dev_K"],
+                             max_dev_end_K=None if c is None else c["max_dev_end_K"], speedup_vs_explicit=speedup(w_i), dt_s=0.01,
+                             extrapolated=Si < D, span_s=Si, measured_wall_s=float(imp.stats.wall_s),
+                             compared="period means (trailing windows) of both" + (f", over 0-{Si:g} s" if Si < D else ""),
                              factorizations=int(imp.stats.factorizations),
                              newton_iterations=int(imp.stats.newton_iterations), detail=c))
-            reference["error_estimate"] = {
+            if not ref_from_explicit and c is not None and Si == D:
+                reference["error_estimate"] = {
                 "method": f"Richardson, second order: |T(0.01) - T({rdt:g})| / ((0.01/{rdt:g})^2 - 1), BDF2 at both steps, "
                           "whole history",
-                "max_probe_K": c["max_dev_K"] / ((0.01 / rdt) ** 2 - 1.0), "end_probe_K": c["max_dev_end_K"] / ((0.01 / rdt) ** 2 - 1.0)}
+                    "max_probe_K": c["max_dev_K"] / ((0.01 / rdt) ** 2 - 1.0), "end_probe_K": c["max_dev_end_K"] / ((0.01 / rdt) ** 2 - 1.0)}
             del imp
         except BudgetExceeded as exc:
             rows.append(_row("implicit", None, None, max_dev_K=None, speedup_vs_explicit=None, skipped=str(exc)))
@@ -1332,6 +1369,7 @@ def main(argv=None):
     g = ap.add_mutually_exclusive_group()
     g.add_argument("--quick", action="store_true", help="reduced version (< 1 min; N <= 1000, short spans)")
     g.add_argument("--smoke", action="store_true", help="tiny version for the CI import test (a few seconds)")
+    g.add_argument("--large", action="store_true", help="the 1e5-volume rod and a 20-min recorded signal (beyond the 10-min full run)")
     ap.add_argument("--json", action="store_true", help="print one JSON document instead of the table")
     ap.add_argument("--out", metavar="FILE", help="also write the JSON document to FILE")
     ap.add_argument("--sections", default=",".join(SECTIONS), help=f"comma-separated subset of: {', '.join(SECTIONS)}")
@@ -1343,7 +1381,7 @@ def main(argv=None):
         doc = json.loads(Path(a.from_json).read_text(encoding="utf-8"))
         print(json.dumps(doc, indent=1) if a.json else render(doc))
         return doc
-    mode = "quick" if a.quick else "smoke" if a.smoke else "full"
+    mode = "quick" if a.quick else "smoke" if a.smoke else "large" if a.large else "full"
     sections = tuple(s.strip() for s in a.sections.split(",") if s.strip())
     bad = set(sections) - set(SECTIONS)
     if bad:

@@ -259,6 +259,8 @@ class CompiledNetwork:
         self.all_static = all(c.static for k in _EXCHANGE for c in self._coef[k]) and self._src.static \
             and self._gasV.static and self._gasVd.static and not self.has_transferred
 
+        # linear in T: no radiation, every u(T) linear (c1 = 0); then a Newton step with the exact matrix is the solution
+        self.linear_in_T = len(self.a["radiation"]) == 0 and not np.any(self.c1)
         # ---- advection: liquid u-coefficients of the stream ends
         adv_a = self.a["advection"]
         self._adv_u = (self.c0[adv_a], self.c1[adv_a], self.Tr[adv_a]) if len(adv_a) else (np.zeros(0),) * 3

@@ -746,6 +746,9 @@ def solve_implicit(
     dt_min = dt_min if dt_min is not None else min(dt, (t1 - t0)) * 1e-6
     dt_max = dt_max if dt_max is not None else (t1 - t0)
     T_prev = None
+    linear = system.linear_in_T
+    has_liquid = bool(system.liquid.any())
+    exact_matrix = False
     if reuse_lu is None:
         reuse_lu = system.n > 200
     while t < t1 - 1e-12 * max(1.0, abs(t1)):
@@ -808,6 +811,8 @@ def solve_implicit(
                     lus.pop(next(iter(lus)))
                 lus[ckey] = entry
                 lin = entry[0]
+            if it == 0:  # this step's matrix exactly: factorised now, or cached for static coefficients and constant masses
+                exact_matrix = fresh or (coefs.static and not has_liquid)
             if fresh or need_refactor:
                 Ad = -bh * system.jacobian_data(coefs, Tx)
                 Ad[system._j_diagpos] += Mn * system.specific_heat(Tk)
@@ -822,7 +827,10 @@ def solve_implicit(
             stats.newton_iterations += 1
             if not np.all(np.isfinite(Tk)):
                 break
-            if norm <= newton_tol:
+            # a linear network solved with this step's exact matrix (factorised for it now, with lagged coefficients):
+            # the first correction is the solution to round-off, no confirming iteration is needed
+            exact = linear and exact_matrix and it == 0 and coefficients == "lagged"
+            if norm <= newton_tol or exact:
                 # evaluate rates at the converged state for the ledger and output
                 Tx = np.concatenate([Tk, bT]) if system.nb else Tk
                 if coefficients == "newton":
