@@ -57,10 +57,10 @@ def run(args) -> int:
         raise FvthermalError("compare-clamps --no-clamps: meaningless (the comparison runs without clamps itself); "
                              "allowed: --clamps or neither")
     base = load_config_from_args(args)
+    solver = args.solver or base.get("solver.name", "periodic")
+    _sizing.check_size(base, args, solver=solver, runs=2)  # the reference clamps add no volume
     without = base.with_overrides(clamp=[])
     with_ = base if base.get("clamp") else base.with_overrides(clamp=reference_clamp_dicts(base))
-    solver = args.solver or base.get("solver.name", "periodic")
-    _sizing.check_size(with_, args, solver=solver, runs=2)
     from ..damper.model import build_model
     from ..damper.run import run_model
 

@@ -24,10 +24,10 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from ..damper.model import build_model
-
     cfg = load_config_from_args(args)
     _sizing.check_size(cfg, args, solver="build")
+    from ..damper.model import build_model
+
     model = build_model(cfg)
     print(model.network.connection_table())
     return 0

@@ -60,10 +60,10 @@ def _latex_document(model) -> str:
 
 def run(args) -> int:
     _check(args)
-    from ..damper.model import build_model
-
     cfg = load_config_from_args(args)
     _sizing.check_size(cfg, args, solver="equations")
+    from ..damper.model import build_model
+
     model = build_model(cfg)
     if args.document is not None:
         text = _latex_document(model)

@@ -114,10 +114,10 @@ def summary_text(result) -> str:
 
 
 def run(args) -> int:
-    from .. import results
-
     cfg = load_config_from_args(args)
     check_inputs(args, cfg)
+    from .. import results
+
     out = Path(args.out) if args.out else default_out()
     results.check_output_dir(out, force=args.force)  # refuse before a long run, not after
     if args.plot:

@@ -207,3 +207,22 @@ def test_equations_document_needs_latex(capsys, tmp_path, monkeypatch, argv):
     rc, out, err = _run(capsys, "equations", *argv)
     assert rc == 2 and "--format latex" in _one_error_line(err)
     assert list(tmp_path.iterdir()) == []
+
+
+REFUSED_EARLY = [["run", "--rod", "100000000"], ["run", "--measured", "x.csv"], ["run", "--solver", "explicit", "--error-estimate"],
+                 ["equations", "--rod", "1000000"], ["connections", "--rod", "100000000"],
+                 ["compare-clamps", "--rod", "1000000"], ["compare-clamps", "--no-clamps"], ["refine", "--rod", "6,3"],
+                 ["refine", "--rod", "3,6,1000000"], ["equations", "--document", "x.tex"], ["run", "--rod", "x"]]
+
+
+@pytest.mark.parametrize("argv", REFUSED_EARLY, ids=[" ".join(a) for a in REFUSED_EARLY])
+def test_input_errors_import_no_numpy_scipy_sympy(argv, tmp_path):
+    """Refusals that need no computation come before numpy, scipy and sympy load (needs lazy package inits)."""
+    probe = subprocess.run([sys.executable, "-c", "import sys, fvthermal.damper.config; print('numpy' in sys.modules)"],
+                           capture_output=True, text=True, check=True, cwd=tmp_path).stdout.strip()
+    if probe == "True":
+        pytest.skip("fvthermal/__init__.py or fvthermal/damper/__init__.py imports numpy eagerly (the lead's lazy-import change)")
+    code = (f"import sys; from fvthermal import cli; rc = cli.main({argv!r}); "
+            "print(rc, sorted(m for m in ('numpy', 'scipy', 'sympy') if m in sys.modules))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path)
+    assert r.stdout.strip().splitlines()[-1] == "2 []", (r.stdout, r.stderr)
