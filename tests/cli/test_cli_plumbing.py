@@ -215,12 +215,17 @@ REFUSED_EARLY = [["run", "--rod", "100000000"], ["run", "--measured", "x.csv"], 
                  ["refine", "--rod", "3,6,1000000"], ["equations", "--document", "x.tex"], ["run", "--rod", "x"]]
 
 
+@pytest.fixture(scope="module")
+def eager_inits(tmp_path_factory):
+    """Whether ``import fvthermal.damper.config`` loads numpy in a fresh interpreter (eager package inits)."""
+    return subprocess.run([sys.executable, "-c", "import sys, fvthermal.damper.config; print('numpy' in sys.modules)"],
+                          capture_output=True, text=True, check=True, cwd=tmp_path_factory.mktemp("probe")).stdout.strip() == "True"
+
+
 @pytest.mark.parametrize("argv", REFUSED_EARLY, ids=[" ".join(a) for a in REFUSED_EARLY])
-def test_input_errors_import_no_numpy_scipy_sympy(argv, tmp_path):
+def test_input_errors_import_no_numpy_scipy_sympy(argv, tmp_path, eager_inits):
     """Refusals that need no computation come before numpy, scipy and sympy load (needs lazy package inits)."""
-    probe = subprocess.run([sys.executable, "-c", "import sys, fvthermal.damper.config; print('numpy' in sys.modules)"],
-                           capture_output=True, text=True, check=True, cwd=tmp_path).stdout.strip()
-    if probe == "True":
+    if eager_inits:
         pytest.skip("fvthermal/__init__.py or fvthermal/damper/__init__.py imports numpy eagerly (the lead's lazy-import change)")
     code = (f"import sys; from fvthermal import cli; rc = cli.main({argv!r}); "
             "print(rc, sorted(m for m in ('numpy', 'scipy', 'sympy') if m in sys.modules))")
