@@ -1075,6 +1075,7 @@ def bench_explicit_engine(mode: dict, report: dict):
         net.add(fv.Convection(f"p{i}", a, b, h=g[2 * i], area=g[2 * i + 1]))
     net.add(fv.Conduction("gas-l0", "gas", "l0", G=0.05))
     net.add(fv.Advection("stream", "l0", "l1", mdot=g[size - 3]))
+    net.add(fv.Advection("return", "l1", "l0", mdot=g[size - 3]))  # the same flow back: the masses stay
     net.add(fv.Source("q0", "l0", Q=g[size - 2]))
     net.add(fv.Source("q1", "l1", Q=g[size - 1]))
     s = net.compile()

@@ -306,20 +306,24 @@ def solve_windowed_averaged(
 
 
 def windowed_error_estimate(system, t_start: float, T_mean, *, window_s: float, samples_per_window: int = 256,
-                            windows: int = 2, dt: float = 0.01) -> dict:
+                            windows: int = 5, dt: float = 0.01) -> dict:
     """Estimate the error of window-mean temperatures ``T_mean`` (at ``t_start``) against the resolved solution.
 
     The same estimate as :func:`fvthermal.periodic.averaging_error_estimate`:
-    resolves ``windows`` windows from ``T_mean`` with backward Euler at
-    ``dt`` and takes the mean energy rate over the last window ``[t_b - W, t_b)``;
-    the averaged network predicts ``R`` at the resolved mean temperatures of
-    that window; ``dT = -J^{-1} (dE_res - R)`` (J the averaged Jacobian) is the
-    estimate. Returns ``{"dT_K", "max_abs_K", "max_volume", "ripple_K", "resolved_mean_K"}``.
+    resolves ``windows`` windows from ``T_mean`` (and the liquid masses the
+    signal gives at ``t_start``) with backward Euler at ``dt``, drops the
+    first window (the ripple builds up in it) and takes the mean energy rate
+    over the others; the averaged network predicts ``R``, the time mean of its
+    window-mean rates over the same span at the resolved mean temperatures;
+    ``dT = -J^{-1} (dE_res - R)`` (J the averaged Jacobian) is the estimate.
+    A non-periodic signal does not return to its start, so the rates of the
+    fastest volumes (a gas under compression) carry the end points' phase:
+    the span of several windows divides that noise. Returns ``{"dT_K", "max_abs_K", "max_volume", "ripple_K", "resolved_mean_K"}``.
     """
     system = _as_system(system)
     _check_window(window_s, samples_per_window)
-    if int(windows) != windows or windows < 1:
-        raise SolverError(f"windowed_error_estimate: windows={windows!r}, allowed: integer >= 1")
+    if int(windows) != windows or windows < 2:
+        raise SolverError(f"windowed_error_estimate: windows={windows!r}, allowed: integer >= 2")
     if not (np.isfinite(dt) and dt > 0):
         raise SolverError(f"windowed_error_estimate: dt={dt!r} s, allowed: finite > 0")
     if system.nb == 0:
@@ -329,19 +333,35 @@ def windowed_error_estimate(system, t_start: float, T_mean, *, window_s: float, 
     T_mean = np.asarray(T_mean, dtype=float)
     W = float(window_s)
     t_end = float(t_start) + int(windows) * W
-    n_out = max(64, int(round(W / dt)))
-    t_eval = np.linspace(t_end - W, t_end, n_out + 1)
+    t_a = float(t_start) + W
+    L = t_end - t_a
+    n_out = max(64, int(round(L / dt)))
+    t_eval = np.linspace(t_a, t_end, n_out + 1)
+    avg0 = WindowAverager(system, 0.0, W, samples_per_window)  # windows counted from t = 0, as the solver's
+    M_inst = None
+    if len(system.a["advection"]) and system.liquid.any():
+        # the liquid masses at t_start (the resolved run must start from the volumes' actual state, not M0)
+        if avg0._exact:
+            m_inst = system.transferred(float(t_start), T_mean) - system.transferred(0.0, T_mean)
+        else:
+            j = int(np.floor(float(t_start) / W + 1e-9))
+            avg0._ensure(j, T_mean)
+            d = W / samples_per_window
+            ts = avg0.window_samples(j)
+            md = system._coef["advection"][0].many(ts, T_mean, {"_time": system.time_cache})
+            sel = ts < float(t_start)
+            m_inst = avg0._m_start[j] + d * np.asarray(md)[sel].sum(axis=0)
+        M_inst = system.M0 + system.Dm @ m_inst
     res = _si(system, (float(t_start), t_end), T_mean, dt, t_eval, method="backward_euler", save_heat_rates=False,
-              name="resolved-check")
+              name="resolved-check", _M_start=M_inst)
     E_a = system.energy(res.M[0], res.T[0])
     E_b = system.energy(res.M[-1], res.T[-1])
-    dE_res = (E_b - E_a) / W
-    T_bar = np.trapezoid(res.T, res.t, axis=0) / W
-    avg = WindowAverager(system, float(t_start), W, samples_per_window)
-    coefs = avg.interval(t_end - W, t_end, T_bar)
+    dE_res = (E_b - E_a) / L
+    T_bar = np.trapezoid(res.T, res.t, axis=0) / L
+    coefs = avg0.interval(t_a, t_end, T_bar)
     if system.has_transferred or len(system.a["advection"]):
-        # the resolved window's net flow: the mass change over it (the averaged R must move the same mass)
-        dM = (res.M[-1] - res.M[0]) / W
+        # the resolved span's net flow: the mass change over it (the averaged R must move the same mass)
+        dM = (res.M[-1] - res.M[0]) / L
         mdot_net = _net_flow(system, dM)
         if mdot_net is not None:
             coefs = system.with_mdot(coefs, mdot_net, where=np.ones(len(system.a["advection"]), bool))

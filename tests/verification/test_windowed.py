@@ -68,7 +68,7 @@ def test_windowed_stays_within_its_estimated_error_of_the_resolved_solution_on_a
     for tk in (40.0, 80.0, 110.0):
         sel = (t_res >= tk - W / 2 - 1e-9) & (t_res <= tk + W / 2 + 1e-9)
         resolved_mean = np.trapezoid(res.T[sel], t_res[sel], axis=0) / W  # the window mean around tk
-        est = windowed_error_estimate(s, tk, win.at(tk), window_s=W, samples_per_window=200, windows=2, dt=dt)
+        est = windowed_error_estimate(s, tk, win.at(tk), window_s=W, samples_per_window=200, dt=dt)
         err = np.abs(resolved_mean - win.at(tk))
         assert np.all(err <= 1.5 * np.abs(est["dT_K"]) + 0.05), (tk, err, est["dT_K"])
         # the estimate is informative: well below the ripple the averaging removed
