@@ -91,6 +91,7 @@ class _Corner:
     stored: dict = field(default_factory=dict)
     boundaries: dict = field(default_factory=dict)
     M0_build: object = None
+    k: int = 0  # thermal steps advanced (windowed)
     work: float = 0.0
     unrepresented: float = 0.0
     stats: dict = field(default_factory=dict)
@@ -247,6 +248,7 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
         raise ConfigError(f"--duration {duration!r} s: allowed: at least one thermal step of {m * dt:g} s")
     # windows in thermal steps: the averaging windows (s_in thermal steps each) tile every drive window
     s_in = max(1, int(round(min(float(drive_d.get("average_window_s", 10.0)), W) / (m * dt))))
+    s_search = max(1, int(round(float(drive_d.get("closure_search_s", 1.0)) / (m * dt))))
     n_win = m * s_in * max(1, int(round(W / (m * dt * s_in))))
     # the road for the whole drive, at half steps (RK4's stages)
     paper = PaperRoad(**(tree.get("road", {}).get("paper", {}) or {}))
@@ -314,28 +316,13 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
         n_out = max(1, int(math.ceil((t1 - t0) / output_interval)))
         t_eval = np.linspace(t0, t1, n_out + 1)
         for c in corners:
-            c.system.M0 = c.M  # the liquid masses at the window's start carry over
             if solver == "resolved":
+                c.system.M0 = c.M  # the liquid masses at the window's start carry over
                 sol = sv.solve_implicit(c.system, (t0, t1), c.T, dt, t_eval, method="backward_euler", save_heat_rates=False,
                                         name="road-resolved")
-                M_end = sol.M[-1]
+                _book(c, sol, sol.M[-1])
             else:
-                n_c = n // m  # thermal steps in this window; one averaging window if they are not a whole multiple
-                S = s_in if n_c % s_in == 0 else n_c
-                inner = S * m * dt
-                sol = windowed.solve_windowed_averaged(c.system, (t0, t1), c.T, t_eval, window_s=inner,
-                                                       samples_per_window=S, dt=inner, dt_max=inner,
-                                                       method="backward_euler", save_heat_rates=False)
-                M_end = _end_masses(c, sol, t1, inner)
-            c.stats["steps"] = c.stats.get("steps", 0) + int(sol.stats.steps)
-            _add(c.sources, sol.ledger.sources_J)
-            _add(c.stored, sol.ledger.stored_by_volume_J)
-            _add(c.boundaries, sol.ledger.boundaries_J)
-            c.T = sol.T[-1].copy()
-            c.M = np.array(M_end, dtype=float)
-            start = 0 if not c.t_hist else 1
-            c.t_hist.extend(sol.t[start:])
-            c.T_hist.extend(sol.T[start:])
+                _advance_windowed(c, windowed, (step0 + n) // m, step0 + n == n_total, s_in, s_search)
         t_thermal += time.perf_counter() - tt
         step0 += n
         if progress:
@@ -433,6 +420,51 @@ def _thermal_signal(x, work, m: int, step: float):
     F = np.zeros_like(W)
     F[ok] = W[ok] / dx[ok]
     return x_c, F, float(np.sum(W[~ok]))
+
+
+def _book(c, sol, M_end):
+    """Add a thermal solution's ledger and end state to a corner's records."""
+    c.stats["steps"] = c.stats.get("steps", 0) + int(sol.stats.steps)
+    _add(c.sources, sol.ledger.sources_J)
+    _add(c.stored, sol.ledger.stored_by_volume_J)
+    _add(c.boundaries, sol.ledger.boundaries_J)
+    c.T = sol.T[-1].copy()
+    c.M = np.array(M_end, dtype=float)
+    start = 0 if not c.t_hist else 1
+    c.t_hist.extend(sol.t[start:])
+    c.T_hist.extend(sol.T[start:])
+
+
+def _advance_windowed(c, windowed, k_end: int, final: bool, s_in: int, s_search: int) -> None:
+    """Advance a corner's thermal model over its motion up to thermal step ``k_end``, one *closed* window at a
+    time: each averaging window ends where the damper is back (nearest the thermal grid allows) at the extension
+    it started from, ``s_in`` to ``s_in + s_search`` steps after its start.
+
+    Why closed: a fast volume (the gas: ~0.6 J/K) averaged over a window whose ends sit at different extensions
+    receives the window's net compression work as a mean power, a spurious heating of several kelvin that a
+    period never shows (a period closes). A window that returns to its start has (nearly) no net compression.
+    The model stops at the last closed window before ``k_end`` and goes on with the next car window (its
+    temperatures lag the car's by at most ``s_in + s_search`` steps); the drive's last window ends at ``k_end``.
+    """
+    mot = c.motion
+    x = mot._x
+    while c.k < k_end:
+        ks = c.k
+        target = ks + s_in
+        if final and k_end - ks <= s_in + s_search:
+            ke = k_end
+        elif target + s_search > k_end:
+            return
+        else:
+            ke = target + int(np.argmin(np.abs(x[target:target + s_search + 1] - x[ks])))
+        S = ke - ks
+        t0, t1 = mot.t0 + ks * mot.dt, mot.t0 + ke * mot.dt
+        c.system.M0 = c.M  # the liquid masses at the window's start
+        sol = windowed.solve_windowed_averaged(c.system, (t0, t1), c.T, np.array([t0, t1]), window_s=t1 - t0,
+                                               samples_per_window=S, dt=t1 - t0, dt_max=t1 - t0,
+                                               method="backward_euler", save_heat_rates=False)
+        _book(c, sol, _end_masses(c, sol, t1, t1 - t0))
+        c.k = ke
 
 
 def _end_masses(c, sol, t1: float, inner: float):

@@ -132,7 +132,7 @@ _SECTIONS = {
     "spring": {"front_k1_N_m", "front_k3_N_m3", "rear_k1_N_m", "rear_k3_N_m3"},
     "damping": {"control", "off_fraction", "control_period_s", "degradation_per_km", "degradation_in_dynamics"},
     "corner": {"motion_ratio", "stroke_offset_m", "air_speed_factor"},
-    "drive": {"step_s", "window_s", "thermal_step_s", "average_window_s"},
+    "drive": {"step_s", "window_s", "thermal_step_s", "average_window_s", "closure_search_s"},
     "road": {"paper"},
 }
 
