@@ -28,7 +28,7 @@ TRUE = {"heat_transfer.external_C": 8.0, "heat_transfer.scale.internal": 1.5}
 @pytest.fixture(scope="module")
 def base():
     # the paper's external law without a fan (docs/model.md §7): C and the internal scale both act
-    return load_config().with_overrides(**{"heat_transfer.fan_air_speed_m_s": 0.0, "heat_transfer.external_C": 8.0,
+    return load_config().with_overrides(**{"heat_transfer.fan_air_speed_m_s": 0.0, "heat_transfer.external_C": 8.0, "heat_transfer.internal_C": 0.023,
                                            "heat_transfer.external_m": 0.5})
 
 
@@ -150,7 +150,7 @@ def _cli(argv):
 
 def test_cli_json_and_the_calibrated_toml(base, truth, tmp_path, capsys):
     cfg_file = tmp_path / "damper.toml"
-    cfg_file.write_text("[heat_transfer]\nfan_air_speed_m_s = 0.0\nexternal_C = 5.0\nexternal_m = 0.5\n")
+    cfg_file.write_text("[heat_transfer]\nfan_air_speed_m_s = 0.0\nexternal_C = 5.0\nexternal_m = 0.5\ninternal_C = 0.023\n")
     f = _csv(tmp_path / "m.csv", ["time_s", "T_top_K", "T_int_K", "T_low_K"], [[6000.0] + [truth[p] for p in ("T_top", "T_int", "T_low")]])
     out = tmp_path / "cal.toml"
     rc = _cli([str(cfg_file), "--measured", str(f), "--fit", "heat_transfer.scale.internal=0.2:5", "--fit",

@@ -203,9 +203,11 @@ def _rod_clamp(name="c", **kw):
 
 
 @pytest.mark.parametrize("clamps,pattern", [
-    ([_rod_clamp(position_m=0.5)], r"clamp 'c': contact \[0\.49, 0\.51\] m is outside the 'rod' part's extent \[0\.0, 0\.4\] m"),
+    ([_rod_clamp(position_m=0.5)], r"clamp 'c': position_m = 0\.5 m .* \[0\.49, 0\.51\] m, outside the 'rod' part's extent \[0(\.0)?, 0\.4\] m; "
+                                    r"allowed: 0\.01 <= position_m <= 0\.39 m"),
     ([{"name": "t", "target": "reserve_tube", "position_m": 0.39, "contact_length_m": 0.04, "fixture": dict(FIX)}],
-     r"clamp 't': contact \[0\.37, 0\.41\d*\] m is outside the 'reserve_tube' part's extent \[0\.003, 0\.38\] m"),
+     r"clamp 't': .* \[0\.37, 0\.41\d*\] m, outside the 'reserve_tube' part's extent \[0\.003, 0\.38\] m; allowed: 0\.023 <= "
+     r"position_m <= 0\.36 m"),
     ([_rod_clamp(target="piston")], r"clamp 'c': target = 'piston' is unknown; allowed: 'rod', 'reserve_tube', 'base'"),
     ([_rod_clamp(contact_conductance_W_m2K=-100.0)], r"clamp 'c'.*contact_conductance.*-100"),
     ([_rod_clamp(contact_length_m=0.0)], r"clamp 'c'.*contact_length.*0"),
