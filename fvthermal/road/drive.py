@@ -329,11 +329,12 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
             progress(t1, n_total * dt)
     for c in corners:
         c.system.M0 = c.M0_build  # the compiled model as built
-        if c.lift_off_steps:
-            notes.append(f"{c.name}: the tyre left the road for {c.lift_off_steps * dt:.3g} s (the force clipped at lift-off)")
-        if c.beyond_steps:
-            notes.append(f"{c.name}: the tyre was compressed beyond the polynomial's range (tyre.linear_below_m) for "
-                         f"{c.beyond_steps * dt:.3g} s (continued linearly)")
+    lift = [f"{c.name} {c.lift_off_steps * dt:.3g} s" for c in corners if c.lift_off_steps]
+    if lift:
+        notes.append(f"tyre lift-off (force clipped at the static load): {', '.join(lift)}")
+    deep = [f"{c.name} {c.beyond_steps * dt:.3g} s" for c in corners if c.beyond_steps]
+    if deep:
+        notes.append(f"tyre compressed beyond its polynomial's range (tyre.linear_below_m, continued linearly): {', '.join(deep)}")
     road_dec = max(1, int(round(0.01 / (0.5 * dt))))
     info = {
         "duration_s": n_total * dt, "steps": n_total, "step_s": dt, "window_s": n_win * dt, "seed": int(seed),
