@@ -927,7 +927,7 @@ def recorded_displacement(model, span, dt=1e-3):
     lo, hi = model.excitation.x_range()
     mid, amp = 0.5 * (lo + hi), 0.45 * (hi - lo)
     phi = (1 + 5**0.5) / 2
-    t = np.arange(0.0, span + 2.0 + 1e-9, dt)
+    t = np.arange(0.0, span + 10.0 + 1e-9, dt)  # beyond the span: the error estimate resolves a few windows past its time
     x = mid + amp * (0.5 * np.sin(2 * np.pi * 1.2 * t) + 0.3 * np.sin(2 * np.pi * 1.2 * phi * t + 0.5)
                      + 0.2 * np.sin(2 * np.pi * 9.7 * t + 1.0))
     return t, x
@@ -943,7 +943,7 @@ def bench_resolved_signal(mode: dict, report: dict):
     try:
         with time_budget(mode["budgets"]["signal"], "recorded signal"):
             base = _model(duration=span)
-            t, x = recorded_displacement(base, span)
+            t, x = recorded_displacement(base, span + 6 * W)
             model = build_model(load_config().with_overrides(**{"test.duration_s": span}), excitation=RecordedSignal(t, x))
             system = model.compile()
             T0 = model.T_initial
