@@ -60,3 +60,11 @@ def test_bad_vehicle_file_refused(capsys, tmp_path):
     f.write_text("[vehicle]\nsprung_mass_kg = -1.0\n")
     assert main(["road", "--vehicle", str(f), "--duration", "1"]) == 2
     assert "vehicle.sprung_mass_kg = -1.0" in capsys.readouterr().err
+
+
+def test_plot_and_vtk(capsys, tmp_path):
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "drive"
+    assert main(["road", "--duration", "2", "--plot", "--vtk", "--out", str(out), "--quiet"]) == 0
+    for f in ("road.png", "power.png", "probes.png", "paraview/fl/damper.pvd", "paraview/rr/damper.pvd"):
+        assert (out / f).stat().st_size > 0, f
