@@ -172,6 +172,24 @@ class DamperSignal:
             self._tcache[key] = (ta.copy(), value)
         return value
 
+    def context(self, K, v, T):
+        """What the convection classes read at temperatures ``T`` and speeds ``v`` (K, 1): properties, constants."""
+        c, oil = self.c, self.c.oil
+        Tch = T[self.idx_ch]
+        ctx = _Ctx(K, v, T, oil.kinematic_viscosity(Tch, check=False), oil.conductivity(Tch, check=False),
+                   oil.prandtl(Tch, check=False), oil.expansion_coefficient(Tch, check=False), c.T_amb, scale=self.scale,
+                   **self.consts)
+        if c.gas is not None:
+            species, R, cv, m_gas = c.gas_props
+            Tg = T[self.idx_gas]
+            p_gas = m_gas * R * Tg / float(c.gas.volume(0.0))  # mean-volume pressure for the properties
+            mod = ("nitrogen" if species == "N2" else "air")
+            ctx.T_gas = Tg
+            ctx.gas_nu = float(getattr(cr, f"{mod}_kinematic_viscosity")(Tg, p_gas, check=False))
+            ctx.gas_k = float(getattr(cr, f"{mod}_conductivity")(Tg, check=False))
+            ctx.gas_Pr = float(getattr(cr, f"{mod}_prandtl")(Tg, check=False))
+        return ctx
+
     # ------------------------------------------------------------ the signal
     def __call__(self, t, T):
         c = self.c
@@ -191,18 +209,10 @@ class DamperSignal:
             delta = self.expansion_shift(x, Tch)
             if len(self.var_T):
                 out[:, self.off_A + self.var_T] = self.overlaps_rows(x, self.var_T, delta)
-        ctx = _Ctx(K, v, T, oil.kinematic_viscosity(Tch, check=False), oil.conductivity(Tch, check=False),
-                   oil.prandtl(Tch, check=False), oil.expansion_coefficient(Tch, check=False), c.T_amb, scale=self.scale,
-                   **self.consts)
+        ctx = self.context(K, v, T)
         if c.gas is not None:
             species, R, cv, m_gas = c.gas_props
             Tg = T[self.idx_gas]
-            p_gas = m_gas * R * Tg / float(c.gas.volume(0.0))  # mean-volume pressure for the properties
-            mod = ("nitrogen" if species == "N2" else "air")
-            ctx.T_gas = Tg
-            ctx.gas_nu = float(getattr(cr, f"{mod}_kinematic_viscosity")(Tg, p_gas, check=False))
-            ctx.gas_k = float(getattr(cr, f"{mod}_conductivity")(Tg, check=False))
-            ctx.gas_Pr = float(getattr(cr, f"{mod}_prandtl")(Tg, check=False))
         nc = len(c.conv)
         if nc:
             out[:, self.off_h:self.off_h + nc] = c.classes.h(ctx)

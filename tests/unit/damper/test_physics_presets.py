@@ -90,3 +90,18 @@ def test_expansion_keeps_energy_and_mass(short_cfg):
 def test_expansion_needs_a_free_surface_in_the_layout():
     with pytest.raises(ConfigError, match=r"layout 'monotube' declares no \[expansion\]"):
         build_model(load_config().with_overrides(layout="monotube", physics="recommended"))
+
+
+def test_validity_fractions_name_the_paths_outside_their_range(short_cfg):
+    from fvthermal.damper.validity import validity_fractions, worst
+
+    paper = build_model(short_cfg(600.0, 60.0))
+    f_paper = validity_fractions(paper, run_model(paper).solution, rows=3, samples=128)
+    rec = build_model(short_cfg(600.0, 60.0, physics="recommended"))
+    f_rec = validity_fractions(rec, run_model(rec).solution, rows=3, samples=128)
+    # oil flows in a damper are laminar or transitional (Re < 1e4): the fitted Colburn form is always outside its
+    # range where it sets h; the regime-aware correlation covers them
+    assert f_paper["rco-pt"] == 1.0 and f_rec["rco-pt"] == 0.0
+    assert all(0.0 <= v <= 1.0 for v in [*f_paper.values(), *f_rec.values()])
+    w = worst(f_paper, 3)
+    assert len(w) == 3 and w[0][1] >= w[-1][1] > 0
