@@ -311,6 +311,7 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     Db = system.Db.toarray() if (small and system.nb) else system.Db
     S = system.S.toarray() if small else system.S
     Dm = system.Dm.toarray() if small else system.Dm
+    DDb = np.vstack([D, Db]) if (small and system.nb) else None  # one product gives dE/dt and the boundary heats
     dop = system._diag_op
     kinds = [k for k in ("conduction", "convection", "radiation", "advection") if len(system.a[k])]
     q_of = {k: TEMPLATES[k]._q for k in kinds}
@@ -354,8 +355,9 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
         src = src_arr(t, T, cache) if has_src else src_arr.const
         # cheap validity check; the detailed one (naming the path) only when something is wrong
         bad = False
-        for k, j in dyn_nonneg:
-            v = vals[k][j]
+        if dyn_nonneg:
+            v = vals[dyn_nonneg[0][0]][dyn_nonneg[0][1]] if len(dyn_nonneg) == 1 else \
+                np.concatenate([vals[k][j] for k, j in dyn_nonneg])
             if not (v.min() >= 0.0 and math.isfinite(float(v.sum()))):
                 bad = True
         if has_src and not math.isfinite(float(src.sum())):
@@ -404,7 +406,12 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
             Q[s_] = q_of[k](*cf, Ta_, Tb_)
             dd[s_] = da_of[k](*cf, Ta_, Tb_)
             dd[nE + s_.start:nE + s_.stop] = db_of[k](*cf, Ta_, Tb_)
-        dE = D @ Q
+        if DDb is not None:
+            both = DDb @ Q
+            dE, qb = both[:n], both[n:]
+        else:
+            dE = D @ Q
+            qb = None
         if has_src:
             dE = dE + S @ src
         if has_gas:
@@ -435,7 +442,7 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
         if has_gas:
             src_J[nsrc:] += h * gw
         if system.nb:
-            bnd_J += h * (Db @ Q)
+            bnd_J += h * (qb if qb is not None else Db @ Q)
         e = E / M
         if quad:
             disc = c0 * c0 + 2.0 * c1 * e
