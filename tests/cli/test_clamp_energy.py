@@ -111,18 +111,18 @@ def test_compare_clamps_reports_the_mass_clamp(tmp_path, capsys):
 
 # ------------------------------------------------------------------------------------------ --error-estimate
 def test_error_estimate_names_the_volume_and_the_probes(tmp_path, capsys):
-    s = _json(capsys, "run", "--json", "--quiet", "--duration", "600", "--error-estimate", "--out", str(tmp_path / "a"))
+    rc = cli.main(["run", "--quiet", "--duration", "600", "--error-estimate", "--out", str(tmp_path / "b")])
+    out = capsys.readouterr().out
+    assert rc == 0
+    s = json.loads((tmp_path / "b" / "summary.json").read_text())  # the same summary as --json
     est = s["averaging_error_K"]
     assert est["max_volume"] in s["volumes"]
     assert set(est["probes"]) == set(s["probes_K"])
     assert all(0 <= v <= est["max_abs"] + 1e-12 for v in est["probes"].values())
-    rc = cli.main(["run", "--quiet", "--duration", "600", "--error-estimate", "--out", str(tmp_path / "b")])
-    out = capsys.readouterr().out
-    assert rc == 0
     line = next(ln for ln in out.splitlines() if ln.startswith("Averaging error estimate"))
-    assert f"in volume {est['max_volume']}" in line
-    for p in s["probes_K"]:
-        assert re.search(rf"{p} \d+\.\d+ K", line), line
+    assert f"max {est['max_abs']:.3f} K in volume {est['max_volume']}" in line
+    for p, v in est["probes"].items():
+        assert f"{p} {v:.3f} K" in line, line
 
 
 @pytest.mark.parametrize("solver", ["explicit", "implicit", "bdf", "periodic-steady"])

@@ -132,13 +132,13 @@ def test_equations_latex_and_markdown(capsys, fmt, marker):
 
 
 def test_run_explicit_solver(tmp_path, capsys):
-    rc, out, err = _run(capsys, "run", "--solver", "explicit", "--dt", "0.01", "--duration", "60", "--json",
+    rc, out, err = _run(capsys, "run", "--solver", "explicit", "--dt", "0.01", "--duration", "15", "--json",
                         "--out", str(tmp_path / "e"))
     assert rc == 0, err
     s = json.loads(out)
     assert s["solver"]["name"] == "explicit"
-    assert s["solver"]["steps"] == 6000
+    assert s["solver"]["steps"] == 1500  # one cycle of the test wave (10 s bi-frequency + 5 s single)
     assert s["solver"]["dt"] == 0.01
-    assert s["t_end_s"] == 60.0
+    assert s["t_end_s"] == 15.0
     assert abs(s["energy"]["residual"]) <= 1e-9
     assert all(math.isfinite(T) for T in s["final_K"].values())
