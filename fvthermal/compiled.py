@@ -115,6 +115,14 @@ class _CoefArray:
             g, pos, idx = self.groups[0]
             if len(pos) == self.n and np.array_equal(pos, np.arange(self.n)) and np.array_equal(idx, idx[0] + np.arange(self.n)):
                 self.block = (g, slice(int(idx[0]), int(idx[0]) + self.n))
+        # one group gives every entry, in any order: a single gather, no constant background to tile
+        self.perm = None
+        if self.block is None and len(self.groups) == 1 and not self.calls:
+            g, pos, idx = self.groups[0]
+            if len(pos) == self.n and len(np.unique(pos)) == self.n:
+                perm = np.empty(self.n, dtype=np.int64)
+                perm[pos] = idx
+                self.perm = (g, perm)
         self.owner_kind = owner_kind
         self.names = names
 
@@ -131,6 +139,8 @@ class _CoefArray:
             return self.const
         if self.block is not None:
             return self._group(self.block[0], t, T, cache)[self.block[1]]
+        if self.perm is not None:
+            return self._group(self.perm[0], t, T, cache)[self.perm[1]]
         out = self.const.copy()
         for g, pos, idx in self.groups:
             out[pos] = self._group(g, t, T, cache)[idx]
@@ -145,6 +155,8 @@ class _CoefArray:
             return np.broadcast_to(self.const, (K, self.n))
         if self.block is not None:
             return self._group(self.block[0], ts, T, cache, many=True)[:, self.block[1]]
+        if self.perm is not None:
+            return self._group(self.perm[0], ts, T, cache, many=True)[:, self.perm[1]]
         out = np.tile(self.const, (K, 1))
         for g, pos, idx in self.groups:
             out[:, pos] = self._group(g, ts, T, cache, many=True)[:, idx]
