@@ -231,3 +231,17 @@ def test_input_errors_import_no_numpy_scipy_sympy(argv, tmp_path, eager_inits):
             "print(rc, sorted(m for m in ('numpy', 'scipy', 'sympy') if m in sys.modules))")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path)
     assert r.stdout.strip().splitlines()[-1] == "2 []", (r.stdout, r.stderr)
+
+
+def test_layout_and_physics_reach_the_run(tmp_path, capsys):
+    """End to end: the options set the keys the run records (config.toml) and build that layout."""
+    import tomllib
+
+    rc = cli.main(["run", "--layout", "monotube", "--physics", "paper", "--duration", "60", "--json", "--quiet",
+                   "--out", str(tmp_path / "m")])
+    cap = capsys.readouterr()
+    assert rc == 0, cap.err
+    s = json.loads(cap.out)
+    cfg = tomllib.loads((tmp_path / "m" / "config.toml").read_text())
+    assert cfg.get("layout") == "monotube" and cfg.get("physics") == "paper"
+    assert "fp" in s["volumes"] and "reco" not in s["volumes"]  # the floating piston, no reserve chamber
