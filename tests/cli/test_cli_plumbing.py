@@ -245,3 +245,15 @@ def test_layout_and_physics_reach_the_run(tmp_path, capsys):
     cfg = tomllib.loads((tmp_path / "m" / "config.toml").read_text())
     assert cfg.get("layout") == "monotube" and cfg.get("physics") == "paper"
     assert "fp" in s["volumes"] and "reco" not in s["volumes"]  # the floating piston, no reserve chamber
+
+
+def test_physics_option_reaches_the_run(tmp_path, capsys):
+    import tomllib
+
+    from fvthermal.damper.config import load_config
+
+    default = load_config().resolved().get("physics")
+    other = "recommended" if default != "recommended" else "paper"
+    rc = cli.main(["run", "--physics", other, "--duration", "60", "--json", "--quiet", "--out", str(tmp_path / "p")])
+    assert rc == 0, capsys.readouterr().err
+    assert tomllib.loads((tmp_path / "p" / "config.toml").read_text()).get("physics") == other
