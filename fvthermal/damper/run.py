@@ -72,8 +72,10 @@ class DamperResult:
         "boundary"``) is the boundary ``clamp.<name>`` of the ledger, exactly. A
         clamp to a machine of finite heat capacity (``kind = "mass"``, the volume
         ``clamp.<name>.machine``) is the time integral of the heat rates of its
-        conduction paths ``clamp.<name>:<segment>`` (trapezoidal rule over the
-        output times; ``None`` if the run stored no path heat rates).
+        conduction paths ``clamp.<name>:<segment>``: from the ledger's
+        ``paths_J`` (the solver's own time integral) where it has one, else by
+        the trapezoidal rule over the output times (``None`` if the run stored
+        no path heat rates).
         ``machines_stored_J``: machine volume -> energy it stored;
         ``damper_stored_J``: ``stored_J`` less the machines'.
         """
@@ -85,7 +87,11 @@ class DamperResult:
             machine = f"{key}.machine"
             if machine in led.stored_by_volume_J:
                 machines[machine] = float(led.stored_by_volume_J[machine])
-                clamps[key] = _path_heat_J(sol, f"{key}:")
+                exact = getattr(led, "paths_J", None)  # the time integral per path, where the solver records it
+                if exact:
+                    clamps[key] = float(sum(v for n, v in exact.items() if n.startswith(f"{key}:")))
+                else:
+                    clamps[key] = _path_heat_J(sol, f"{key}:")
             else:
                 clamps[key] = float(led.boundaries_J.get(key, 0.0))
         out = {"clamps_J": clamps}
