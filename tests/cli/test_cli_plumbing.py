@@ -257,3 +257,14 @@ def test_physics_option_reaches_the_run(tmp_path, capsys):
     rc = cli.main(["run", "--physics", other, "--duration", "60", "--json", "--quiet", "--out", str(tmp_path / "p")])
     assert rc == 0, capsys.readouterr().err
     assert tomllib.loads((tmp_path / "p" / "config.toml").read_text()).get("physics") == other
+
+
+@pytest.mark.parametrize("layout", ["twintube", "monotube"])
+def test_equations_document_of_the_real_report(tmp_path, capsys, layout):
+    pytest.importorskip("fvthermal.damper.report")
+    doc = tmp_path / f"{layout}.tex"
+    rc = cli.main(["equations", "--layout", layout, "--format", "latex", "--document", str(doc)])
+    assert rc == 0, capsys.readouterr().err
+    text = doc.read_text()
+    assert text.lstrip().startswith("\\documentclass") and "\\end{document}" in text
+    assert [p.name for p in tmp_path.iterdir()] == [doc.name]  # no temporary file left
