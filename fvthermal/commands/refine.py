@@ -297,6 +297,8 @@ def _table(report: dict, key: str) -> str:
 
 
 def run(args) -> int:
+    _sequences(args)  # the option errors before the configuration is read
+    _check_out(Path(args.out), args.force) if args.out else None
     cfg = load_config_from_args(args)
     base, levels_cfg, rods, tubes, out = check_inputs(args, cfg)  # every refusal before the first level runs
     solver = args.solver

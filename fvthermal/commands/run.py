@@ -48,15 +48,19 @@ def add_arguments(parser) -> None:
     _sizing.add_size_arguments(parser)
 
 
-def check_inputs(args, cfg) -> None:
-    """Every check that needs no computation: options that go together, the measured CSV, the size."""
+def _check_options(args, solver) -> None:
     if args.measured and not args.plot:
         raise FvthermalError(f"--measured {args.measured!r} needs --plot (the measured data are drawn on probes.png); "
                              f"or overlay later with 'fvthermal plot RESULT_DIR --measured FILE'")
-    solver = args.solver or cfg.get("solver.name", "periodic")
-    if args.error_estimate and solver != "periodic":
+    if args.error_estimate and solver is not None and solver != "periodic":
         raise FvthermalError(f"--error-estimate with --solver {solver}: allowed only with --solver periodic "
                              f"(it measures the period averaging, which {solver} does not do)")
+
+
+def check_inputs(args, cfg) -> None:
+    """Every check that needs no computation: options that go together, the measured CSV, the size."""
+    solver = args.solver or cfg.get("solver.name", "periodic")
+    _check_options(args, solver)
     if args.measured:
         from ..plots import check_measured_csv
 
@@ -114,6 +118,7 @@ def summary_text(result) -> str:
 
 
 def run(args) -> int:
+    _check_options(args, args.solver)  # before the configuration is read
     cfg = load_config_from_args(args)
     check_inputs(args, cfg)
     from .. import results

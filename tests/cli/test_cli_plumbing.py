@@ -209,10 +209,13 @@ def test_equations_document_needs_latex(capsys, tmp_path, monkeypatch, argv):
     assert list(tmp_path.iterdir()) == []
 
 
-REFUSED_EARLY = [["run", "--rod", "100000000"], ["run", "--measured", "x.csv"], ["run", "--solver", "explicit", "--error-estimate"],
-                 ["equations", "--rod", "1000000"], ["connections", "--rod", "100000000"],
-                 ["compare-clamps", "--rod", "1000000"], ["compare-clamps", "--no-clamps"], ["refine", "--rod", "6,3"],
-                 ["refine", "--rod", "3,6,1000000"], ["equations", "--document", "x.tex"], ["run", "--rod", "x"]]
+# (argv, refused before the configuration is read: then not even numpy loads)
+REFUSED_EARLY = [(["run", "--rod", "100000000"], False), (["run", "--measured", "x.csv"], True),
+                 (["run", "--solver", "explicit", "--error-estimate"], True), (["equations", "--rod", "1000000"], False),
+                 (["connections", "--rod", "100000000"], False), (["compare-clamps", "--rod", "1000000"], False),
+                 (["compare-clamps", "--no-clamps"], True), (["refine", "--rod", "6,3"], True),
+                 (["refine", "--rod", "3,6,1000000"], False), (["equations", "--document", "x.tex"], True),
+                 (["run", "--rod", "x"], True), (["run", "--physics", "none"], True)]
 
 
 @pytest.fixture(scope="module")
@@ -222,15 +225,17 @@ def eager_inits(tmp_path_factory):
                           capture_output=True, text=True, check=True, cwd=tmp_path_factory.mktemp("probe")).stdout.strip() == "True"
 
 
-@pytest.mark.parametrize("argv", REFUSED_EARLY, ids=[" ".join(a) for a in REFUSED_EARLY])
-def test_input_errors_import_no_numpy_scipy_sympy(argv, tmp_path, eager_inits):
-    """Refusals that need no computation come before numpy, scipy and sympy load (needs lazy package inits)."""
+@pytest.mark.parametrize("argv,before_config", REFUSED_EARLY, ids=[" ".join(a) for a, _ in REFUSED_EARLY])
+def test_input_errors_import_no_scipy_sympy(argv, before_config, tmp_path, eager_inits):
+    """Refusals that need no computation come before scipy and sympy load, and those that need no configuration
+    before numpy too (needs lazy package inits; reading a configuration loads numpy, for its layout)."""
     if eager_inits:
         pytest.skip("fvthermal/__init__.py or fvthermal/damper/__init__.py imports numpy eagerly (the lead's lazy-import change)")
     code = (f"import sys; from fvthermal import cli; rc = cli.main({argv!r}); "
             "print(rc, sorted(m for m in ('numpy', 'scipy', 'sympy') if m in sys.modules))")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path)
-    assert r.stdout.strip().splitlines()[-1] == "2 []", (r.stdout, r.stderr)
+    allowed = {"2 []"} if before_config else {"2 []", "2 ['numpy']"}
+    assert r.stdout.strip().splitlines()[-1] in allowed, (r.stdout, r.stderr)
 
 
 def test_layout_and_physics_reach_the_run(tmp_path, capsys):
