@@ -63,8 +63,11 @@ def period_samples(period: float, samples: int, t_start: float = 0.0) -> np.ndar
     return t_start + (np.arange(int(samples)) + 0.5) * (period / samples)
 
 
-def mean_masses(system: CompiledNetwork, ts: np.ndarray, period: float, T) -> np.ndarray:
-    """Period-mean mass of every volume, integrating the mass flows over one period from ``M0``."""
+def mean_masses(system: CompiledNetwork, ts: np.ndarray, period: float, T, mdot_samples=None) -> np.ndarray:
+    """Period-mean mass of every volume, integrating the mass flows over one period from ``M0``.
+
+    ``mdot_samples`` (K, n_adv), the flows at ``ts`` of an averaging already done at ``T``, saves evaluating them again.
+    """
     M = system.M0.copy()
     if not system.liquid.any() or system.Dm.shape[1] == 0:
         return M
@@ -74,7 +77,7 @@ def mean_masses(system: CompiledNetwork, ts: np.ndarray, period: float, T) -> np
         if np.any(Mt_mean[system.liquid] <= 0):
             raise SolverError("periodic: a liquid volume empties during the period")
         return Mt_mean
-    mdot = system._coef["advection"][0].many(ts, T, {"_time": system.time_cache})  # (K, n_adv)
+    mdot = system._coef["advection"][0].many(ts, T, {"_time": system.time_cache}) if mdot_samples is None else mdot_samples
     dM = np.asarray(system.Dm @ np.asarray(mdot).T).T  # (K, n)
     step = period / len(ts)
     cum = np.cumsum(dM, axis=0) * step - 0.5 * dM * step  # midpoint samples
@@ -263,6 +266,17 @@ class _Averager:
         self.info = {}
         self.thresholds = []
 
+    def seed(self, T, coefs):
+        """Start from averages already computed at ``T`` (as if this averager had computed them)."""
+        if self.ripple and self.period is not None:
+            M = self.system.M0 if self.masses is None else self.masses
+            dQ, dgas, self.info = ripple_correction(self.system, self.period, self.ts, T, M, coefs)
+            coefs.dQ, coefs.dgas = dQ, dgas
+        coefs.samples = None
+        self.coefs = coefs
+        self.T = np.array(T, dtype=float)
+        self.evaluations += 1
+
     def __call__(self, t, T):
         moved = None if self.T is None else float(np.max(np.abs(T - self.T)))
         if moved is None or self.threshold <= 0 or moved > self.current:
@@ -319,10 +333,13 @@ def solve_periodic_averaged(
     ts = period_samples(period, samples)
     T = _initial(system, T0)
     wall0 = time.perf_counter()
-    Mbar = mean_masses(system, ts, period, T)
     if reaverage_rtol is not None and not (np.isfinite(reaverage_rtol) and reaverage_rtol > 0):
         raise SolverError(f"periodic: reaverage_rtol={reaverage_rtol!r}, allowed: finite > 0 (or None)")
+    # the first average also gives the flows the mean masses are integrated from: one evaluation of the signals, not two
+    first = system.coefficients_mean(ts, T, want_mdot=True)
+    Mbar = mean_masses(system, ts, period, T, mdot_samples=first.samples["mdot"])
     avg = _Averager(system, ts, reaverage_dT, period, Mbar, ripple, rtol=reaverage_rtol)
+    avg.seed(T, first)
     sol = solve_implicit(
         system, (t0, t1), T, dt or period, t_eval, method=method, coefficients="lagged", max_dT=max_dT,
         dt_max=dt_max or (t1 - t0) / 10, save_heat_rates=save_heat_rates, progress=progress,
