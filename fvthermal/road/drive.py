@@ -425,7 +425,7 @@ def _thermal_signal(x, work, m: int, step: float):
 
 def _book(c, sol, M_end):
     """Add a thermal solution's ledger and end state to a corner's records."""
-    c.stats["steps"] = c.stats.get("steps", 0) + int(sol.stats.steps)
+    c.stats["thermal_steps"] = c.stats.get("thermal_steps", 0) + int(sol.stats.steps)
     _add(c.sources, sol.ledger.sources_J)
     _add(c.stored, sol.ledger.stored_by_volume_J)
     _add(c.boundaries, sol.ledger.boundaries_J)
@@ -483,12 +483,18 @@ def _end_masses(c, sol, t1: float, inner: float):
     k0 = k1 - int(round(inner / mot.dt))
     xs = mot._x[k0:k1 + 1]
     x_mean = float(np.mean(0.5 * (xs[:-1] + xs[1:])))  # exact mean of the piecewise-linear x
-    # the flows per unit velocity (mdot / v) at a step with motion
-    j = k0 + int(np.argmax(np.abs(mot._v[k0:k1])))
-    v = float(mot._v[j])
-    if v == 0.0:
-        return M_mean
-    tj = mot.t0 + (j + 0.5) * mot.dt
-    md = sysm.coefficients_mean(np.array([tj]), sol.T[-1], want_mdot=True).samples["mdot"][0]
-    moved = np.asarray(md, float) / v * (float(mot._x[k1]) - x_mean)
+    # the flows per unit velocity (mdot / v) at a step with motion; they follow the oil's density, so they are
+    # re-evaluated when the mean temperature has moved by 2 K (alpha = 7e-4 /K: 0.14 % of a small correction)
+    T_now = float(np.mean(sol.T[-1]))
+    cached = c.stats.get("_flow_per_v")
+    if cached is None or abs(cached[0] - T_now) > 2.0:
+        j = k0 + int(np.argmax(np.abs(mot._v[k0:k1])))
+        v = float(mot._v[j])
+        if v == 0.0:
+            return M_mean
+        tj = mot.t0 + (j + 0.5) * mot.dt
+        md = sysm.coefficients_mean(np.array([tj]), sol.T[-1], want_mdot=True).samples["mdot"][0]
+        cached = (T_now, np.asarray(md, float) / v)
+        c.stats["_flow_per_v"] = cached
+    moved = cached[1] * (float(mot._x[k1]) - x_mean)
     return M_mean + np.asarray(sysm.Dm @ moved).ravel()

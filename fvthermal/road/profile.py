@@ -138,10 +138,25 @@ def spectral_amplitudes(z, bins) -> np.ndarray:
 
 
 def _fft_length(n: int) -> int:
-    from scipy.fft import next_fast_len
+    """The smallest even 2^a 3^b 5^c >= n (a fast FFT length).
 
-    m = next_fast_len(int(n), real=True)
-    return m + (m % 2)
+    >>> _fft_length(1000), _fft_length(1001), _fft_length(7)
+    (1000, 1024, 8)
+    """
+    n = max(2, int(n))
+    best = None
+    p5 = 1
+    while p5 < 2 * n:
+        p35 = p5
+        while p35 < 2 * n:
+            m = 2 * p35  # even
+            while m < n:
+                m *= 2
+            if best is None or m < best:
+                best = m
+            p35 *= 3
+        p5 *= 5
+    return best
 
 
 def road_spectrum(road: str, *, speed: float, h: float, n_samples: int, seed: int, wheelbase: float = 3.1,

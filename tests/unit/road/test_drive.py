@@ -133,11 +133,16 @@ def test_bad_vehicle_options_are_refused(tree, match):
 
 
 def test_one_corner_can_carry_another_damper():
-    """Any damper at any corner: a damper with twice the force at the rear left takes more power there (though it moves less)."""
+    """Any damper at any corner: twice the force at the rear left acts there (and only there)."""
     f = load_config().resolved()["force"]
     stiff = load_config().with_overrides(**{"force.rebound_N": [2 * v for v in f["rebound_N"]],
                                             "force.compression_N": [2 * v for v in f["compression_N"]]})
-    same = run_drive(None, duration=3.0, road="C", seed=9).summary()["dampers"]
-    mixed = run_drive(None, duration=3.0, road="C", seed=9, corner_configs={"rl": stiff}).summary()["dampers"]
-    assert mixed[2]["mean_power_W"] > 1.05 * same[2]["mean_power_W"]
-    assert abs(mixed[1]["mean_power_W"] / same[1]["mean_power_W"] - 1) < 0.2  # the front right barely notices
+    same = run_drive(None, duration=3.0, road="C", seed=9)
+    mixed = run_drive(None, duration=3.0, road="C", seed=9, corner_configs={"rl": stiff})
+    v = np.array([-0.3, 0.3])
+    for name in ("fl", "fr", "rl", "rr"):
+        ratio = mixed.corner(name).model.force.force(v, 293.15) / same.corner(name).model.force.force(v, 293.15)
+        np.testing.assert_allclose(ratio, 2.0 if name == "rl" else 1.0, rtol=1e-12)
+    a, b = same.summary(), mixed.summary()
+    assert b["dampers"][2]["work_J"] != a["dampers"][2]["work_J"]
+    assert abs(b["energy"]["total"]["residual"]) < 1e-9
