@@ -187,7 +187,7 @@ class LayoutCompiler:
         R.validate(self.used)
         sig = DamperSignal(self)
         self.signal = sig
-        group = SignalGroup("damper", sig, sig.size, vectorized_time=True)
+        group = SignalGroup("damper", sig, sig.size, vectorized_time=True, time_part=sig.time_part, combine=sig.combine)
         self._attach(group, sig)
         return net
 

@@ -5,8 +5,9 @@ Layout of the signal vector: ``[h | A | G_sliding | A_radiation | mdot | sources
 * areas and sliding conductances are multiplier × overlap(x) of a row
   ``[s_lo + s1 x, s_hi + s1 x] ∩ [a0 + a1 x, b0 + b1 x]`` (docs/model.md §3);
   rows whose overlap cannot change over the stroke are evaluated once, the
-  moving ones per sample (and cached per sample grid: the averaged solvers
-  re-use the same period samples, so the time-only part is computed once);
+  moving ones per sample: that time-only part (:meth:`DamperSignal.time_part`)
+  is cached by the engine per sample grid, so an averaged solver that re-averages
+  at new temperatures over the same period samples computes it once;
 * h from :class:`fvthermal.damper.heat.ConvectionClasses` at the current
   temperatures (oil properties at each chamber's bulk temperature, the gas at
   its temperature and mean-volume pressure);
@@ -50,8 +51,6 @@ class Rows:
 class DamperSignal:
     """Callable ``(t, T) -> (size,)`` or ``(K, size)``: the coefficients of a compiled layout."""
 
-    _CACHE_BUDGET = 5e7  # floats kept for the time-only quantities of the averaging samples
-
     def __init__(self, c):
         from geometry.components import overlap_extrema
 
@@ -76,7 +75,6 @@ class DamperSignal:
         self.var_T = np.flatnonzero(shifted)  # move with the oil's expansion too: evaluated every call
         if c.expansion:
             self.rho0 = float(c.oil.density(c.T_ini, check=False))
-        self._tcache = {}
         # temperature indices and constants
         net = c.net
         self.idx_ch = np.array([net.index_of(f.name) for f in c.liquids], dtype=int)
@@ -156,21 +154,16 @@ class DamperSignal:
         dV = sum(f.volume(x) * (self.rho0 / rho[i] - 1.0) for i, f in enumerate(self.c.liquids))
         return dV / self.c.expansion["area"]
 
-    def _time_part(self, ta):
-        key = (ta.size, float(ta[0]), float(ta[-1]))
-        hit = self._tcache.get(key) if ta.size > 1 else None
-        if hit is not None and np.array_equal(hit[0], ta):
-            return hit[1]
+    def time_part(self, t):
+        """The time-only part (x, v, the moving overlaps, a prescribed force) at times ``t``: computed once per sample
+        grid by the engine's cache (:class:`fvthermal.network.SignalGroup` ``time_part``/``combine``)."""
+        ta = np.atleast_1d(np.asarray(t, dtype=float))
         ex = self.c.ex
-        x = np.asarray(ex.x(ta), dtype=float)[:, None]
-        v = np.asarray(ex.v(ta), dtype=float)[:, None]
+        x = np.asarray(ex.x(ta), dtype=float).reshape(-1, 1)
+        v = np.asarray(ex.v(ta), dtype=float).reshape(-1, 1)
         ov = self.overlaps_rows(x, self.var) if len(self.var) else np.zeros((ta.size, 0))
         F_given = np.asarray(ex.force(ta), dtype=float).reshape(v.shape) if getattr(ex, "has_force", False) else None
-        value = (x, v, ov, F_given)
-        used = sum(h[1][2].size for h in self._tcache.values())
-        if ta.size > 1 and used + ov.size <= self._CACHE_BUDGET:
-            self._tcache[key] = (ta.copy(), value)
-        return value
+        return (np.ndim(t) == 0, x, v, ov, F_given)
 
     def context(self, K, v, T):
         """What the convection classes read at temperatures ``T`` and speeds ``v`` (K, 1): properties, constants."""
@@ -192,12 +185,14 @@ class DamperSignal:
 
     # ------------------------------------------------------------ the signal
     def __call__(self, t, T):
+        return self.combine(self.time_part(t), T)
+
+    def combine(self, tp, T):
+        """The signal from its time-only part ``tp`` and the temperatures ``T``."""
         c = self.c
-        scalar = np.ndim(t) == 0
-        ta = np.atleast_1d(np.asarray(t, dtype=float))
-        K = ta.size
+        scalar, x, v, ov, F_given = tp
+        K = x.shape[0]
         out = np.empty((K, self.size))
-        x, v, ov, F_given = self._time_part(ta)
         out[:, self.off_A:self.off_mdot] = self.const_val
         if len(self.var):
             out[:, self.off_A + self.var] = ov

@@ -211,3 +211,18 @@ def test_signal_is_finite_and_h_non_negative_for_250_to_450_K(ref_model, seed):
             assert np.all(h.min(axis=0) > 0.0)
         assert np.all(s[:, b.signal.off_A:b.signal.off_A + nc] >= 0.0)
         assert np.all(s[:, b.signal.off_G:b.signal.off_mdot] >= 0.0)
+
+
+def test_time_only_part_cached_reproduces_the_uncached_signal_to_1e_12(ref_cfg):
+    """The engine caches the damper's time-only part per sample grid; combining it at new temperatures equals the
+    signal evaluated from scratch."""
+    model = build_model(ref_cfg.with_overrides(**{"subdivision.rod": 40, "subdivision.reserve_tube": 6}))
+    sig = model.compiler.signal
+    t = np.linspace(0.0, 15.0, 257)[:-1]
+    tp = sig.time_part(t)
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        T = 300.0 + 60.0 * rng.random(len(model.volume_names))
+        np.testing.assert_allclose(sig.combine(tp, T), sig(t, T), rtol=1e-12, atol=1e-15)
+    g = model.network.paths["piston"].mdot.group
+    assert g.time_part is not None and g.combine is not None
