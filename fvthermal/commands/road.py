@@ -104,8 +104,6 @@ def check_inputs(args) -> None:
         raise FvthermalError(f"--seed {args.seed!r}: allowed: a whole number >= 0")
     if not (math.isfinite(args.mileage) and args.mileage >= 0):
         raise FvthermalError(f"--mileage {args.mileage!r} km: allowed: finite >= 0")
-    if args.json and (args.plot or args.vtk) and not args.out:
-        pass  # the folder gets its default name; the JSON stays alone on stdout
 
 
 def run(args) -> int:
