@@ -176,3 +176,21 @@ def test_missing_matplotlib_raises_a_clear_error(monkeypatch, saved_result, tmp_
             call()
         assert isinstance(exc.value, ImportError)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_profiles_of_an_older_result_without_extents(saved_result, tmp_path):
+    """profiles.json of an older result has no extents: the volumes are drawn as points on a line."""
+    import json
+    import shutil
+
+    old = tmp_path / "old"
+    shutil.copytree(saved_result, old)
+    prof = json.loads((old / "profiles.json").read_text())
+    for entry in prof.values():
+        entry.pop("extent_m", None)
+        entry.pop("s_extent_m", None)
+    (old / "profiles.json").write_text(json.dumps(prof))
+    fig = P.profiles_figure(old, times=[600.0])
+    assert all(not ax.collections for ax in fig.axes)  # no bars
+    assert any(ln.get_marker() == "." for ax in fig.axes for ln in ax.get_lines())
+    assert_png(P.plot_profiles(old, tmp_path / "p.png"), 3000)
