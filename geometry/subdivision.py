@@ -151,6 +151,9 @@ def parse_subdivision(value, field: str = "subdivision") -> Subdivision:
         return _parse_subdivision(value, field)
     except GeometryError as exc:
         msg = str(exc)
+        for cls, key in (("Graded.ratio", "ratio"), ("Graded.n", "n"), ("Uniform.n", "n"), ("Edges.fractions", "fractions")):
+            if msg.startswith(cls):  # name the configuration key, not the dataclass field
+                msg = f"{field}.{key}" + msg[len(cls):]
         raise GeometryError(msg if msg.startswith(field) else f"{field}: {msg}") from None
 
 
