@@ -251,7 +251,11 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
     s_search = max(1, int(round(float(drive_d.get("closure_search_s", 1.0)) / (m * dt))))
     n_win = m * s_in * max(1, int(round(W / (m * dt * s_in))))
     # the road for the whole drive, at half steps (RK4's stages)
-    paper = PaperRoad(**(tree.get("road", {}).get("paper", {}) or {}))
+    paper_d = tree.get("road", {}).get("paper", {}) or {}
+    allowed = {"n_harmonics", "f_min_Hz", "f_max_Hz", "A0", "B0"}
+    if not isinstance(paper_d, dict) or set(paper_d) - allowed:
+        raise ConfigError(f"[road.paper] unknown key(s) {sorted(set(paper_d) - allowed)}; allowed: {sorted(allowed)}")
+    paper = PaperRoad(**paper_d)
     spec = road_spectrum(road, speed=float(speed), h=0.5 * dt, n_samples=2 * n_total + 1, seed=int(seed),
                          wheelbase=car.wheelbase, paper=paper)
     z_road = spec.synthesize()

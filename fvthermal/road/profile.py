@@ -70,7 +70,7 @@ class PaperRoad:
     n_harmonics: int = 100
     f_min_Hz: float = 0.015
     f_max_Hz: float = 35.0
-    A0: float = 0.015
+    A0: float = 0.010
     B0: float = 0.0
 
     def __post_init__(self):
