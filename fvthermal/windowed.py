@@ -218,7 +218,7 @@ def solve_windowed_averaged(
     window_s: float,
     samples_per_window: int = 256,
     dt: float | None = None,
-    max_dT: float = 2.0,
+    max_dT: float = 10.0,
     dt_max: float | None = None,
     method: str = "bdf2",
     reaverage_dT: float = 0.25,
@@ -244,7 +244,11 @@ def solve_windowed_averaged(
         Midpoint samples per window (a 1-ms recorded signal: window / 1 ms).
     dt, max_dT, dt_max, method
         First step (default: one window), the largest change of a window-mean
-        temperature per step [K], the largest step (default: one window, so that
+        temperature per step [K] (default 10 K: the window already bounds the step,
+        and the window means of fast volumes such as a gas jump by several kelvin
+        from one window to the next, which smaller steps would not resolve any
+        better; on the damper with a recorded signal 2 K took 2.5x the steps for
+        the same probe accuracy), the largest step (default: one window, so that
         the slow content of a non-periodic signal is followed window by window;
         a periodic signal with ``W`` = period may take longer steps),
         ``"bdf2"`` or ``"backward_euler"`` (see :func:`~fvthermal.solvers.solve_implicit`).

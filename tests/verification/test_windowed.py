@@ -51,7 +51,7 @@ def test_windowed_on_a_periodic_signal_equals_the_periodic_solver():
     s = network(True, C_fast=5.0)
     t_eval = np.linspace(0.0, 600.0, 31)
     per = fv.solve_periodic_averaged(s, P, (0.0, 600.0), 300.0, t_eval, samples=256, reaverage_dT=0.0)
-    win = solve_windowed_averaged(s, (0.0, 600.0), 300.0, t_eval, window_s=P, samples_per_window=256, dt_max=60.0,
+    win = solve_windowed_averaged(s, (0.0, 600.0), 300.0, t_eval, window_s=P, samples_per_window=256, dt_max=60.0, max_dT=2.0,
                                   reaverage_dT=0.0)
     assert np.max(np.abs(win.T - per.T)) < 1e-9  # same steps, same averages: the same solution to round-off
     assert win["slow"][-1] - 300.0 > 20.0  # and it is not a trivial one
