@@ -73,14 +73,14 @@ MODES = {
     "full": dict(
         # <= 10 min on 2 cores: the explicit Euler run is the reference, the resolved implicit and solve_ivp are measured on
         # shorter spans and scaled (labelled extrapolated), the rod goes to 1e4 volumes (1e5: --sections scaling --large)
-        baseline_span=6000.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=60.0, bdf_span=60.0, reference_solver="explicit",
-        implicit_span=300.0,
+        baseline_span=6000.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=30.0, bdf_span=20.0, reference_solver="explicit",
+        implicit_span=150.0,
         contenders=("explicit", "implicit", "periodic", "periodic-steady", "bdf"), sample_sweep=(1024, 2048, 4096),
         scaling_N=(10, 100, 1000, 10_000), scaling_span=6000.0,
-        scaling_bdf_max_N=100, scaling_bdf_span=10.0,
+        scaling_bdf_max_N=100, scaling_bdf_span=5.0,
         same_physics_N=(1000,), same_physics_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7),
         fit_range=(1000, 100_000), memory_guard=True, scaling_alt_samples=None, scaling_alt_N=(),
-        signal_span=300.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
+        signal_span=120.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
         chain_tols=(1e-2, 1e-3, 1e-4, 1e-5), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), synth_steps=20000,
         budgets=dict(reference=4800.0, explicit=2400.0, implicit=3000.0, bdf=1200.0, scaling_case=2400.0, same_physics=1200.0,
                      signal=600.0, chain=300.0),
