@@ -376,7 +376,7 @@ class LayoutCompiler:
         try:
             clamps = clamping.validate_clamps(clamping.clamps_from_dicts(raw), extents)
         except ValueError as exc:
-            raise ConfigError("clamp: " + "; ".join(line.strip() for line in str(exc).splitlines() if line.strip())) from None
+            raise ConfigError("; ".join(line.strip() for line in str(exc).splitlines() if line.strip())) from None
         for c in clamps:
             part = R.parts[c.target]
             Gs = c.series_conductance(2 * float(part.r_out[0]))

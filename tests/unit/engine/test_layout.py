@@ -16,8 +16,8 @@ def loaded_modules(code):
 
 
 def test_import_fvthermal_loads_no_model_packages():
-    mods = loaded_modules("import fvthermal")
-    # the check is not vacuous: the engine itself was imported in that interpreter
+    mods = loaded_modules("import fvthermal; fvthermal.Network, fvthermal.solve_implicit, fvthermal.solve_periodic_averaged")
+    # the check is not vacuous: the engine itself was imported in that interpreter (its names load on first use)
     assert {"fvthermal", "fvthermal.network", "fvthermal.solvers", "fvthermal.periodic"} <= set(mods)
     bad = [m for m in mods if m.split(".")[0] in FORBIDDEN]
     assert bad == []
