@@ -63,7 +63,7 @@ __all__ = [
 
 #: The damper's solvers (the same tuple as :data:`fvthermal.damper.run.SOLVERS`, kept here so that the
 #: parser needs no numpy; a test checks that they agree).
-SOLVERS = ("periodic", "periodic-steady", "explicit", "implicit", "bdf")
+SOLVERS = ("periodic", "periodic-steady", "windowed", "explicit", "implicit", "bdf")
 
 #: The ``physics`` configuration choices (``--physics``): the paper's model, or the recommended one.
 PHYSICS = ("paper", "recommended")

@@ -52,14 +52,14 @@ def _check_options(args, solver) -> None:
     if args.measured and not args.plot:
         raise FvthermalError(f"--measured {args.measured!r} needs --plot (the measured data are drawn on probes.png); "
                              f"or overlay later with 'fvthermal plot RESULT_DIR --measured FILE'")
-    if args.error_estimate and solver is not None and solver != "periodic":
-        raise FvthermalError(f"--error-estimate with --solver {solver}: allowed only with --solver periodic "
-                             f"(it measures the period averaging, which {solver} does not do)")
+    if args.error_estimate and solver is not None and solver not in ("periodic", "windowed"):
+        raise FvthermalError(f"--error-estimate with --solver {solver}: allowed only with --solver periodic or windowed "
+                             f"(it measures the averaging, which {solver} does not do)")
 
 
 def check_inputs(args, cfg) -> None:
     """Every check that needs no computation: options that go together, the measured CSV, the size."""
-    solver = args.solver or cfg.get("solver.name", "periodic")
+    solver = args.solver or cfg.get("solver.name")
     _check_options(args, solver)
     if args.measured:
         from ..plots import check_measured_csv
@@ -114,6 +114,14 @@ def summary_text(result) -> str:
         where = f" in volume {est['max_volume']}" if est.get("max_volume") else ""
         lines.append(f"Averaging error estimate (vs a resolved run): max {est['max_abs']:.3f} K{where}; probes: "
                      + ", ".join(f"{p} {v:.3f} K" for p, v in est.get("probes", {}).items()))
+    for name, r in (s.get("limits") or {}).items():
+        lines.append(f"Limit {name} ({r['part']}): peak {r['T_K'] - 273.15:.1f} °C, limit {r['max_K'] - 273.15:.1f} °C, "
+                     f"margin {r['margin_K']:.2f} K"
+                     + (f", first crossed at {r['first_crossed_s']:.0f} s" if r.get("first_crossed_s") is not None else ""))
+    out = sorted(((k, v) for k, v in (s.get("validity_outside_fraction") or {}).items() if v > 0), key=lambda kv: -kv[1])
+    if out:
+        lines.append(f"Correlations outside their validity range ({len(out)} paths; worst): "
+                     + ", ".join(f"{k} {100 * v:.0f} %" for k, v in out[:4]))
     return "\n".join(lines)
 
 

@@ -97,7 +97,11 @@ SCHEMA: dict = {
         "signal_csv": (str, None, None, "a recorded displacement (CSV time_s,x_m) instead of the wave; path relative to the file"),
     },
     "solver": {
-        "name": (str, "periodic", ("periodic", "explicit", "implicit", "bdf", "periodic-steady"), ""),
+        "name": (str, "periodic", ("periodic", "periodic-steady", "windowed", "explicit", "implicit", "bdf"),
+                 "periodic for the test wave; a recorded signal defaults to windowed"),
+        "window_s": (_NUM, 1.0, (1e-3, 1e5), "windowed: averaging window of a known (non-periodic) signal"),
+        "samples_per_window": (int, 1000, (8, 10**7), "windowed: samples per window (1 ms at the default window)"),
+        "window_reaverage_dT_K": (_NUM, 0.25, (0, 100), "windowed: re-average a window's mean when T moved this much"),
         "dt_s": (_NUM, None, (0, 1e5), "step; default 0.01 s resolved, adaptive for periodic"),
         "max_dT_K": (_NUM, 2.0, (0, 100), "largest temperature change per step (periodic, adaptive)"),
         "samples_per_period": (int, 2048, (8, 10**7), "periodic averaging samples"),
@@ -203,10 +207,13 @@ class DamperConfig:
     base: dict | None = None  # the tree before the layout's defaults were merged under it
 
     def get(self, dotted: str, default: Any = None):
+        """The value at a dotted key; a key the tree lacks gives the schema's default (the one place defaults live),
+        else ``default``."""
         node: Any = self.tree
         for part in dotted.split("."):
             if not isinstance(node, dict) or part not in node:
-                return default
+                spec = _schema_spec(dotted)
+                return spec[1] if spec is not None and spec[1] is not REQ and spec[1] is not None else default
             node = node[part]
         return node
 
@@ -224,6 +231,15 @@ class DamperConfig:
     def resolved(self) -> dict:
         """The configuration with every default filled in (what a run records)."""
         return _fill_defaults(copy.deepcopy(self.tree), SCHEMA)
+
+
+def _schema_spec(dotted: str):
+    node: Any = SCHEMA
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return None
+        node = node[part]
+    return node if isinstance(node, tuple) else None
 
 
 def _fill_defaults(tree, schema):

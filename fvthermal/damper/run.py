@@ -25,7 +25,7 @@ from .model import DamperModel
 
 __all__ = ["DamperResult", "run_model", "SOLVERS"]
 
-SOLVERS = ("periodic", "periodic-steady", "explicit", "implicit", "bdf")
+SOLVERS = ("periodic", "periodic-steady", "windowed", "explicit", "implicit", "bdf")
 
 
 @dataclass
@@ -60,8 +60,16 @@ class DamperResult:
             "solver": {"name": self.solver, "steps": int(sol.stats.steps), "wall_s": float(sol.stats.wall_s),
                        **{k: v for k, v in sol.stats.as_dict().items() if k not in ("name", "steps", "wall_s")}},
             "t_end_s": float(sol.t[-1]),
+            **self._limits(),
             **self.extra,
         }
+
+    def _limits(self) -> dict:
+        """``limits``: each ``[limits.NAME]``'s margin [K] and the time it is first crossed (fvthermal.studies.limits)."""
+        from ..studies.limits import limit_report
+
+        rep = limit_report(self.model, self)
+        return {"limits": rep} if rep else {}
 
 
     def clamp_energy(self) -> dict:
@@ -126,20 +134,20 @@ def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None
     cfg = model.config
     period = getattr(model.excitation, "period", None)
     if solver is None:
-        solver = cfg.get("solver.name", "periodic")
+        solver = cfg.get("solver.name")
         if solver in ("periodic", "periodic-steady") and not period:
-            solver = "implicit"  # a recorded (non-periodic) excitation goes through the resolved path
+            solver = "windowed"  # a recorded or generated (non-periodic) signal: averaged over windows of it
     if solver not in SOLVERS:
         raise ConfigError(f"solver = {solver!r}, allowed: {', '.join(SOLVERS)}")
     dur = float(duration if duration is not None else model.duration)
     if not dur > 0:
         raise ConfigError(f"duration = {dur!r} s, allowed: > 0")
-    if error_estimate and solver != "periodic":
-        raise ConfigError(f"error_estimate with solver {solver!r}: allowed only with solver 'periodic' "
-                          f"(it measures the period averaging, which {solver!r} does not do)")
+    if error_estimate and solver not in ("periodic", "windowed"):
+        raise ConfigError(f"error_estimate with solver {solver!r}: allowed only with solver 'periodic' or 'windowed' "
+                          f"(it measures the averaging, which {solver!r} does not do)")
     if dt is not None and not (np.isfinite(dt) and dt > 0):
         raise ConfigError(f"dt = {dt!r} s, allowed: > 0")
-    interval = output_interval if output_interval is not None else cfg.get("solver.output_interval_s", 60.0)
+    interval = output_interval if output_interval is not None else cfg.get("solver.output_interval_s")
     interval = min(interval, dur / 10) if interval else dur / 100
     t_eval = _t_eval(dur, interval)
     system = model.compile()
@@ -147,7 +155,7 @@ def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None
     extra = {}
     if solver in ("periodic", "periodic-steady") and not period:
         raise ConfigError(f"solver {solver!r} needs a periodic excitation; this one is not: use 'implicit' or 'explicit'")
-    samples = int(cfg.get("solver.samples_per_period", 2048))
+    samples = int(cfg.get("solver.samples_per_period"))
     cfg_dt = cfg.get("solver.dt_s")
     if solver == "explicit":
         sol = sv.solve_explicit(system, (0.0, dur), T0, dt or cfg_dt or 0.01, t_eval, progress=progress,
@@ -158,11 +166,24 @@ def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None
     elif solver == "bdf":
         sol = sv.solve_ivp_reference(system, (0.0, dur), T0, t_eval, method="BDF", rtol=1e-6, atol=1e-4,
                                      max_step=(dt or cfg_dt or 0.02))
+    elif solver == "windowed":
+        from ..windowed import solve_windowed_averaged, windowed_error_estimate
+
+        W = float(cfg.get("solver.window_s"))
+        S = int(cfg.get("solver.samples_per_window"))
+        sol = solve_windowed_averaged(system, (0.0, dur), T0, t_eval, window_s=W, samples_per_window=S,
+                                      reaverage_dT=float(cfg.get("solver.window_reaverage_dT_K")), progress=progress,
+                                      save_heat_rates=system.n_exchange * len(t_eval) < 2e7)
+        if error_estimate:
+            tk = max(W, dur - 6 * W)  # the estimate resolves 5 windows after tk
+            est = windowed_error_estimate(system, tk, sol.at(tk), window_s=W, samples_per_window=S, dt=0.01)
+            extra["averaging_error_K"] = {"max_abs": est["max_abs_K"], "max_volume": est["max_volume"],
+                                          "probes": model.read_probes(np.abs(est["dT_K"]))}
     elif solver == "periodic":
         sol = per.solve_periodic_averaged(system, period, (0.0, dur), T0, t_eval, samples=samples, dt=dt or cfg_dt or period,
-                                          max_dT=float(cfg.get("solver.max_dT_K", 2.0)), progress=progress,
-                                          reaverage_dT=float(cfg.get("solver.reaverage_dT_K", 1.0)),
-                                          ripple=bool(cfg.get("solver.ripple_correction", False)),
+                                          max_dT=float(cfg.get("solver.max_dT_K")), progress=progress,
+                                          reaverage_dT=float(cfg.get("solver.reaverage_dT_K")),
+                                          ripple=bool(cfg.get("solver.ripple_correction")),
                                           save_heat_rates=system.n_exchange * len(t_eval) < 2e7)
         if error_estimate:
             est = per.averaging_error_estimate(system, period, sol.T[-1], t_start=0.0, periods=2, dt=0.01, samples=samples)
@@ -173,10 +194,14 @@ def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None
     else:  # periodic-steady
         wall0 = time.perf_counter()
         T, info = per.solve_periodic_steady(system, period, np.full(system.n, T0 + 30.0), samples=samples,
-                                            ripple=bool(cfg.get("solver.ripple_correction", False)))
+                                            ripple=bool(cfg.get("solver.ripple_correction")))
         sol = _steady_solution(system, T, info, T0, time.perf_counter() - wall0)
     probes_hist = model.probe_histories(sol)
     probes_final = {k: float(v[-1]) for k, v in probes_hist.items()}
+    if len(model.volume_names) <= 5000:  # per path: the fraction of the run outside its correlation's range
+        from .validity import validity_fractions
+
+        extra["validity_outside_fraction"] = validity_fractions(model, sol)
     return DamperResult(model, sol, solver, probes_final, probes_hist, extra)
 
 

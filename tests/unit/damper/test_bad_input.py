@@ -137,7 +137,7 @@ def test_a_missing_or_broken_file_is_refused(tmp_path):
 
 
 def test_unknown_solver_name_is_refused_by_run_model(ref_model):
-    with pytest.raises(ConfigError, match=r"solver = 'rk4', allowed: periodic, periodic-steady, explicit, implicit, bdf"):
+    with pytest.raises(ConfigError, match=r"solver = 'rk4', allowed: periodic, periodic-steady, windowed, explicit, implicit, bdf"):
         run_model(ref_model, "rk4")
     with pytest.raises(ConfigError, match=r"duration = -1\.0 s, allowed: > 0"):
         run_model(ref_model, "periodic", duration=-1.0)

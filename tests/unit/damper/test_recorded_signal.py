@@ -1,4 +1,5 @@
-"""A recorded (non-periodic) displacement runs through the resolved path and conserves energy."""
+"""A recorded (non-periodic) displacement runs through the windowed averaging by default, within its error estimate
+of the resolved solution, and conserves energy."""
 
 import numpy as np
 import pytest
@@ -11,7 +12,7 @@ def _write_signal(path, t, x):
     path.write_text("time_s,x_m\n" + "".join(f"{a:.6f},{b:.9f}\n" for a, b in zip(t, x)))
 
 
-def test_recorded_signal_uses_the_resolved_solver(tmp_path):
+def test_recorded_signal_uses_the_windowed_solver_close_to_the_resolved_one(tmp_path):
     rng = np.random.default_rng(3)
     t = np.arange(0, 60.0 + 1e-9, 0.01)
     x = 0.02 * np.sin(2 * np.pi * 1.3 * t) + 0.002 * np.sin(2 * np.pi * 7.1 * t + rng.uniform(0, 6))
@@ -20,10 +21,14 @@ def test_recorded_signal_uses_the_resolved_solver(tmp_path):
     model = build_model(load_config(tmp_path / "road.toml"))
     assert model.excitation.period is None
     np.testing.assert_allclose(model.excitation.x(t[::37]), x[::37], atol=1e-9)
-    res = run_model(model)
-    assert res.solver == "implicit"
+    res = run_model(model, error_estimate=True)
+    assert res.solver == "windowed"
     assert abs(res.solution.ledger.residual) < 1e-6
     assert res.solution.ledger.input_J > 0
+    ref = run_model(model, "implicit")
+    bound = res.extra["averaging_error_K"]["max_abs"] + 0.05
+    for p, T in ref.probes_K.items():
+        assert abs(res.probes_K[p] - T) <= bound, (p, res.probes_K[p] - T, bound)
     with pytest.raises(ConfigError, match="needs a periodic excitation"):
         run_model(model, "periodic")
 
