@@ -15,6 +15,7 @@ segment under the contact to a fixture node (weights from
 from .clamp import (
     ABS_TOL_M,
     AXIAL_TARGETS,
+    FACE_TARGETS,
     CONTACT_CONDUCTANCE_DEFAULT,
     CONTACT_CONDUCTANCE_RANGE,
     TARGETS,
@@ -48,6 +49,7 @@ from .reference import (
 __all__ = [
     "ABS_TOL_M",
     "AXIAL_TARGETS",
+    "FACE_TARGETS",
     "BASE_BRACKET",
     "BASE_MACHINE_MASS",
     "CLAMP_KEYS",

@@ -49,6 +49,7 @@ import numpy as np
 __all__ = [
     "ABS_TOL_M",
     "AXIAL_TARGETS",
+    "FACE_TARGETS",
     "CONTACT_CONDUCTANCE_DEFAULT",
     "CONTACT_CONDUCTANCE_RANGE",
     "TARGETS",
@@ -62,14 +63,18 @@ __all__ = [
     "validate_clamps",
 ]
 
-Target = Literal["rod", "reserve_tube", "base"]
-"""The damper part a clamp grips."""
+Target = str
+"""The damper part a clamp grips: the name of a part of the damper's layout (``rod``, ``reserve_tube``, ``base``,
+``pressure_tube``...). The composition layer checks it against the layout's parts (:func:`validate_clamps`)."""
 
-TARGETS: tuple[str, ...] = get_args(Target)
-"""All allowed targets, in a fixed order."""
+TARGETS: tuple[str, ...] = ("rod", "reserve_tube", "base")
+"""The twin-tube's usual targets (any part of a layout is allowed)."""
+
+FACE_TARGETS: tuple[str, ...] = ("base",)
+"""Targets gripped by a face (the whole contact conductance goes to that part's volume; no position)."""
 
 AXIAL_TARGETS: tuple[str, ...] = ("rod", "reserve_tube")
-"""Targets on which the contact is an axial interval of a cylinder."""
+"""The twin-tube's axial targets; every target not in :data:`FACE_TARGETS` is gripped over an axial interval."""
 
 CONTACT_CONDUCTANCE_DEFAULT: float = 3000.0
 """Default contact conductance h_c [W/m² K].
@@ -400,11 +405,9 @@ class Clamp(_WithMixin):
         if not isinstance(self.name, str) or not self.name.strip():
             raise ClampError(f"Clamp: name = {_fmt(self.name)} is not allowed; allowed: a non-empty string")
         owner = f"clamp {self.name!r}"
-        if self.target not in TARGETS:
-            raise ClampError(
-                f"{owner}: target = {_fmt(self.target)} is unknown; allowed: "
-                + ", ".join(repr(t) for t in TARGETS)
-            )
+        if not isinstance(self.target, str) or not self.target.isidentifier():
+            raise ClampError(f"{owner}: target = {_fmt(self.target)} is not allowed; allowed: the name of a part "
+                             f"(e.g. {', '.join(repr(t) for t in TARGETS)})")
         if not isinstance(self.fixture, FixturePath):
             raise ClampError(
                 f"{owner}: fixture = {_fmt(self.fixture)} is not allowed; allowed: a FixturePath"
@@ -493,7 +496,7 @@ class Clamp(_WithMixin):
     @property
     def is_axial(self) -> bool:
         """True for ``"rod"`` and ``"reserve_tube"``: the contact is an axial interval."""
-        return self.target in AXIAL_TARGETS
+        return self.target not in FACE_TARGETS
 
     def interval(self) -> tuple[float, float]:
         """The contact's (z_lo, z_hi) along its target's axis [m].

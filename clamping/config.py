@@ -27,7 +27,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from .clamp import (
-    AXIAL_TARGETS,
+    FACE_TARGETS,
     TARGETS,
     Clamp,
     ClampError,
@@ -197,14 +197,12 @@ def clamp_from_dict(d: Mapping[str, Any]) -> Clamp:
     where = f"clamp {name!r}" if isinstance(name, str) else "clamp"
     target = d.get("target")
     required = _CLAMP_REQUIRED
-    if target in AXIAL_TARGETS:
+    if "target" in d and (not isinstance(target, str) or not target.isidentifier()):
+        raise ClampError(f"{where}: target = {target!r} is not allowed; allowed: the name of a part of the damper "
+                         f"(e.g. {', '.join(repr(t) for t in TARGETS)})")
+    if target not in FACE_TARGETS:
         required = required + ("position_m", "contact_length_m")
     _check_keys(where, d, CLAMP_KEYS, required)
-    if target not in TARGETS:
-        raise ClampError(
-            f"{where}: target = {target!r} is unknown; allowed: "
-            + ", ".join(repr(t) for t in TARGETS)
-        )
     fixture = _fixture_from_dict(where, d["fixture"])
     machine = _machine_from_dict(where, d.get("machine", {"kind": "boundary"}))
     kwargs: dict[str, Any] = {}

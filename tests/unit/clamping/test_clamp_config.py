@@ -161,7 +161,7 @@ def test_bad_values_are_refused_with_the_clamp_named():
     with pytest.raises(ClampError, match="'rod_top'.*fixture.*length"):
         clamp_from_dict({**ROD, "fixture": {**ROD["fixture"], "length_m": -0.1}})
     with pytest.raises(ClampError, match="target"):
-        clamp_from_dict({**ROD, "target": "piston"})
+        clamp_from_dict({**ROD, "target": "piston rod"})
 
 
 @pytest.mark.parametrize("bad", [None, "rod_top", 3])

@@ -38,7 +38,7 @@ BAD_CLAMPS = [
     ("rod", dict(position=math.nan), "position", "nan"),
     ("rod", dict(position=0.001), "position", "0.001"),
     ("reserve_tube", dict(position=-0.2), "position", "-0.2"),
-    ("piston", {}, "target", "'piston'"),
+    ("rod guide", {}, "target", "'rod guide'"),
     ("rod", dict(contact_perimeter=0.0), "contact_perimeter", "0.0"),
     ("rod", dict(contact_perimeter=-0.03), "contact_perimeter", "-0.03"),
     ("rod", dict(contact_area_override=0.0), "contact_area_override", "0.0"),
@@ -68,9 +68,11 @@ def test_bad_conductance_message_gives_the_allowed_range():
         make(contact_conductance=-5.0)
 
 
-def test_unknown_target_message_lists_the_targets():
-    with pytest.raises(ClampError, match="'rod', 'reserve_tube', 'base'"):
-        make("guide")
+def test_a_target_that_is_not_a_name_lists_examples():
+    """Any part of a layout can be gripped (validate_clamps checks it against the damper's parts)."""
+    with pytest.raises(ClampError, match="allowed: the name of a part .*'rod', 'reserve_tube', 'base'"):
+        make("rod guide")
+    assert make("pressure_tube").is_axial and not make("base", position=None, contact_length=None).is_axial
 
 
 @pytest.mark.parametrize("name", ["", "   ", None, 3])

@@ -208,7 +208,7 @@ def _rod_clamp(name="c", **kw):
     ([{"name": "t", "target": "reserve_tube", "position_m": 0.39, "contact_length_m": 0.04, "fixture": dict(FIX)}],
      r"clamp 't': .* \[0\.37, 0\.41\d*\] m, outside the 'reserve_tube' part's extent \[0\.003, 0\.38\] m; allowed: 0\.023 <= "
      r"position_m <= 0\.36 m"),
-    ([_rod_clamp(target="piston")], r"clamp 'c': target = 'piston' is unknown; allowed: 'rod', 'reserve_tube', 'base'"),
+    ([_rod_clamp(target="seal")], r"clamp 'c': target 'seal' is not a part of this damper \(available: 'pressure_tube', "),
     ([_rod_clamp(contact_conductance_W_m2K=-100.0)], r"clamp 'c'.*contact_conductance.*-100"),
     ([_rod_clamp(contact_length_m=0.0)], r"clamp 'c'.*contact_length.*0"),
     ([_rod_clamp("a"), _rod_clamp("b", position_m=0.385)], r"clamp 'a' .* and clamp 'b' .* overlap .* two clamps claiming the same surface"),

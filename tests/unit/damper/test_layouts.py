@@ -141,3 +141,14 @@ def test_equations_document_lists_volumes_paths_rules_and_compiles(tmp_path, lay
                          capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stdout[-2000:]
     assert (tmp_path / "eq.pdf").stat().st_size > 1000
+
+
+def test_clamps_and_probes_by_part_name_in_any_layout(mono_cfg):
+    """A clamp on the monotube's pressure tube (its body) and a probe on its floating piston."""
+    clamp = {"name": "body", "target": "pressure_tube", "position_m": 0.2, "contact_length_m": 0.03,
+             "fixture": {"length_m": 0.1, "area_m2": 1e-3, "conductivity_W_mK": 45.0}}
+    cfg = mono_cfg.with_overrides(clamp=[clamp], probe=[{"name": "T_fp", "part": "floating_piston", "position_m": 0.005}])
+    model = build_model(cfg)
+    assert {n for n in model.network.paths if n.startswith("clamp.body:")} and model.probe_volume(model.probes[0]) == "fp"
+    res = run_model(model)
+    assert res.summary()["energy"]["clamps_J"]["clamp.body"] > 0 and abs(res.solution.ledger.residual) < 1e-9
