@@ -112,7 +112,7 @@ class DamperModel:
 
     def read_probes(self, T_row, mode: str | None = None) -> dict:
         """Probe temperatures [K] from one temperature row (interpolated at the position, or the volume there)."""
-        mode = mode or self.config.get("probes.mode", "interpolated")
+        mode = mode or self.config.get("probes.mode")
         out = {}
         idx = {n: i for i, n in enumerate(self.volume_names)}
         for p in self.probes:
@@ -202,7 +202,7 @@ def make_excitation(cfg: DamperConfig):
         return RecordedSignal(t, x)
     segs = [SineSegment(float(s["duration_s"]), tuple(map(float, s["amplitudes_m"])), tuple(map(float, s["frequencies_Hz"])))
             for s in cfg.get("test.segment")]
-    return MultiSineCycle(segs, offset=float(cfg.get("test.offset_m", 0.0)))
+    return MultiSineCycle(segs, offset=float(cfg.get("test.offset_m")))
 
 
 def build_model(cfg: DamperConfig, excitation=None) -> DamperModel:
