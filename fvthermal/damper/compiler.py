@@ -31,12 +31,12 @@ import math
 
 import numpy as np
 
-import clamping
 import correlations as cr
 from geometry.components import overlap_extrema
 
 from ..errors import ConfigError
 from ..network import Advection, Boundary, Conduction, Convection, Gas, Liquid, Network, Radiation, SignalGroup, Solid, Source
+from .clamps import add_clamps
 from .heat import ConvectionClasses
 from .signal import DamperSignal, Rows
 
@@ -74,7 +74,7 @@ class LayoutCompiler:
         self.net = Network(cfg.get("title", "damper"))
         self.rows = Rows()
         self.conv, self.slide, self.rad = [], [], []
-        self.clamps, self.info, self.used = [], {}, set()
+        self.clamps, self.info, self.used = (), {}, set()
         ht = cfg.get("heat_transfer")
         self.Rc = float(ht["contact_resistance_m2K_W"])
         self.radiation = bool(ht["radiation"])
@@ -183,12 +183,17 @@ class LayoutCompiler:
         for i, rule in enumerate(R.rules.get("radiation", [])):
             self._radiation(rule, f"radiation[{i}]")
         self._streams()
-        self._clamps()
+        self.clamps = add_clamps(self.net, R, self.cfg.get("clamp") or [], self.amb.name, self.T_amb)
         R.validate(self.used)
         sig = DamperSignal(self)
         self.signal = sig
         group = SignalGroup("damper", sig, sig.size, vectorized_time=True, time_part=sig.time_part, combine=sig.combine)
         self._attach(group, sig)
+        ends = {e for p in net.paths.values() for e in net.ends(p)}
+        lonely = [v for v in net.volumes if v not in ends]
+        if lonely:
+            raise ConfigError(f"layout {R.name!r}: volume {lonely[0]!r} has no heat path (no rule reaches it); give its "
+                              f"surfaces a wets or contact rule")
         return net
 
     def _axial_chain(self, p):
@@ -368,30 +373,6 @@ class LayoutCompiler:
                 self.net.add(Source(f"friction:{vol}", vol, Q=0.0))
             if not self.friction_targets:
                 raise ConfigError(f"force.friction_deposit = 'solids': layout {self.R.name!r} names no power.friction parts")
-
-    def _clamps(self):
-        R = self.R
-        raw = self.cfg.get("clamp", []) or []
-        extents = {n: (float(p.edges[0]), float(p.edges[-1])) for n, p in R.parts.items()}
-        try:
-            clamps = clamping.validate_clamps(clamping.clamps_from_dicts(raw), extents)
-        except ValueError as exc:
-            raise ConfigError("; ".join(line.strip() for line in str(exc).splitlines() if line.strip())) from None
-        for c in clamps:
-            part = R.parts[c.target]
-            Gs = c.series_conductance(2 * float(part.r_out[0]))
-            if isinstance(c.machine, clamping.MachineMass):
-                mname = f"clamp.{c.name}.machine"
-                self.net.add(Solid(mname, c.machine.heat_capacity))
-                self.net.add(Conduction(f"clamp.{c.name}.room", mname, self.amb.name, c.machine.hA_room))
-            else:
-                mname = f"clamp.{c.name}"
-                self.net.add(Boundary(mname, c.machine.temperature(self.T_amb)))
-            w = c.distribute(part.edges) if c.is_axial else np.eye(1, part.segments.n)[0]
-            for nm, wi in zip(part.names, w):
-                if wi > 0:
-                    self.net.add(Conduction(f"clamp.{c.name}:{nm}", nm, mname, Gs * wi))
-            self.clamps.append(c)
 
     def _attach(self, group, sig):
         net = self.net

@@ -53,7 +53,8 @@ def _rates(system, t, T):
     return system.energy_rate(system.coefficients(t, T), system.extended(t, T))[0]
 
 
-@pytest.mark.parametrize("solver,duration", [("periodic", 600.0), ("implicit", 20.0), ("explicit", 5.0)])
+@pytest.mark.parametrize("solver,duration", [("periodic", 600.0), ("periodic-steady", 600.0), ("implicit", 20.0),
+                                             ("explicit", 5.0), ("bdf", 2.0)])
 @pytest.mark.parametrize("case", ["baseline", "refined"])
 def test_same_temperatures_to_1e_9_K(short_cfg, case, solver, duration):
     cfg = short_cfg(duration, duration / 5, **CASES[case])

@@ -152,3 +152,14 @@ def test_clamps_and_probes_by_part_name_in_any_layout(mono_cfg):
     assert {n for n in model.network.paths if n.startswith("clamp.body:")} and model.probe_volume(model.probes[0]) == "fp"
     res = run_model(model)
     assert res.summary()["energy"]["clamps_J"]["clamp.body"] > 0 and abs(res.solution.ledger.residual) < 1e-9
+
+
+def test_a_volume_with_no_path_is_refused(tmp_path):
+    text = _text("twintube")
+    text = text.replace('[[contact]]\na = "band.outer"\nb = "pressure_tube.inner"\n', "")
+    text = text.replace('[[contact]]\na = "piston.outer"\nb = "band.inner"\n', "")
+    text = text.replace('adiabatic = ["rod.top",', 'adiabatic = ["band.outer", "band.inner", "piston.outer", "rod.top",')
+    f = tmp_path / "lonely.toml"
+    f.write_text(text)
+    with pytest.raises(ConfigError, match=r"volume 'ptfe' has no heat path"):
+        build_model(load_config().with_overrides(layout=str(f)))
