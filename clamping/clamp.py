@@ -4,7 +4,7 @@ In a thermal stability test the damper sits in a hydraulic test machine: the
 rod top is clamped to the load-cell adapter under the crosshead and the body
 (bottom eye / reserve-tube base, or a clamp around the reserve tube) to the
 actuator. Ramos et al. (2005) neglected the heat conducted into these clamps
-and named it as their model's main missing piece (MODEL.md §9).
+and named it as their model's main missing piece (docs/model.md §9).
 
 A clamp only ever adds ordinary conduction paths. The composition layer turns
 each :class:`Clamp` into
@@ -79,7 +79,7 @@ AXIAL_TARGETS: tuple[str, ...] = ("rod", "reserve_tube")
 CONTACT_CONDUCTANCE_DEFAULT: float = 3000.0
 """Default contact conductance h_c [W/m² K].
 
-[A] Recommendation of physics-data.md §6 for a bolted or clamped steel–steel
+[A] Recommendation of docs/data.md §6 for a bolted or clamped steel–steel
 joint in air, based on Incropera Table 3.1 (stainless steel, R'' = 0.7–25e-4
 m² K/W), the Cooper–Mikic–Yovanovich plastic-contact estimate (≈ 3e3 W/m² K
 at 1 MPa for turned steel) and Jungnickel (2010) (≈ 1.7e4 W/m² K). It is
@@ -87,7 +87,7 @@ uncertain by an order of magnitude: treat it as a calibration parameter.
 """
 
 CONTACT_CONDUCTANCE_RANGE: tuple[float, float] = (500.0, 20_000.0)
-"""Documented plausible range of h_c [W/m² K] (physics-data.md §6, [A]).
+"""Documented plausible range of h_c [W/m² K] (docs/data.md §6, [A]).
 
 Values outside it are accepted (oily interfaces reach 1e4–1e5 W/m² K); the
 range is documentation, not a limit.
@@ -242,7 +242,7 @@ class MachineBoundary(_WithMixin):
 
     Notes
     -----
-    physics-data.md §6 [A]: "both fixtures as large isothermal sinks at
+    docs/data.md §6 [A]: "both fixtures as large isothermal sinks at
     T_amb + δ". A load-cell adapter or actuator of several kg of steel bolted
     to a machine frame of hundreds of kg barely warms in a test.
 
@@ -341,7 +341,7 @@ class Clamp(_WithMixin):
         ``"reserve_tube"``; must be None for ``"base"``.
     contact_conductance : float, keyword-only
         Thermal contact conductance h_c [W/m² K], >= 0; default 3000, plausible
-        range 500–20 000 (physics-data.md §6: Incropera Table 3.1, Yovanovich,
+        range 500–20 000 (docs/data.md §6: Incropera Table 3.1, Yovanovich,
         Jungnickel). A calibration parameter.
     contact_perimeter : float or None, keyword-only
         Gripped perimeter [m], > 0, for a clamp that does not grip the whole

@@ -9,7 +9,7 @@ templates summed over a volume's paths, so the printed equation and the
 computed one cannot drift apart (``tests/unit/test_symbolic.py`` checks the
 symbolic residual against the assembled numeric one on random states).
 
-Templates (sign: positive from a to b; MODEL.md §5)
+Templates (sign: positive from a to b; docs/model.md §5)
 
 ============  ==========================================================
 conduction    ``Q = G (T_a - T_b)``
@@ -144,7 +144,7 @@ class Equations:
 
 
 def network_equations(network) -> Equations:
-    """Build each volume's energy balance symbolically from its paths (MODEL.md §5).
+    """Build each volume's energy balance symbolically from its paths (docs/model.md §5).
 
     Advection is written in the paper's non-conservative form (eq. 16): the
     receiving volume gets ``mdot [u(T_up) - u(T)]``; the numerics use the

@@ -1,6 +1,6 @@
 """Solid materials of a damper: density, specific heat, conductivity, emissivity.
 
-Values from ``physics-data.md`` §4.3 of the project's data survey, each with its
+Values from ``docs/data.md`` §4.3 of the project's data survey, each with its
 provenance: [S] sourced, [T] textbook, [A] assumed (copied here so that the
 package stands alone).
 """

@@ -7,7 +7,7 @@ spigot and its flange). A subdivision places segment edges so that every
 level keeps the natural breakpoints: ``Uniform(n)`` spreads ``n`` segments
 over the natural parts in proportion to their lengths (at least one each), so
 ``Uniform(number of natural parts)`` is exactly the baseline and each finer
-level contains it (MODEL.md §3: the 17-volume case is the coarsest member).
+level contains it (docs/model.md §3: the 17-volume case is the coarsest member).
 
 >>> Uniform(4).edges(0.0, 1.0)
 array([0.  , 0.25, 0.5 , 0.75, 1.  ])

@@ -1,12 +1,12 @@
 """A twin-tube damper described by its dimensions: parts, moving lengths, zone overlaps.
 
-Frames (MODEL.md §3)
+Frames (docs/model.md §3)
     *Body frame* ``z`` [m]: along the damper axis, upward, from the outer
     bottom of the reserve tube's base. The reserve tube, pressure tube, base
     valve and rod guide are fixed in it. *Rod frame* ``s`` [m]: along the rod
     from its lower end (the piston's top face). The rod's lower end sits at
     ``z = z_rod0_mid + x`` where ``x`` is the rod extension (positive in
-    rebound, MODEL.md §1), so the chambers follow x(t):
+    rebound, docs/model.md §1), so the chambers follow x(t):
     ``L_rco = L_rco,0 - x``, ``L_bco = L_bco,0 + x``,
     ``z_oil = z_oil,0 - A_r x / A_res``, ``L_air = L_air,0 + A_r x / A_res``.
 
@@ -38,7 +38,7 @@ from .subdivision import GeometryError, Subdivision, parse_subdivision
 
 __all__ = ["TwinTubeGeometry", "overlap", "PARTS", "Segments"]
 
-#: The segmented axial parts and their baseline segment counts (MODEL.md §2).
+#: The segmented axial parts and their baseline segment counts (docs/model.md §2).
 PARTS = {"rod": 3, "pressure_tube": 1, "reserve_tube": 3, "rod_guide": 2}
 
 
@@ -78,7 +78,7 @@ class Segments:
 class TwinTubeGeometry:
     """Dimensions [m] and materials of a twin-tube damper, validated on construction.
 
-    The defaults are the reference damper of ``physics-data.md`` §4.2 (all
+    The defaults are the reference damper of ``docs/data.md`` §4.2 (all
     tagged [A], assumed, except where noted there): a mid-size-car MacPherson
     strut, rod Ø22, pressure tube 32/35, reserve tube 46/51.
     """
@@ -255,7 +255,7 @@ class TwinTubeGeometry:
         return k
 
     def check_wave(self, x_min: float, x_max: float, field: str = "test wave") -> None:
-        """Refuse a displacement range beyond the geometric stroke (MODEL.md §3)."""
+        """Refuse a displacement range beyond the geometric stroke (docs/model.md §3)."""
         lo, hi = self.stroke_range()
         if x_min < lo - 1e-12 or x_max > hi + 1e-12:
             raise GeometryError(f"{field}: x reaches [{x_min:.4g}, {x_max:.4g}] m, allowed within the stroke [{lo:.4g}, {hi:.4g}] m")
@@ -282,7 +282,7 @@ class TwinTubeGeometry:
         raise GeometryError(f"unknown part {part!r}; parts: {', '.join(PARTS)}")
 
     def natural_breakpoints(self, part: str) -> tuple:
-        """Where the baseline splits the part (MODEL.md §2): kept by every subdivision level."""
+        """Where the baseline splits the part (docs/model.md §2): kept by every subdivision level."""
         if part == "reserve_tube":
             return (self.z_oil0, self.z_pt_hi)  # rt2|rt3 at the mean oil level (choice), rt3|rt4 at the guide
         if part == "rod_guide":

@@ -1,4 +1,4 @@
-"""Damper force F(v, T_oil) [N], positive in rebound, so the power F·v >= 0 (MODEL.md §5).
+"""Damper force F(v, T_oil) [N], positive in rebound, so the power F·v >= 0 (docs/model.md §5).
 
 A force–velocity table (rebound and compression forces at positive speeds,
 piecewise-linear, zero at rest) at one or more oil temperatures, interpolated
@@ -6,12 +6,12 @@ linearly in temperature (constant beyond the outermost), optionally times a
 fade factor when only one temperature is given:
 
 * ``"viscosity"`` — ``F/F_ref = (1 - w) + w (nu(T)/nu(T_ref))^m`` with
-  w = 0.290, m = 0.533 (physics-data.md §5.3 [C]: fits 2.5x at −30 °C,
+  w = 0.290, m = 0.533 (docs/data.md §5.3 [C]: fits 2.5x at −30 °C,
   Hryciów 2022, and −20 % at 100 °C, Dixon);
 * ``"linear"`` — ``F/F_ref = 1 - a (T - T_ref)``, a = 0.0025 /K [A];
 * ``"none"``.
 
-The temperature is the upstream chamber's (MODEL.md §5, choice): rco in
+The temperature is the upstream chamber's (docs/model.md §5, choice): rco in
 rebound, bco in bump.
 """
 

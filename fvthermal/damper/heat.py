@@ -1,9 +1,9 @@
 """Heat-transfer coefficients of the damper's paths, vectorised over paths and time samples.
 
-Each convection path belongs to one *class* (MODEL.md §7, one row each); a
+Each convection path belongs to one *class* (docs/model.md §7, one row each); a
 class evaluates its h [W/m² K] for all its paths at once with numpy
 broadcasting over the time samples (shape ``(K, n_paths)``). The velocity
-and length scales are the choices MODEL.md §7 asks us to state:
+and length scales are the choices docs/model.md §7 asks us to state:
 
 =============  =============================================================  ==========================
 class          correlation                                                    velocity, length
@@ -21,7 +21,7 @@ tube_ext       max(C Re_L^m Pr^1/3 along the moving tube (fitted), fan        ``
                cylinder) — rt lateral – amb
 rod_ext        max(Popiel–Churchill vertical cylinder, fan cross-flow)        exposed length, d_r
 gap            gas gap: pure conduction (default: Ra_c* ~ 35–174 in a damper,  half gap, log-mean
-               physics-data.md §1.7) or ``raithby_hollands`` k_eff/k (>= 1)
+               docs/data.md §1.7) or ``raithby_hollands`` k_eff/k (>= 1)
                — air–pt, air–rt
 =============  =============================================================  ==========================
 
@@ -161,7 +161,7 @@ class ConvectionClasses:
                     Ra_L = G_EARTH / Tg * np.abs(Tw - Tg) * 2 * Lc**3 / ctx.gas_nu**2 * ctx.gas_Pr
                     ratio = cr.conductivity_ratio_concentric_annulus_raithby_hollands(
                         np.maximum(Ra_L, 1e-9), ctx.gas_Pr, p["D_i"], p["D_o"], check=False)
-                else:  # pure conduction across the narrow gap (physics-data.md §1.7: Ra_c* ~ 35-174, Nu ~ 1)
+                else:  # pure conduction across the narrow gap (docs/data.md §1.7: Ra_c* ~ 35-174, Nu ~ 1)
                     ratio = 1.0
                 out[:, idx] = hs["gas_gap"] * np.broadcast_to(2 * k * ratio / (p["D"] * p["lnr"]), (K, len(idx)))
             else:  # pragma: no cover - guarded by add()

@@ -8,21 +8,28 @@ balance of their eq. (1), ``A = Q_t + Q_f + Q_e`` (work = heat stored in the
 body + in the fluid + given to the environment), per damper (docs/model.md §10).
 
 Fast and slow time scales: the car needs ~1 ms steps, the temperatures move
-over minutes. The drive is cut into windows (``drive.window_s``, 30 s [A]).
-For each window
+over minutes. The car is integrated in windows (``drive.window_s``, 30 s [A]):
 
 1. each corner's force law is tabulated from its damper's force tables at the
    damper's current oil temperatures (rebound at the rebound chamber's,
    compression at the compression chamber's: the upstream chambers of
    docs/model.md §5), times the degradation ``k/100``;
 2. the car is integrated over the window (RK4, ``drive.step_s``);
-3. each damper receives its corner's motion ``x = MR d + offset`` and the force
-   its car-side law produced, ``F/MR`` (:class:`~fvthermal.excitation.SampledMotion`,
-   ``has_force``): its dissipated power is exactly the power of the force that acted
-   on the car;
-4. each thermal model is advanced over the window: ``resolved`` (backward Euler
-   at the car's step, every stroke resolved: the reference) or ``windowed``
-   (the engine's windowed averaging, when available).
+3. each damper receives its corner's motion ``x = MR d + offset`` on the thermal
+   grid (``drive.thermal_step_s``, 5 ms [A]) and, per thermal step, the force whose
+   product with the step's mean velocity is the step's mean power
+   (:class:`~fvthermal.excitation.SampledMotion`, ``has_force``): its dissipated
+   heat is exactly the work the car's damper force did (RK4's own quadrature);
+4. each thermal model is advanced: ``windowed`` (the default) by the engine's
+   windowed averaging (:func:`fvthermal.windowed.solve_windowed_averaged`), one
+   backward-Euler step per averaging window of ~``drive.average_window_s`` (10 s)
+   that ends where the damper is back at the extension it started from (a closed
+   window: no spurious net compression of the fast gas volume), so the ledger
+   stays exact; or ``resolved`` (backward Euler at every car step: the reference).
+
+Measured (20 m/s, class C, 30 s and 300 s): windowed within ~0.06–0.1 K of
+resolved on a 1.6 K rise, ~200x faster; a 20-minute drive takes ~5 s (car ~1 s
+with numba).
 
 The outside air speed at the dampers is ``corner.air_speed_factor`` times the
 car's speed (``heat_transfer.fan_air_speed_m_s``: cross-flow over the body),

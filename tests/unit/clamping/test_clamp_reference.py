@@ -34,7 +34,7 @@ def test_reference_values():
     assert base.fixture.conductance == pytest.approx(45.0 * 1.5e-3 / 0.08)
     assert rod_top.machine == MachineBoundary(T=None)
     assert base.machine == MachineBoundary(T=None)
-    # rod Ø22 mm, reserve tube OD 51 mm (physics-data.md §4.2 [A])
+    # rod Ø22 mm, reserve tube OD 51 mm (docs/data.md §4.2 [A])
     g_c = 3000.0 * math.pi * 0.022 * 0.025
     assert rod_top.series_conductance(0.022) == pytest.approx(1 / (1 / g_c + 1 / 0.45))
     g_c = 3000.0 * math.pi * 0.051**2 / 4

@@ -1,7 +1,7 @@
 """Helpers shared by the damper-model tests (imported by the test modules; see conftest.py).
 
 Geometry numbers the tests need are recomputed here from the configuration
-tree (MODEL.md §3), never taken from the model under test.
+tree (docs/model.md §3), never taken from the model under test.
 """
 
 import math
@@ -27,7 +27,7 @@ def slide_index(b, name):
 
 
 class Dims:
-    """The reference geometry recomputed from a configuration tree (MODEL.md §3)."""
+    """The reference geometry recomputed from a configuration tree (docs/model.md §3)."""
 
     def __init__(self, cfg):
         g = cfg.get("geometry")
@@ -45,7 +45,7 @@ class Dims:
         self.A_p = math.pi * self.Dpi**2 / 4
         self.A_r = math.pi * self.d_r**2 / 4
         self.A_res = math.pi * (self.Dri**2 - self.Dpo**2) / 4
-        # body frame z from the base's outer face (MODEL.md §3 / geometry.twintube)
+        # body frame z from the base's outer face (docs/model.md §3 / geometry.twintube)
         self.z_pt_hi = self.base + self.pt_L
         self.z_g1_lo = self.z_pt_hi - self.spigot
         self.z_bv_hi = self.base + self.h_bv

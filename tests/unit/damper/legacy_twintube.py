@@ -277,7 +277,7 @@ class _Builder:
                 r_m = 0.5 * (r_i + r_o)
                 Rl = 1 / (8 * math.pi * k) + math.log(r_m / r_i) / (2 * math.pi * G.guide_material.k) + self.Rc / (2 * math.pi * r_i)
                 self.slide.append((f"{nm}-{gnm}", nm, gnm, 1.0 / Rl, ov))
-        # r1 - piston: axial through the rod section A_r (MODEL.md §5: the paper uses A_r)
+        # r1 - piston: axial through the rod section A_r (docs/model.md §5: the paper uses A_r)
         self.conduction(f"{rs.names[0]}-p", rs.names[0], "p", (rs.edges[1] - rs.edges[0]) / (2 * k * A),
                         G.piston_height / (2 * G.piston_material.k * A), self.Rc / A)
 
@@ -648,7 +648,7 @@ class _Builder:
         nc = len(self.conv)
         if nc:
             out[:, self.off_h:self.off_h + nc] = self.classes.h(ctx)
-        # streams: density of the streams (MODEL.md §4)
+        # streams: density of the streams (docs/model.md §4)
         masses_w = None
         if self.stream_density == "mean":
             rho = float(oil.density(float(np.mean(Tch)), check=False))
@@ -662,7 +662,7 @@ class _Builder:
         mdot_b = rho_b * G.A_r * v  # reco -> bco in rebound
         out[:, self.off_mdot] = mdot_p[:, 0] if np.ndim(mdot_p) else mdot_p
         out[:, self.off_mdot + 1] = mdot_b[:, 0] if np.ndim(mdot_b) else mdot_b
-        # power: F(v, T_upstream) v, deposited by the rule of MODEL.md §5
+        # power: F(v, T_upstream) v, deposited by the rule of docs/model.md §5
         reb = v >= 0
         T_up = np.where(reb, Tch[0], Tch[1])
         if getattr(self.ex, "has_force", False):  # a prescribed force history (recorded, or from a vehicle model)

@@ -1,4 +1,4 @@
-"""Clamps of the damper to the test machine (issue 5; MODEL.md §9: conduction the paper names as missing).
+"""Clamps of the damper to the test machine (issue 5; docs/model.md §9: conduction the paper names as missing).
 
 A clamp adds conduction paths from the segments under its contact to the
 machine side: G = w_i (1/(h_c A_c) + L_f/(k_f A_f))^-1, w_i the fraction of the
@@ -164,7 +164,7 @@ def clamp_effects(ref_cfg):
 
 
 def test_clamps_lower_the_rod_and_the_bottom_of_the_reserve_tube(clamp_effects):
-    """MODEL.md §9: conduction to the machine lowers the rod and the bottom reserve-tube temperatures."""
+    """docs/model.md §9: conduction to the machine lowers the rod and the bottom reserve-tube temperatures."""
     for rod, rt in ((3, 3), (6, 3), (24, 12)):
         free, clamped = clamp_effects[(rod, rt, False)], clamp_effects[(rod, rt, True)]
         assert clamped["T_rod"] < free["T_rod"] - 1.0

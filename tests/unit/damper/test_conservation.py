@@ -1,4 +1,4 @@
-"""Mass, volume, power and energy bookkeeping of the damper model (issue 3; MODEL.md §3–§5)."""
+"""Mass, volume, power and energy bookkeeping of the damper model (issue 3; docs/model.md §3–§5)."""
 
 import math
 
@@ -29,7 +29,7 @@ def test_oil_mass_is_conserved_at_every_output(short_cfg, solver, duration):
 
 
 def test_reserve_oil_mass_follows_the_rod_volume(short_cfg):
-    """MODEL.md §4: in rebound the rod volume leaving is drawn from the reserve (mdot_bv = rho A_r |x'|) and the
+    """docs/model.md §4: in rebound the rod volume leaving is drawn from the reserve (mdot_bv = rho A_r |x'|) and the
     piston passes the annulus volume (mdot_p = rho (A_p - A_r) |x'|), so M(t) - M(0) = -rho A dx."""
     dt = 0.01
     model = build_model(short_cfg(5.0, 0.05))
@@ -67,7 +67,7 @@ def test_gas_volume_changes_by_exactly_A_r_dx(ref_model):
 
 
 def test_chamber_lengths_and_wetted_areas_follow_the_stroke(ref_model):
-    """MODEL.md §3: L_rco = L_rco0 - x, L_bco = L_bco0 + x, z_oil = z_oil0 - A_r x / A_res, L_air = L_air0 + A_r x / A_res,
+    """docs/model.md §3: L_rco = L_rco0 - x, L_bco = L_bco0 + x, z_oil = z_oil0 - A_r x / A_res, L_air = L_air0 + A_r x / A_res,
     and every wetted area of §5 follows them (baseline: one pressure-tube segment)."""
     b = builder(ref_model)
     d = Dims(ref_model.config)
@@ -130,7 +130,7 @@ def _power_check(model, rng, n_T=4):
         P = b.force.force(v, T_up) * v
         assert np.all(P >= 0)
         np.testing.assert_allclose(q.sum(axis=1), P, rtol=1e-12, atol=1e-9)
-        # the upstream chamber receives (1 - beta) P - K mdot v_o^2 / 2 (MODEL.md §5)
+        # the upstream chamber receives (1 - beta) P - K mdot v_o^2 / 2 (docs/model.md §5)
         ek = K * np.abs(s[:, b.signal.off_mdot]) * 0.5 * (r_o * v) ** 2
         up = np.where(v >= 0, q[:, 0], q[:, 1])
         np.testing.assert_allclose(up, (1 - beta) * P - ek, rtol=1e-12, atol=1e-9)
@@ -241,4 +241,4 @@ def test_gas_work_is_small_and_the_power_is_the_input(short_cfg):
     power = src["power:rco"] + src["power:bco"] + src["power:reco"]
     assert power > 0
     assert abs(src["air.work"]) < 1e-2 * power
-    assert src["power:reco"] == 0.0  # beta = 0: the reserve oil receives no power (MODEL.md §5)
+    assert src["power:reco"] == 0.0  # beta = 0: the reserve oil receives no power (docs/model.md §5)

@@ -1,4 +1,4 @@
-"""The 17-volume baseline (MODEL.md §2, §6), its equations, probes and signal function (issue 3)."""
+"""The 17-volume baseline (docs/model.md §2, §6), its equations, probes and signal function (issue 3)."""
 
 import numpy as np
 import pytest
@@ -21,7 +21,7 @@ def test_baseline_has_the_17_volumes_in_order(ref_model):
     assert [n for n, k in kinds.items() if k == "liquid"] == ["rco", "bco", "reco"]
     assert [n for n, k in kinds.items() if k == "gas"] == ["air"]
     assert all(kinds[n] == "solid" for n in BASELINE[4:])
-    assert list(ref_model.network.boundaries) == ["amb"]  # the baseline has no clamp (MODEL.md §2)
+    assert list(ref_model.network.boundaries) == ["amb"]  # the baseline has no clamp (docs/model.md §2)
 
 
 def test_every_volume_has_an_equation_that_mentions_each_of_its_paths(ref_model):
@@ -53,7 +53,7 @@ def test_every_volume_has_an_equation_that_mentions_each_of_its_paths(ref_model)
 
 
 def test_streams_enter_only_the_downstream_chamber_as_in_eq16(ref_model):
-    """MODEL.md §5: rco gains f2 mdot_p c (T_bco - T_rco), bco gains f1 [...] from rco and reco, reco f2 mdot_bv (...)."""
+    """docs/model.md §5: rco gains f2 mdot_p c (T_bco - T_rco), bco gains f1 [...] from rco and reco, reco f2 mdot_bv (...)."""
     net = ref_model.network
     assert isinstance(net.paths["piston"], Advection) and (net.paths["piston"].a, net.paths["piston"].b) == ("rco", "bco")
     assert isinstance(net.paths["base_valve"], Advection) and (net.paths["base_valve"].a, net.paths["base_valve"].b) == ("reco", "bco")
@@ -68,7 +68,7 @@ def test_streams_enter_only_the_downstream_chamber_as_in_eq16(ref_model):
 
 
 def test_baseline_heat_exchange_pairs_of_section_6(ref_model):
-    """Every pair of MODEL.md §6 is joined by a path (either orientation)."""
+    """Every pair of docs/model.md §6 is joined by a path (either orientation)."""
     net = ref_model.network
     pairs = {frozenset(net.ends(p)) for p in net.paths.values() if not isinstance(p, Source)}
     expected = [

@@ -1,4 +1,4 @@
-"""The paper's explicit Euler (dt = 0.01 s) is the reference; the fast solvers must reproduce it (issue 3, MODEL.md §8).
+"""The paper's explicit Euler (dt = 0.01 s) is the reference; the fast solvers must reproduce it (issue 3, docs/model.md §8).
 
 The explicit run over 900 s (90 000 steps at 0.5–1 ms) and the resolved
 implicit run over 300 s (30 000 steps at 1–2 ms) are the two expensive runs of

@@ -1,4 +1,4 @@
-"""Subdivision of the rod, the tubes and the guide (issue 4; MODEL.md §3: the 17-volume case is the coarsest member).
+"""Subdivision of the rod, the tubes and the guide (issue 4; docs/model.md §3: the 17-volume case is the coarsest member).
 
 Every axial segment exchanges heat with each zone it overlaps at time t, in
 proportion to the overlap length; the overlaps of a segment therefore always
@@ -36,7 +36,7 @@ def test_energy_and_oil_mass_are_conserved_at_every_level(short_cfg, part, n):
     assert sol.ledger.input_J > 0 and sol.ledger.stored_J > 0
     m = oil_mass(sol)
     assert np.all(np.abs(m - m[0]) <= 1e-12 * m[0])
-    # the same oil at every level: rho(T0) times the chamber volumes at x(0) (MODEL.md §3)
+    # the same oil at every level: rho(T0) times the chamber volumes at x(0) (docs/model.md §3)
     d = Dims(cfg)
     L = d.lengths(float(model.excitation.x(0.0)))
     V = (d.A_p - d.A_r) * L["L_rco"] + d.A_p * L["L_bco"] + d.A_res * (L["z_oil"] - d.base)
