@@ -22,14 +22,14 @@ over minutes. The car is integrated in windows (``drive.window_s``, 30 s [A]):
    heat is exactly the work the car's damper force did (RK4's own quadrature);
 4. each thermal model is advanced: ``windowed`` (the default) by the engine's
    windowed averaging (:func:`fvthermal.windowed.solve_windowed_averaged`), one
-   backward-Euler step per averaging window of ~``drive.average_window_s`` (10 s)
+   backward-Euler step per averaging window of ~``drive.average_window_s`` (5 s)
    that ends where the damper is back at the extension it started from (a closed
    window: no spurious net compression of the fast gas volume), so the ledger
    stays exact; or ``resolved`` (backward Euler at every car step: the reference).
 
-Measured (20 m/s, class C, 30 s and 300 s): windowed within ~0.06–0.1 K of
-resolved on a 1.6 K rise, ~200x faster; a 20-minute drive takes ~5 s (car ~1 s
-with numba).
+Measured (20 m/s, class C, 300 s, probes rising by 12 K): windowed within
+0.063 K of resolved at the end and 0.11 K over the history, in 1.6 s against
+1425 s; a 20-minute drive takes ~6 s (the car ~1 s with numba).
 
 The outside air speed at the dampers is ``corner.air_speed_factor`` times the
 car's speed (``heat_transfer.fan_air_speed_m_s``: cross-flow over the body),
@@ -254,7 +254,7 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
     if n_total < m:
         raise ConfigError(f"--duration {duration!r} s: allowed: at least one thermal step of {m * dt:g} s")
     # windows in thermal steps: the averaging windows (s_in thermal steps each) tile every drive window
-    s_in = max(1, int(round(min(float(drive_d.get("average_window_s", 10.0)), W) / (m * dt))))
+    s_in = max(1, int(round(min(float(drive_d.get("average_window_s", 5.0)), W) / (m * dt))))
     s_search = max(1, int(round(float(drive_d.get("closure_search_s", 1.0)) / (m * dt))))
     n_win = m * s_in * max(1, int(round(W / (m * dt * s_in))))
     # the road for the whole drive, at half steps (RK4's stages)
