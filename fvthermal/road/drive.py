@@ -379,7 +379,7 @@ def _check_options(damping: dict, corner: dict, drive: dict) -> None:
     num("corner", corner, "motion_ratio", 0.0, lo_open=True)
     num("corner", corner, "stroke_offset_m", -math.inf)
     num("corner", corner, "air_speed_factor", 0.0)
-    for key in ("step_s", "window_s", "thermal_step_s", "average_window_s"):
+    for key in ("step_s", "window_s", "thermal_step_s", "average_window_s", "closure_search_s"):
         num("drive", drive, key, 0.0, lo_open=True)
     for key in ("degradation_in_dynamics",):
         if key in damping and not isinstance(damping[key], bool):
