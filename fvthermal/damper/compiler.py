@@ -387,7 +387,7 @@ class LayoutCompiler:
             net.add(Radiation(name, a, b, area=group[sig.off_rad + i], exchange_factor=float(F)))
         liq = [f.name for f in self.liquids]
         for i, (name, u, d, _) in enumerate(self.streams):
-            net.paths[name] = Advection(name, liq[u], liq[d], mdot=group[sig.off_mdot + i])
+            net.paths[name] = Advection(name, liq[u], liq[d], mdot=group[sig.off_mdot + i], transferred=group[sig.off_tr + i])
         for j, ch in enumerate(liq):
             net.paths[f"power:{ch}"] = Source(f"power:{ch}", ch, Q=group[sig.off_src + j])
         for j, vol in enumerate(self.friction_targets):

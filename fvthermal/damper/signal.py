@@ -11,7 +11,9 @@ Layout of the signal vector: ``[h | A | G_sliding | A_radiation | mdot | sources
 * h from :class:`fvthermal.damper.heat.ConvectionClasses` at the current
   temperatures (oil properties at each chamber's bulk temperature, the gas at
   its temperature and mean-volume pressure);
-* the streams ``mdot = rho · rate · ẋ`` (docs/model.md §4: mean or upstream density);
+* the streams ``mdot = rho · rate · ẋ`` (docs/model.md §4: mean or upstream density) and the mass each has moved
+  since t = 0, ``rho · rate · (x - x(0))``: the solvers move exactly that mass per step, so the chamber masses follow
+  the kinematics at any step, even one that aliases the 10 Hz wave;
 * the dissipated power ``P = F ẋ`` (F from the force tables at the upstream
   chamber's temperature, or prescribed by the excitation), deposited by the
   paper's rule with the β / α_bv alternative, plus the kinetic-energy transfer
@@ -63,7 +65,8 @@ class DamperSignal:
         self.off_mdot = self.off_rad + nr
         self.off_src = self.off_mdot + len(c.streams)
         self.off_gas = self.off_src + nl + len(c.friction_targets)
-        self.size = max(1, self.off_gas + (2 if c.gas is not None else 0))
+        self.off_tr = self.off_gas + (2 if c.gas is not None else 0)  # mass each stream moved since t = 0 [kg]
+        self.size = max(1, self.off_tr + len(c.streams))
         order = [r[-1] for r in c.conv] + [r[-1] for r in c.slide] + [r[-1] for r in c.rad]
         (self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, self.mult,
          self.sh_lo, self.sh_hi) = c.rows.arrays(order)
@@ -218,6 +221,8 @@ class DamperSignal:
             else:
                 rho = oil.density(np.where(v >= 0, Tch[self.up], Tch[self.down]), check=False)
             out[:, self.off_mdot:self.off_mdot + ns] = rho * self.rates * v
+            # its antiderivative, so that a step moves exactly the mass the kinematics move (docs/model.md §4)
+            out[:, self.off_tr:self.off_tr + ns] = rho * self.rates * (x - c.x0)
         nl = len(self.idx_ch)
         q = np.zeros((K, nl))
         if self.has_power:

@@ -38,17 +38,19 @@ def test_reserve_oil_mass_follows_the_rod_volume(short_cfg):
     x = model.excitation.x(sol.t)
     v = model.excitation.v(sol.t)
     rho = model.oil.density(model.T_initial, check=False)
-    # explicit Euler sums dt v(t_n) (left Riemann) = (x - x0) - dt/2 (v - v0) + O(dt^2)
-    dx_euler = (x - x[0]) - 0.5 * dt * (v - v[0])
+    # the streams move the mass the kinematics move, rho A (x(t_n+1) - x(t_n)), exactly at every step (not the
+    # left-Riemann sum dt v(t_n) of sampled flows, which aliases a fast wave); rho at the current mean temperature
+    dx_euler = x - x[0]
+    del v
     for name, area in (("reco", d.A_r), ("rco", d.A_p - d.A_r)):
         dm = sol.M[:, IDX[name]] - sol.M[0, IDX[name]]
         want = -rho * area * dx_euler
         swing = np.max(np.abs(want))
         assert swing > 0.5 * rho * area * 0.035  # the 35 mm stroke wave is resolved
-        # the remainder: O(dt^2) of the sum and the density drift of the warming oil (< 0.2 %)
-        assert np.max(np.abs(dm - want)) <= 2e-3 * swing
+        # the remainder: only the density drift of the warming oil over 5 s
+        assert np.max(np.abs(dm - want)) <= 1e-3 * swing  # alpha * dT of the oil warming ~1 K
     bco = sol.M[:, IDX["bco"]] - sol.M[0, IDX["bco"]]
-    np.testing.assert_allclose(bco, rho * d.A_p * dx_euler, rtol=0, atol=2e-3 * rho * d.A_p * 0.035)
+    np.testing.assert_allclose(bco, rho * d.A_p * dx_euler, rtol=0, atol=1e-3 * rho * d.A_p * 0.035)
 
 
 def test_gas_volume_changes_by_exactly_A_r_dx(ref_model):
@@ -242,3 +244,18 @@ def test_gas_work_is_small_and_the_power_is_the_input(short_cfg):
     assert power > 0
     assert abs(src["air.work"]) < 1e-2 * power
     assert src["power:reco"] == 0.0  # beta = 0: the reserve oil receives no power (docs/model.md §5)
+
+
+@pytest.mark.parametrize("solver,dt", [("implicit", 0.05), ("implicit", 0.125), ("explicit", 0.04)])
+def test_chamber_masses_follow_the_kinematics_at_an_aliasing_step(short_cfg, solver, dt):
+    """Issue 11: a step that aliases the 10 Hz wave (0.05 s is half its period) used to make the chamber masses
+    drift (+-15 % in 300 s); the streams now move exactly the mass the kinematics move, rho A (x(t_n+1) - x(t_n))."""
+    cfg = short_cfg(120.0, 10.0)  # output times on the step grid
+    model = build_model(cfg)
+    sol = run_model(model, solver, dt=dt).solution
+    x = model.excitation.x(sol.t)
+    for name in ("rco", "bco", "reco"):
+        i = sol.names.index(name)
+        rho = sol.M[:, i] / model.geometry.fluids[name].volume(x)
+        assert np.ptp(rho) / rho.mean() < 1e-6, name
+    assert abs(sol.ledger.residual) < 1e-9

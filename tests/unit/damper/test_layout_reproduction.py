@@ -17,7 +17,15 @@ def _clamps(cfg):
 
 
 def _pair(cfg):
+    """The layout's model and the legacy one. The layout's streams also carry the exact mass moved (issue 11's fix for
+    steps that alias the 10 Hz wave; tested in test_conservation.py); the legacy sampled the flows, so for this
+    comparison the layout model samples them too."""
+    import dataclasses
+
     model = build_model(cfg)
+    for name, p in list(model.network.paths.items()):
+        if getattr(p, "transferred", None) is not None:
+            model.network.paths[name] = dataclasses.replace(p, transferred=None)
     legacy = build_model(cfg)
     legacy.network = build_legacy_network(cfg, legacy.excitation)
     legacy._compiled = None
