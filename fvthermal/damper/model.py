@@ -198,8 +198,8 @@ def make_excitation(cfg: DamperConfig):
     if csv_path:
         from ..excitation import RecordedSignal, read_signal_csv
 
-        t, x = read_signal_csv(csv_path)
-        return RecordedSignal(t, x)
+        t, x, F = read_signal_csv(csv_path, with_force=True)  # an optional F_N column prescribes the force
+        return RecordedSignal(t, x, force=F)
     segs = [SineSegment(float(s["duration_s"]), tuple(map(float, s["amplitudes_m"])), tuple(map(float, s["frequencies_Hz"])))
             for s in cfg.get("test.segment")]
     return MultiSineCycle(segs, offset=float(cfg.get("test.offset_m")))
