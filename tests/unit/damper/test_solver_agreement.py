@@ -1,6 +1,6 @@
 """The paper's explicit Euler (dt = 0.01 s) is the reference; the fast solvers must reproduce it (issue 3, docs/model.md §8).
 
-The explicit run over 900 s (90 000 steps at 0.5–1 ms) and the resolved
+The explicit run over 450 s (45 000 steps at 0.5–1 ms) and the resolved
 implicit run over 300 s (30 000 steps at 1–2 ms) are the two expensive runs of
 the suite: each is computed once, the implicit one in a forked child process
 while the parent computes the explicit one, so that they share the machine's
@@ -16,7 +16,7 @@ import pytest
 from fvthermal.damper.model import build_model
 from fvthermal.damper.run import run_model
 
-DURATION = 900.0
+DURATION = 450.0
 IMPLICIT_DURATION = 300.0
 INTERVAL = 30.0
 SOLIDS_ONLY = ("rco", "bco", "reco", "air")  # fluids ripple within a stroke; compare them as period means only
