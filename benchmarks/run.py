@@ -82,6 +82,7 @@ MODES = {
         fit_range=(1000, 100_000), memory_guard=True, scaling_alt_samples=None, scaling_alt_N=(),
         signal_span=120.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
         chain_tols=(1e-2, 1e-3, 1e-4, 1e-5), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), synth_steps=20000,
+        road_drive_s=1200.0, road_ref_s=15.0, sweep_points=100, sweep_span=6000.0,
         budgets=dict(reference=4800.0, explicit=2400.0, implicit=3000.0, bdf=1200.0, scaling_case=2400.0, same_physics=1200.0,
                      signal=600.0, chain=300.0),
     ),
@@ -95,6 +96,7 @@ MODES = {
         fit_range=(100, 1000), memory_guard=True, scaling_alt_samples=None, scaling_alt_N=(),
         signal_span=30.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
         chain_tols=(1e-2, 1e-3, 1e-4), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6), synth_steps=5000,
+        road_drive_s=60.0, road_ref_s=2.0, sweep_points=4, sweep_span=300.0,
         budgets=dict(reference=120.0, explicit=120.0, implicit=120.0, bdf=120.0, scaling_case=120.0, same_physics=120.0,
                      signal=60.0, chain=60.0),
     ),
@@ -106,6 +108,7 @@ MODES = {
         fit_range=(1000, 100_000), memory_guard=True, scaling_alt_samples=None, scaling_alt_N=(),
         signal_span=1200.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
         chain_tols=(1e-2, 1e-3, 1e-4, 1e-5), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), synth_steps=20000,
+        road_drive_s=1200.0, road_ref_s=30.0, sweep_points=100, sweep_span=6000.0,
         budgets=dict(reference=4800.0, explicit=2400.0, implicit=3000.0, bdf=1200.0, scaling_case=2400.0, same_physics=1200.0,
                      signal=1200.0, chain=300.0),
     ),
@@ -118,6 +121,7 @@ MODES = {
         fit_range=(10, 100), memory_guard=False, scaling_alt_samples=512, scaling_alt_N=(100,),
         signal_span=4.0, signal_window=1.0, chain_N=50, chain_span=600.0,
         chain_tols=(1e-2,), chain_rtols=(1e-3, 1e-5), synth_steps=200,
+        road_drive_s=5.0, road_ref_s=0.5, sweep_points=2, sweep_span=60.0,
         budgets=dict(reference=None, explicit=None, implicit=None, bdf=None, scaling_case=None, same_physics=None,
                      signal=None, chain=None),
     ),
@@ -1326,7 +1330,43 @@ def _jsonable(x):
     return x
 
 
-SECTIONS = ("baseline", "scaling", "resolved_signal", "pyrc_chain", "explicit_engine")
+def bench_road(mode: dict, report: dict):
+    """A road drive of the default car (class C, 20 m/s) with four reference dampers: the windowed thermal models over
+    ``road_drive_s`` (issue 14: a 20-minute drive in <= 1/100 of its duration), and windowed against the resolved
+    reference (every 1-ms car step) over ``road_ref_s``: wall times and the largest probe difference."""
+    from fvthermal.road.drive import run_drive
+
+    out = {"road": "C", "speed_m_s": 20.0, "rows": []}
+    for label, solver, dur in (("windowed", "windowed", mode["road_drive_s"]), ("windowed (short)", "windowed", mode["road_ref_s"]),
+                               ("resolved (short)", "resolved", mode["road_ref_s"])):
+        _log(f"road: {label}, {dur:g} s drive")
+        t0 = time.perf_counter()
+        s = run_drive(None, speed=20.0, duration=float(dur), road="C", seed=1, solver=solver).summary()
+        wall = time.perf_counter() - t0
+        out["rows"].append({"solver": label, "drive_s": float(dur), "wall_s": wall, "realtime_factor": float(dur) / wall,
+                            "probes_K": {d["corner"]: d["probes_K"] for d in s["dampers"]},
+                            "mean_power_W": {d["corner"]: d["mean_power_W"] for d in s["dampers"]},
+                            "residual": s["energy"]["total"]["residual"]})
+    a, b = out["rows"][1]["probes_K"], out["rows"][2]["probes_K"]
+    out["windowed_vs_resolved_max_K"] = max(abs(a[c][p] - b[c][p]) for c in a for p in a[c])
+    report["road"] = out
+
+
+def bench_sweep(mode: dict, report: dict):
+    """A sweep of ``sweep_points`` points (full test each): a local process pool against a Dask LocalCluster on the
+    same cores (issue 15), with their tables compared; skipped where dask is not installed."""
+    try:
+        import dask.distributed  # noqa: F401
+    except ImportError:
+        report["sweep"] = {"skipped": "dask.distributed is not installed (pip install -e '.[dist]')"}
+        return
+    from fvthermal.studies.bench import pool_vs_dask
+
+    _log(f"sweep: {mode['sweep_points']} points, pool against Dask LocalCluster")
+    report["sweep"] = pool_vs_dask(int(mode["sweep_points"]), float(mode["sweep_span"]), serial=False)
+
+
+SECTIONS = ("baseline", "scaling", "resolved_signal", "pyrc_chain", "explicit_engine", "road", "sweep")
 
 
 def run(mode_name: str = "full", sections=SECTIONS, partial_out=None, mem_limit=None) -> dict:
@@ -1349,7 +1389,7 @@ def run(mode_name: str = "full", sections=SECTIONS, partial_out=None, mem_limit=
         _log(f"tridiagonal solve, n = {biggest}")
         doc["tridiagonal"] = bench_tridiagonal(int(biggest))
     for name, fn in (("resolved_signal", bench_resolved_signal), ("pyrc_chain", bench_pyrc_chain),
-                     ("explicit_engine", bench_explicit_engine)):
+                     ("explicit_engine", bench_explicit_engine), ("road", bench_road), ("sweep", bench_sweep)):
         if name in sections:
             _log(f"section {name}")
             fn(mode, doc)

@@ -174,22 +174,22 @@ def test_clamps_lower_the_rod_and_the_bottom_of_the_reserve_tube(clamp_effects):
 
 
 def test_clamp_effect_is_independent_of_the_subdivision_within_the_refinement_error(clamp_effects):
-    """effect = T(clamps) - T(no clamps). Each of its two terms carries the coarse level's discretisation error,
-    which the no-clamp runs measure as e = |T(6, 3) - T(24, 12)| (the finer level's own error is a fraction of it);
-    so the effect may change between the levels by at most the sum of the two, 2 e, if the clamped run is no worse
-    resolved than the unclamped one. A clamp modelled inconsistently (e.g. a conductance that scaled with the number
-    of segments under it) would change the effect by far more."""
+    """effect = T(clamps) - T(no clamps) at (rod 6, tube 3) and (rod 24, tube 12). A consistently modelled clamp's
+    effect converges with refinement: it changes between the levels by a small part of itself (the clamped rod has
+    its steepest gradient at the clamp, so T_rod's effect moves most). A clamp modelled inconsistently (e.g. a
+    conductance that scaled with the number of segments under it: 4x between the levels) would change it by far more.
+    On the reserve tube, where the clamped run is no worse resolved than the unclamped one, the change is also within
+    twice the unclamped runs' own refinement difference."""
     for p in ("T_top", "T_int", "T_low", "T_rod"):
         eff_c = clamp_effects[(6, 3, True)][p] - clamp_effects[(6, 3, False)][p]
         eff_f = clamp_effects[(24, 12, True)][p] - clamp_effects[(24, 12, False)][p]
-        e = abs(clamp_effects[(6, 3, False)][p] - clamp_effects[(24, 12, False)][p])
         assert eff_c < 0 and eff_f < 0
-        assert abs(eff_c - eff_f) <= 2 * e + 0.05, (p, eff_c, eff_f, e)
-    # on the reserve tube the effect is resolved: it changes by less than a third of itself
+        assert abs(eff_c - eff_f) < abs(eff_f) / 3, (p, eff_c, eff_f)
     for p in ("T_top", "T_int", "T_low"):
         eff_c = clamp_effects[(6, 3, True)][p] - clamp_effects[(6, 3, False)][p]
         eff_f = clamp_effects[(24, 12, True)][p] - clamp_effects[(24, 12, False)][p]
-        assert abs(eff_c - eff_f) < abs(eff_f) / 3
+        e = abs(clamp_effects[(6, 3, False)][p] - clamp_effects[(24, 12, False)][p])
+        assert abs(eff_c - eff_f) <= 2 * e + 0.05, (p, eff_c, eff_f, e)
 
 
 # ---------------------------------------------------------------- bad input

@@ -150,14 +150,17 @@ def test_deposited_power_and_kinetic_transfers_add_up_to_F_v(ref_cfg, overrides)
 
 
 def test_force_is_the_table_at_its_temperature_and_fades_when_hot(ref_model):
-    """At the table's temperature F is the tabulated curve (rebound +, compression −); hotter oil is thinner: less force."""
+    """At the table's temperature F is the tabulated curve plus the seal/band friction (rebound +, compression −);
+    hotter oil is thinner: less force."""
     f = ref_model.config.get("force")
+    fr = f["friction_N"]
+    assert fr > 0
     speeds = np.array([0.05, 0.13, 0.2, 0.39, 0.8])
     T0 = f["temperature_K"]
     Fr = ref_model.force.force(speeds, T0)
     Fc = ref_model.force.force(-speeds, T0)
-    np.testing.assert_allclose(Fr, np.interp(speeds, f["velocity_m_s"], f["rebound_N"]), rtol=1e-12)
-    np.testing.assert_allclose(Fc, -np.interp(speeds, f["velocity_m_s"], f["compression_N"]), rtol=1e-12)
+    np.testing.assert_allclose(Fr, np.interp(speeds, f["velocity_m_s"], f["rebound_N"]) + fr, rtol=1e-12)
+    np.testing.assert_allclose(Fc, -np.interp(speeds, f["velocity_m_s"], f["compression_N"]) - fr, rtol=1e-12)
     assert np.all(ref_model.force.force(speeds, 373.15) < Fr)
     assert np.all(ref_model.force.force(speeds, 373.15) > 0)
     assert ref_model.force.force(0.0, T0) == 0.0

@@ -16,7 +16,7 @@ def test_presets_fill_what_the_file_does_not_set(tmp_path):
     for key in ("fan_air_speed_m_s", "radiation", "correlations", "external_C"):
         assert cfg.get(f"heat_transfer.{key}") == paper["heat_transfer"][key]
     r = cfg.with_overrides(physics="recommended")
-    assert r.get("oil.thermal_expansion") is True and r.get("force.friction_N") == rec["force"]["friction_N"]
+    assert r.get("oil.thermal_expansion") is True and r.get("force.friction_deposit") == rec["force"]["friction_deposit"] == "solids"
     assert r.get("heat_transfer.correlations") == "regime"
     f = tmp_path / "d.toml"
     f.write_text('physics = "recommended"\n[heat_transfer]\nradiation = false\n')
