@@ -16,7 +16,7 @@ An excitation with ``has_force = True`` also gives ``force(t)`` [N, positive
 in rebound]: the damper model then dissipates ``force(t) v(t)`` instead of its
 own force table's (the force that did the work elsewhere, e.g. in the car).
 
-x is the rod extension, positive in rebound (MODEL.md §1).
+x is the rod extension, positive in rebound (docs/model.md §1).
 """
 
 from __future__ import annotations
