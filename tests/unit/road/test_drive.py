@@ -136,7 +136,8 @@ def test_one_corner_can_carry_another_damper():
     """Any damper at any corner: twice the force at the rear left acts there (and only there)."""
     f = load_config().resolved()["force"]
     stiff = load_config().with_overrides(**{"force.rebound_N": [2 * v for v in f["rebound_N"]],
-                                            "force.compression_N": [2 * v for v in f["compression_N"]]})
+                                            "force.compression_N": [2 * v for v in f["compression_N"]],
+                                            "force.friction_N": 2 * f["friction_N"]})
     same = run_drive(None, duration=3.0, road="C", seed=9)
     mixed = run_drive(None, duration=3.0, road="C", seed=9, corner_configs={"rl": stiff})
     v = np.array([-0.3, 0.3])
