@@ -37,6 +37,7 @@ from geometry.components import overlap_extrema
 from ..errors import ConfigError
 from ..network import Advection, Boundary, Conduction, Convection, Gas, Liquid, Network, Radiation, SignalGroup, Solid, Source
 from .clamps import add_clamps
+from .expansion import expansion_setup, part_shift, widen, zone_shift
 from .heat import ConvectionClasses
 from .signal import DamperSignal, Rows
 
@@ -88,30 +89,16 @@ class LayoutCompiler:
         self._expansion_setup()
 
     def _expansion_setup(self):
-        """Oil thermal expansion (docs/model.md §3, option): the reservoir's free surface (and the gas above it) moves
-        by dV_th / A, dV_th = sum_i V_i(x) (rho_0 / rho(T_i) - 1), refreshed whenever the coefficients are."""
-        self.expansion = None
-        if not self.cfg.get("oil.thermal_expansion"):
-            return
-        ex = self.R.rules.get("expansion")
-        if not ex or ex.get("reservoir") not in self.R.fluids:
-            raise ConfigError(f"oil.thermal_expansion = true: layout {self.R.name!r} declares no [expansion] reservoir (a free "
-                              f"oil surface); allowed: oil.thermal_expansion = false for this layout")
-        res = self.R.fluids[ex["reservoir"]]
-        gas = self.R.fluids.get(ex.get("gas")) if ex.get("gas") else None
-        V = sum(float(f.volume(0.0)) for f in self.liquids)
-        alpha = float(self.cfg.get("oil.alpha_per_K"))
-        # the largest level change that can occur (oil from the initial temperature to 300 K hotter): used only to
-        # decide which segments can ever meet the moving surface
-        dmax = V * alpha * 300.0 / res.area
-        self.expansion = {"reservoir": res.name, "gas": gas.name if gas is not None else None, "area": res.area, "dmax": dmax}
+        self.expansion = expansion_setup(self.R, self.cfg, self.liquids)
 
     def _shift(self, fluid):
-        """(shift_lo, shift_hi) flags of a zone bounded by the expanding free surface."""
-        e = self.expansion
-        if e is None:
-            return 0.0, 0.0
-        return (1.0 if fluid.name == e["gas"] else 0.0), (1.0 if fluid.name == e["reservoir"] else 0.0)
+        return zone_shift(self.expansion, fluid)
+
+    def _moves(self, part) -> float:
+        return part_shift(self.expansion, part)
+
+    def _widen(self, lo_shift, hi_shift, s_shift=0.0):
+        return widen(self.expansion, lo_shift, hi_shift, s_shift)
 
     # ------------------------------------------------------------ helpers
     def ev(self, text, where, **extra):
@@ -142,11 +129,11 @@ class LayoutCompiler:
 
     def _lateral(self, part, a0, a1, b0, b1, shift=(0.0, 0.0)):
         """Indices of the segments of ``part`` that can overlap [a0 + a1 x, b0 + b1 x] (widened by the largest
-        expansion shift where a bound is the free surface), and their row bounds."""
+        expansion shift where a bound is the free surface or the part moves with it), and their row bounds."""
         o0, o1 = part.frame
         lo, hi = part.edges[:-1] + o0, part.edges[1:] + o0
-        d = self.expansion["dmax"] if self.expansion else 0.0
-        _, omax = overlap_extrema(lo, hi, o1, a0 - d * shift[0], a1, b0 + d * shift[1], b1, *self.R.stroke)
+        dl, dh, ds = self._widen(*shift, self._moves(part))
+        _, omax = overlap_extrema(lo - ds, hi + ds, o1, a0 - dl, a1, b0 + dh, b1, *self.R.stroke)
         return np.flatnonzero(omax > _EPS), lo, hi
 
     def _k(self, vol):
@@ -238,7 +225,7 @@ class LayoutCompiler:
             r = obj.r_out if side == "outer" else obj.r_in
             for j in js:
                 perim = self.ev(rule["perimeter"], where + ".perimeter") if "perimeter" in rule else 2 * math.pi * float(r[j])
-                row = (lo[j], hi[j], obj.frame[1], a0, a1, b0, b1, perim, *shift)
+                row = (lo[j], hi[j], obj.frame[1], a0, a1, b0, b1, perim, *shift, self._moves(obj))
                 self._add_conv(fluid, obj.names[j], method, prm, row, eps)
         else:
             up = side == "top"
@@ -251,7 +238,7 @@ class LayoutCompiler:
             prm = dict(prm, up=up)
             if method == "disc":
                 prm["fluid"] = idx(fname)
-            self._add_conv(fluid, wall, method, prm, (0.0, 1.0, 0.0, -1e3, 0.0, 1e3, 0.0, area, 0.0, 0.0), eps)
+            self._add_conv(fluid, wall, method, prm, (0.0, 1.0, 0.0, -1e3, 0.0, 1e3, 0.0, area, 0.0, 0.0, 0.0), eps)
 
     def _add_conv(self, fluid, wall, method, prm, row, eps):
         prm = dict(prm)
@@ -298,18 +285,22 @@ class LayoutCompiler:
     def _radial(self, pa, sa, pb, sb, rule, where):
         ra = pa.r_out if sa == "outer" else pa.r_in
         rb = pb.r_out if sb == "outer" else pb.r_in
-        slide = pa.frame[1] != pb.frame[1]
+        ma, mb = self._moves(pa), self._moves(pb)  # a part the expanding oil pushes slides on the other
+        slide = pa.frame[1] != pb.frame[1] or ma != mb
+        _, _, wa = self._widen(0.0, 0.0, ma)
+        _, _, wb = self._widen(0.0, 0.0, mb)
         for i in range(pa.segments.n):
             lo_a, hi_a = pa.edges[i] + pa.frame[0], pa.edges[i + 1] + pa.frame[0]
             blo, bhi = pb.edges[:-1] + pb.frame[0], pb.edges[1:] + pb.frame[0]
-            _, omax = overlap_extrema(lo_a, hi_a, pa.frame[1], blo, pb.frame[1], bhi, pb.frame[1], *self.R.stroke)
+            _, omax = overlap_extrema(lo_a - wa, hi_a + wa, pa.frame[1], blo - wb, pb.frame[1], bhi + wb, pb.frame[1],
+                                      *self.R.stroke)
             for j in np.flatnonzero((omax > _EPS) & (np.abs(rb - ra[i]) <= 1e-9 * max(ra[i], 1e-3))):
                 r_c = float(ra[i])
                 Rl = self._half(pa, i, sa, where) + self._half(pb, j, sb, where) + self.Rc / (2 * math.pi * r_c)
                 name, a, b = f"{pa.names[i]}-{pb.names[j]}", pa.names[i], pb.names[j]
                 if slide:
                     self.slide.append((name, a, b, self.rows.add(lo_a, hi_a, pa.frame[1], blo[j], pb.frame[1], bhi[j], pb.frame[1],
-                                                                 1.0 / Rl, 0.0, 0.0)))
+                                                                 1.0 / Rl, mb, mb, ma)))
                 else:
                     self.net.add(Conduction(name, a, b, float(omax[j]) / Rl))
 
@@ -332,12 +323,12 @@ class LayoutCompiler:
                 if hi <= lo:
                     continue
                 shift = self._shift(fluid)
-                d = self.expansion["dmax"] if self.expansion else 0.0
-                _, omax = overlap_extrema(lo, hi, pa.frame[1], fluid.lo[0] - d * shift[0], fluid.lo[1], fluid.hi[0] + d * shift[1],
+                dl, dh, _ = self._widen(*shift)
+                _, omax = overlap_extrema(lo, hi, pa.frame[1], fluid.lo[0] - dl, fluid.lo[1], fluid.hi[0] + dh,
                                           fluid.hi[1], *self.R.stroke)
                 if omax > _EPS:
                     perim = self.ev(rule["perimeter"], where + ".perimeter") if "perimeter" in rule else 2 * math.pi * float(ra[i])
-                    row = self.rows.add(lo, hi, pa.frame[1], fluid.lo[0], fluid.lo[1], fluid.hi[0], fluid.hi[1], perim, *shift)
+                    row = self.rows.add(lo, hi, pa.frame[1], fluid.lo[0], fluid.lo[1], fluid.hi[0], fluid.hi[1], perim, *shift, 0.0)
                     self.rad.append((f"rad:{pa.names[i]}-{pb.names[j]}", pa.names[i], pb.names[j], F, row))
 
     # ------------------------------------------------------------ streams, power, clamps

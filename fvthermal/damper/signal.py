@@ -35,8 +35,9 @@ P_ATM = 101325.0  # [Pa]
 
 
 class Rows:
-    """Overlap rows ``(s_lo, s_hi, s1, a0, a1, b0, b1, multiplier, shift_lo, shift_hi)``, frozen to arrays; a shift flag
-    marks a zone bound that is the expanding oil's free surface."""
+    """Overlap rows ``(s_lo, s_hi, s1, a0, a1, b0, b1, multiplier, shift_lo, shift_hi, shift_s)``, frozen to arrays;
+    a shift multiplies the expanding oil's free-surface excursion delta: for a zone bound that is the free surface, or
+    for a segment of the part it pushes (a floating piston)."""
 
     def __init__(self):
         self.data = []
@@ -46,8 +47,8 @@ class Rows:
         return len(self.data) - 1
 
     def arrays(self, order):
-        a = np.array([self.data[i] for i in order], dtype=float).reshape(-1, 10)
-        return [a[:, k].copy() for k in range(10)]
+        a = np.array([self.data[i] for i in order], dtype=float).reshape(-1, 11)
+        return [a[:, k].copy() for k in range(11)]
 
 
 class DamperSignal:
@@ -69,10 +70,10 @@ class DamperSignal:
         self.size = max(1, self.off_tr + len(c.streams))
         order = [r[-1] for r in c.conv] + [r[-1] for r in c.slide] + [r[-1] for r in c.rad]
         (self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, self.mult,
-         self.sh_lo, self.sh_hi) = c.rows.arrays(order)
+         self.sh_lo, self.sh_hi, self.sh_s) = c.rows.arrays(order)
         omin, omax = overlap_extrema(self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, *c.R.stroke)
         const = (omax - omin) <= 1e-15 * np.maximum(1.0, omax)
-        shifted = (self.sh_lo + self.sh_hi) > 0 if c.expansion else np.zeros(len(self.mult), dtype=bool)
+        shifted = ((self.sh_lo != 0) | (self.sh_hi != 0) | (self.sh_s != 0)) if c.expansion else np.zeros(len(self.mult), dtype=bool)
         self.const_val = omax * self.mult
         self.var = np.flatnonzero(~const & ~shifted)  # time-only: cached per sample grid
         self.var_T = np.flatnonzero(shifted)  # move with the oil's expansion too: evaluated every call
@@ -145,7 +146,7 @@ class DamperSignal:
     # ------------------------------------------------------------ time-only part
     def overlaps_rows(self, x, rows, delta=0.0):
         """Multiplier × overlap of ``rows`` at extensions ``x`` (K, 1) and free-surface shift ``delta``: (K, len(rows))."""
-        s1 = self.s1[rows] * x
+        s1 = self.s1[rows] * x + delta * self.sh_s[rows]
         lo = np.maximum(self.s_lo[rows] + s1, self.a0[rows] + self.a1[rows] * x + delta * self.sh_lo[rows])
         hi = np.minimum(self.s_hi[rows] + s1, self.b0[rows] + self.b1[rows] * x + delta * self.sh_hi[rows])
         return np.maximum(hi - lo, 0.0) * self.mult[rows]

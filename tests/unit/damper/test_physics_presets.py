@@ -87,9 +87,39 @@ def test_expansion_keeps_energy_and_mass(short_cfg):
     np.testing.assert_allclose(M, M[0], rtol=1e-12)
 
 
-def test_expansion_needs_a_free_surface_in_the_layout():
-    with pytest.raises(ConfigError, match=r"layout 'monotube' declares no \[expansion\]"):
-        build_model(load_config().with_overrides(layout="monotube", physics="recommended"))
+def test_monotube_expansion_pushes_the_floating_piston_into_the_gas():
+    """In a monotube the expanding oil moves the floating piston down by dV_th / A_p: the gas loses that volume and
+    the compression chamber's wetted length on the tube grows by the same delta."""
+    cfg = load_config().with_overrides(layout="monotube", physics="recommended", **{"gas.fill_pressure_Pa": 2.5e6,
+                                                                                    "subdivision.pressure_tube": 12})
+    model = build_model(cfg)
+    sig, c = model.compiler.signal, model.compiler
+    t = np.linspace(0.0, 15.0, 31)
+    x = model.excitation.x(t)
+    ns, f, oil = model.geometry.ns, model.geometry.fluids, model.oil
+    T0 = model.T_initial
+    s = sig(t, np.full(len(model.volume_names), T0 + 50.0))
+    V_geo = f["rco"].volume(x) + f["cco"].volume(x)
+    delta = (V_geo * float(oil.density(T0, check=False)) / float(oil.density(T0 + 50.0, check=False)) - V_geo) / ns["A_p"]
+    assert np.all(delta > 0)
+    np.testing.assert_allclose(s[:, sig.off_gas], f["gas"].volume(x) - ns["A_p"] * delta, rtol=1e-10)
+    rows = [i for i, e in enumerate(c.conv) if e[0].startswith("cco-pt")]
+    wetted = s[:, sig.off_A + np.array(rows)].sum(axis=1) / (np.pi * ns["D"])
+    np.testing.assert_allclose(wetted, f["cco"].length(x) + delta, rtol=1e-10)
+    res = run_model(model, "periodic", duration=600.0)
+    assert abs(res.solution.ledger.residual) < 1e-9
+
+
+def test_expansion_needs_a_free_surface_in_the_layout(tmp_path):
+    from importlib import resources
+
+    text = resources.files("fvthermal").joinpath("data/layouts/twintube.toml").read_text(encoding="utf-8")
+    f = tmp_path / "noexp.toml"
+    a = text.index("[expansion]")
+    b = text.index("[profiles]")
+    f.write_text(text[:a] + text[b:])  # the twin-tube without its [expansion] table
+    with pytest.raises(ConfigError, match=r"declares no \[expansion\]"):
+        build_model(load_config().with_overrides(layout=str(f), physics="recommended"))
 
 
 def test_validity_fractions_name_the_paths_outside_their_range(short_cfg):
