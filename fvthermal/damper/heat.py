@@ -25,6 +25,11 @@ gap            gas gap: pure conduction (default: Ra_c* ~ 35–174 in a damper, 
                — air–pt, air–rt
 =============  =============================================================  ==========================
 
+With ``heat_transfer.correlations = "regime"`` (the ``recommended`` preset) the internal class uses
+:func:`correlations.nusselt_internal_regime` (laminar developing / Gnielinski transition blend / turbulent, on the
+wetted length L of the chamber at mid-stroke) and the disc class :func:`correlations.nusselt_disc_regime` (a
+laminar stagnation-flow branch below Sparrow–Geiger's range); the table above is the ``paper`` choice.
+
 Properties: oil at the chamber's bulk temperature; air at the film
 temperature; the gas at its temperature and pressure ``p = m R T / V``.
 """
