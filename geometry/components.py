@@ -283,11 +283,7 @@ class ResolvedLayout:
                     if flo < plo - 1e-9 or fhi > phi + 1e-9:
                         raise GeometryError(f"fluid {f.name!r} ({f.label}): [{flo:.4g}, {fhi:.4g}] m at x = {x:.4g} m leaves its "
                                             f"tube {f.within!r} [{plo:.4g}, {phi:.4g}] m; check {self._keys_of(zexpr[f.name])}")
-        for i, chk in enumerate(self.rules.get("check", [])):
-            if chk.get("late") and not evaluate(chk["expr"], self.ns, f"layout {self.name!r}: check[{i}]"):
-                vals = ", ".join(f"{'geometry.' + n if ('.' in n or n in self.geometry_keys) else n} = {_lookup(n, self.ns):.6g}"
-                                 for n in sorted(_leaf_names(chk["expr"], self.ns)))
-                raise GeometryError(f"geometry: {chk.get('message', chk['expr'])} (requires {chk['expr']}; {vals})")
+        _run_checks(self.spec, self.ns, self.geometry_keys, late=True)
 
     def _check_overlaps(self) -> None:
         x0, x1 = self.stroke
@@ -320,13 +316,7 @@ def resolve(spec: LayoutSpec, params: dict, subdivisions: dict, materials: dict,
     ns.update(functions or {})
     for name, text in spec.tree.get("derived", {}).items():
         ns[name] = evaluate(text, ns, f"layout {spec.name!r}: derived.{name}")
-    for i, chk in enumerate(spec.tree.get("check", [])):
-        if chk.get("late"):  # needs the fluid spaces checked first (ResolvedLayout.validate_spaces)
-            continue
-        if not evaluate(chk["expr"], ns, f"layout {spec.name!r}: check[{i}]"):
-            vals = ", ".join(f"{'geometry.' + n if ('.' in n or n in geometry_keys) else n} = {_lookup(n, ns):.6g}"
-                             for n in sorted(_leaf_names(chk["expr"], ns)))
-            raise GeometryError(f"geometry: {chk.get('message', chk['expr'])} (requires {chk['expr']}; {vals})")
+    _run_checks(spec, ns, geometry_keys, late=False)  # the late ones need the fluid spaces checked first
     kin = spec.tree.get("kinematics", {})
     stroke = float(evaluate(kin.get("stroke", "stroke_m"), ns, f"layout {spec.name!r}: kinematics.stroke"))
     parts = {}
@@ -341,6 +331,17 @@ def resolve(spec: LayoutSpec, params: dict, subdivisions: dict, materials: dict,
         fluids[d["name"]] = ResolvedFluid(d["name"], d.get("label", d["name"]), d["kind"], lo, hi, area, d.get("within"))
     prof = {k: list(v) for k, v in spec.tree.get("profiles", {}).items()}
     return ResolvedLayout(spec, ns, parts, fluids, (-stroke / 2, stroke / 2), prof, geometry_keys)
+
+
+def _run_checks(spec, ns, geometry_keys, late: bool) -> None:
+    """Evaluate the layout's ``[[check]]`` relations (those marked ``late`` or the others); refuse the first that
+    fails, naming its message, its expression and the values of the configuration keys it reads."""
+    for i, chk in enumerate(spec.tree.get("check", [])):
+        if bool(chk.get("late")) != late or evaluate(chk["expr"], ns, f"layout {spec.name!r}: check[{i}]"):
+            continue
+        vals = ", ".join(f"{'geometry.' + n if ('.' in n or n in geometry_keys) else n} = {_lookup(n, ns):.6g}"
+                         for n in sorted(_leaf_names(chk["expr"], ns)))
+        raise GeometryError(f"geometry: {chk.get('message', chk['expr'])} (requires {chk['expr']}; {vals})")
 
 
 def _leaf_names(text, ns, keep_derived=False):
