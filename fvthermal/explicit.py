@@ -1,0 +1,424 @@
+"""Explicit Euler, the method of Ramos et al. (2005) §4 (dt = 0.01 s), kept as the reference; its stability limit and its kernels."""
+
+from __future__ import annotations
+
+import time
+from typing import Callable, Literal
+
+import numpy as np
+import scipy.sparse as sps
+
+from .compiled import CompiledNetwork
+from .errors import SolverError, StabilityError
+from .solution import Solution, SolverStats
+from .stepping import _Progress, _Recorder, _as_system, _check_finite, _default_t_eval, _initial, _make_solution
+
+__all__ = ["solve_explicit", "explicit_stable_step"]
+
+
+def explicit_stable_step(system: CompiledNetwork, t: float, T, M=None) -> tuple:
+    """The explicit-Euler stability limit ``min_i M_i c_i / |J_ii|`` [s] and the volume that sets it.
+
+    For a network of linear paths this is the classic diagonal bound
+    (C / sum G); with temperature-dependent coefficients it is evaluated at
+    the state given.
+    """
+    M = system.M0 if M is None else M
+    coefs = system.coefficients(t, T)
+    Tx = system.extended(t, T)
+    diag = system.jacobian_diagonal_sum(coefs, Tx)
+    cap = M * system.specific_heat(T)
+    with np.errstate(divide="ignore"):
+        lim = np.where((diag > 0) & ~system.junction, cap / np.where(diag > 0, diag, 1), np.inf)
+    i = int(np.argmin(lim))
+    return float(lim[i]), system.names[i]
+
+
+# ---------------------------------------------------------------- explicit Euler
+def solve_explicit(
+    system,
+    t_span,
+    T0,
+    dt: float,
+    t_eval=None,
+    *,
+    check_stability_every: int = 1,
+    save_heat_rates: bool = True,
+    progress: Callable | None = None,
+    name: str = "explicit",
+    _path: Literal["kernel", "reference"] = "kernel",
+) -> Solution:
+    """Explicit Euler with coefficients lagged one step (Ramos et al. 2005, §4).
+
+    ``E^{n+1} = E^n + dt dE/dt(t_n, T^n)``, ``M^{n+1} = M^n + dt dM/dt``,
+    ``T^{n+1} = u^{-1}(E^{n+1}/M^{n+1})``. The stability limit (see
+    :func:`explicit_stable_step`) is checked at every step by default
+    (``check_stability_every``; it costs one derivative pass over the paths,
+    not a Jacobian): a step beyond it, also one that becomes unstable mid-run
+    because a coefficient grew, raises :class:`~fvthermal.errors.StabilityError`
+    naming the volume and the time, before the step is taken.
+
+    Advection paths that carry ``transferred`` (the antiderivative of their
+    mass flow) move exactly ``m(t_{n+1}) - m(t_n)`` per step, so the liquid
+    masses follow it to round-off at any step (issue 11).
+    """
+    system = _as_system(system)
+    if system.junction.any():
+        raise SolverError("explicit Euler needs every volume to store heat; this network has junctions "
+                          f"({', '.join(np.array(system.names)[system.junction])}): use solve_implicit")
+    t0, t1 = map(float, t_span)
+    if not (dt > 0 and np.isfinite(dt)):
+        raise SolverError(f"explicit: dt={dt!r} s, allowed: finite > 0")
+    if not t1 > t0:
+        raise SolverError(f"explicit: t_span={t_span!r}, allowed: t_end > t_start")
+    T = _initial(system, T0)
+    M = system.M0.copy()
+    E0 = system.energy(M, T)
+    E = E0.copy()
+    t_eval = _default_t_eval((t0, t1)) if t_eval is None else np.asarray(t_eval, float)
+    rec = _Recorder(system, t_eval, save_heat_rates)
+    nsteps = int(np.ceil((t1 - t0) / dt - 1e-9))
+    src_J = np.zeros(len(system.source_names) + len(system.gas_names))
+    bnd_J = np.zeros(system.nb)
+    stats = SolverStats(name)
+    prog = _Progress(progress, t1)
+    wall0 = time.perf_counter()
+    t = t0
+    gas_idx = system.gas_idx
+    has_src, has_gas, has_liq = len(system.source_vol) > 0, len(gas_idx) > 0, system.liquid.any()
+    if _affine_static(system):
+        lim, who = explicit_stable_step(system, t0, T, M)
+        if min(dt, t1 - t0) > lim:
+            raise StabilityError(
+                f"explicit step dt = {dt:.4g} s exceeds the stability limit {lim:.4g} s set by volume {who!r}; "
+                f"allowed: dt <= {lim:.4g} s (or use an implicit solver)"
+            )
+        T, M, E = _explicit_affine_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, stats, prog)
+        stats.rhs_evaluations = stats.steps + 1
+        stats.wall_s = time.perf_counter() - wall0
+        stats.extra.update(dt=dt, path="affine")
+        rec.done()
+        prog(t1, force=True)
+        return _make_solution(system, rec, (src_J, bnd_J), stats, M, T, E0, system.M0)
+    if _path == "kernel" and check_stability_every == 1:
+        T, M, E = _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, stats, prog)
+        stats.rhs_evaluations = stats.steps + 1
+        stats.wall_s = time.perf_counter() - wall0
+        stats.extra.update(dt=dt, path="kernel")
+        rec.done()
+        prog(t1, force=True)
+        return _make_solution(system, rec, (src_J, bnd_J), stats, M, T, E0, system.M0)
+    has_m = system.has_transferred
+    m_cur = system.transferred(t0, T) if has_m else None
+    not_junction = ~system.junction
+    for n in range(nsteps + 1):
+        coefs = system.coefficients(t, T)
+        h = min(dt, t1 - t)
+        if has_m and n < nsteps:
+            t_next = t0 + (n + 1) * dt if n + 1 < nsteps else t1
+            m_next = system.transferred(t_next, T)
+            coefs = system.with_mdot(coefs, (m_next - m_cur) / h)
+            m_cur = m_next
+        Tx = system.extended(t, T)
+        dE, Q = system.energy_rate(coefs, Tx)
+        src_now = coefs.source
+        rec.push(t, T, M, Q, src_now)
+        if n == nsteps:
+            break
+        if check_stability_every and n % check_stability_every == 0:
+            diag = system.jacobian_diagonal_sum(coefs, Tx)
+            cap = M * system.specific_heat(T)
+            over = h * diag - cap
+            if np.any(over[not_junction] > 0):
+                i = int(np.argmax(np.where(not_junction, h * diag / np.where(cap > 0, cap, 1e-300), -np.inf)))
+                lim = float(cap[i] / diag[i])
+                raise StabilityError(
+                    f"explicit step dt = {h:.4g} s exceeds the stability limit {lim:.4g} s set by volume {system.names[i]!r} "
+                    f"at t = {t:.6g} s (step {n}); allowed: dt <= {lim:.4g} s (or use an implicit solver)"
+                )
+        E = E + h * dE
+        if has_liq:
+            M = M + h * system.mass_rate(coefs)
+        if has_src:
+            src_J[: len(src_now)] += h * src_now
+        if has_gas:
+            src_J[len(src_now):] += h * system.gas_work(coefs, T)
+        if system.nb:
+            bnd_J += h * system.boundary_rates(Q)
+        T = system.temperature_from_energy(E, M)
+        t = t0 + (n + 1) * dt if n + 1 < nsteps else t1
+        stats.steps += 1
+        if n % 1000 == 0:
+            _check_finite(system, T, t)
+            prog(t)
+    _check_finite(system, T, t)
+    stats.rhs_evaluations = stats.steps + 1
+    stats.wall_s = time.perf_counter() - wall0
+    stats.extra["dt"] = dt
+    rec.done()
+    prog(t1, force=True)
+    return _make_solution(system, rec, (src_J, bnd_J), stats, M, T, E0, system.M0)
+
+
+def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, stats, prog):
+    """The explicit Euler step of :func:`solve_explicit` with everything that does not depend on T or t prepared once.
+
+    Per step: one call per signal group (through the coefficient arrays' shared
+    cache), the path rates from the templates' lambdified expressions on
+    whole arrays, one (dense, for small networks) incidence product for the
+    energy rates, the boundary heats and the stability diagonal, one cheap
+    validity check of the coefficients, and the closed-form inverse of u(T).
+    The state is recorded only at the steps around output times. Same
+    arithmetic as the reference loop (``_path="reference"``), tested equal.
+    """
+    import math
+
+    from .symbolic import TEMPLATES
+
+    n = system.n
+    small = n * max(1, system.n_exchange) <= 40000
+    D = system.D.toarray() if small else system.D
+    Db = system.Db.toarray() if (small and system.nb) else system.Db
+    S = system.S.toarray() if small else system.S
+    Dm = system.Dm.toarray() if small else system.Dm
+    DDb = np.vstack([D, Db]) if (small and system.nb) else None  # one product gives dE/dt and the boundary heats
+    dop = system._diag_op
+    kinds = [k for k in ("conduction", "convection", "radiation", "advection") if len(system.a[k])]
+    q_of = {k: TEMPLATES[k]._q for k in kinds}
+    da_of = {k: TEMPLATES[k]._da for k in kinds}
+    db_of = {k: TEMPLATES[k]._db for k in kinds}
+    sl = {k: system.kind_slices[k] for k in kinds}
+    ends = {k: (system.a[k], system.b[k]) for k in kinds}
+    coef = {k: system._coef[k] for k in kinds}
+    dyn_nonneg = [(k, j) for k in kinds for j, c in enumerate(coef[k]) if not c.static and c.field != "mdot"]
+    has_adv = "advection" in kinds
+    adv_c0, adv_c1, adv_Tr = system._adv_u
+    src_arr, gasV, gasVd = system._src, system._gasV, system._gasVd
+    gas_idx = system.gas_idx
+    has_gas, has_src = len(gas_idx) > 0, len(system.source_names) > 0
+    gm, gR = system._gas_m, system._gas_R
+    nsrc = len(system.source_names)
+    has_liq = bool(system.liquid.any()) and has_adv
+    has_m = system.has_transferred
+    where_m = system.adv_transferred
+    tc = system.time_cache
+    c0, c1, Tr = system.c0, system.c1, system.Tr
+    quad = bool(np.any(c1))
+    bT = system.boundary_T(t0) if system._const_bT else None
+    nE = system.n_exchange
+    Q = np.empty(nE)
+    dd = np.empty(2 * nE)
+    # conduction and convection (contiguous at the front) are linear: Q = g (T_a - T_b), g = G or h A (their templates)
+    n_cc = len(system.a["conduction"]) + len(system.a["convection"])
+    A_cc, B_cc = system.A_all[:n_cc], system.B_all[:n_cc]
+    lin_kinds = [k for k in ("conduction", "convection") if k in kinds]
+    other_kinds = [k for k in kinds if k not in lin_kinds]
+    t_out = rec.t_eval
+    n_out = len(t_out)
+    k_out = rec.k
+    m_cur = system.transferred(t0, T) if has_m else None
+    t = t0
+    names = system.names
+    for step in range(nsteps + 1):
+        cache = {"_time": tc}
+        vals = {k: tuple(c(t, T, cache) for c in coef[k]) for k in kinds}
+        src = src_arr(t, T, cache) if has_src else src_arr.const
+        # cheap validity check; the detailed one (naming the path) only when something is wrong
+        bad = False
+        if dyn_nonneg:
+            v = vals[dyn_nonneg[0][0]][dyn_nonneg[0][1]] if len(dyn_nonneg) == 1 else \
+                np.concatenate([vals[k][j] for k, j in dyn_nonneg])
+            if not (v.min() >= 0.0 and math.isfinite(float(v.sum()))):
+                bad = True
+        if has_src and not math.isfinite(float(src.sum())):
+            bad = True
+        if has_gas:
+            V, Vd = gasV(t, T, cache), gasVd(t, T, cache)
+            if not (V.min() > 0.0 and math.isfinite(float(V.sum() + Vd.sum()))):
+                bad = True
+        if has_adv:
+            mdot = vals["advection"][0]
+            if not math.isfinite(float(np.sum(mdot))):
+                bad = True
+        if bad:
+            system.coefficients(t, T)  # raises the named error
+        last = step == nsteps
+        h = 0.0 if last else (dt if step + 1 < nsteps else t1 - (t0 + step * dt))
+        t_new = t1 if step + 1 >= nsteps else t0 + (step + 1) * dt
+        Tx = np.concatenate([T, bT if bT is not None else system.boundary_T(t)]) if system.nb else T
+        if n_cc:
+            parts = []
+            for k in lin_kinds:
+                v = vals[k]
+                parts.append(v[0] if k == "conduction" else v[0] * v[1])
+            g_cc = parts[0] if len(parts) == 1 else np.concatenate(parts)
+            Q[:n_cc] = g_cc * (Tx[A_cc] - Tx[B_cc])
+            dd[:n_cc] = g_cc
+            dd[nE:nE + n_cc] = -g_cc
+        for k in other_kinds:
+            a, b = ends[k]
+            Ta_, Tb_ = Tx[a], Tx[b]
+            if k == "advection":
+                if has_m and not last:
+                    m_next = system.transferred(t_new, T)
+                    mstep = (m_next - m_cur) / h
+                    m_cur = m_next
+                    mdot = np.where(where_m, mstep, mdot)
+                    g = np.maximum(np.maximum(vals[k][0], 0.0) + np.maximum(-vals[k][0], 0.0), np.abs(mdot))
+                    mp = np.where(where_m, 0.5 * (g + mdot), np.maximum(mdot, 0.0))
+                    mn = np.where(where_m, np.maximum(0.5 * (g - mdot), 0.0), np.maximum(-mdot, 0.0))
+                else:
+                    mp, mn = np.maximum(mdot, 0.0), np.maximum(-mdot, 0.0)
+                cf = (mp, mn, adv_c0, adv_c1, adv_Tr)
+            else:
+                cf = vals[k]
+            s_ = sl[k]
+            Q[s_] = q_of[k](*cf, Ta_, Tb_)
+            dd[s_] = da_of[k](*cf, Ta_, Tb_)
+            dd[nE + s_.start:nE + s_.stop] = db_of[k](*cf, Ta_, Tb_)
+        if DDb is not None:
+            both = DDb @ Q
+            dE, qb = both[:n], both[n:]
+        else:
+            dE = D @ Q
+            qb = None
+        if has_src:
+            dE = dE + S @ src
+        if has_gas:
+            wg = -gm * gR * Vd / V
+            gw = wg * T[gas_idx]
+            dE[gas_idx] += gw
+        if k_out < n_out and t_out[k_out] <= (t_new if not last else t) + 1e-9 * max(1.0, abs(t_new)):
+            rec.push(t, T, M, Q.copy(), src)
+            k_out = rec.k
+        if last:
+            break
+        diag = np.abs(dop @ dd) if nE else np.zeros(n)
+        if has_gas:
+            diag = np.abs((dop @ dd if nE else np.zeros(n)) + np.bincount(gas_idx, weights=wg, minlength=n))
+        cap = M * (c0 + c1 * (T - Tr)) if quad else M * c0
+        if np.any(h * diag > cap):
+            i = int(np.argmax(h * diag / np.where(cap > 0, cap, 1e-300)))
+            lim = float(cap[i] / diag[i])
+            raise StabilityError(
+                f"explicit step dt = {h:.4g} s exceeds the stability limit {lim:.4g} s set by volume {names[i]!r} "
+                f"at t = {t:.6g} s (step {step}); allowed: dt <= {lim:.4g} s (or use an implicit solver)"
+            )
+        E = E + h * dE
+        if has_liq:
+            M = M + h * (Dm @ mdot)
+        if has_src:
+            src_J[:nsrc] += h * src
+        if has_gas:
+            src_J[nsrc:] += h * gw
+        if system.nb:
+            bnd_J += h * (qb if qb is not None else Db @ Q)
+        e = E / M
+        if quad:
+            disc = c0 * c0 + 2.0 * c1 * e
+            if disc.min() < 0:
+                system.temperature_from_energy(E, M)  # raises, naming the volume
+            T = Tr + 2.0 * e / (c0 + np.sqrt(disc))
+        else:
+            T = Tr + e / c0
+        t = t_new
+        stats.steps += 1
+        if step % 1000 == 0:
+            _check_finite(system, T, t)
+            prog(t)
+    _check_finite(system, T, t)
+    return T, M, E
+
+
+def _affine_static(system) -> bool:
+    """Whether every rate is a fixed affine function of the temperatures (the explicit fast path applies)."""
+    return (system.all_static and not system.junction.any() and len(system.a["radiation"]) == 0
+            and not np.any(system._adv_u[1]) and system._const_bT)
+
+
+def _affine_operator(system):
+    """``dE/dt = L @ Tx + s``, ``Q = P @ Tx + q0`` for a network whose coefficients do not change."""
+    coefs = system.coefficients(0.0, np.full(system.n, 300.0))
+    nx = system.n + system.nb
+    zero = np.zeros(nx)
+    q0 = system.path_rates(coefs, zero)
+    da = np.empty(system.n_exchange)
+    db = np.empty(system.n_exchange)
+    from .symbolic import TEMPLATES
+
+    for k in ("conduction", "convection", "radiation", "advection"):
+        sl = system.kind_slices[k]
+        if sl.start == sl.stop:
+            continue
+        a_, b_ = TEMPLATES[k].dq(coefs.exchange[k], zero[system.a[k]], zero[system.b[k]])
+        da[sl], db[sl] = a_, b_
+    rows = np.arange(system.n_exchange)
+    P = sps.csr_matrix((np.concatenate([da, db]), (np.concatenate([rows, rows]), np.concatenate([system.A_all, system.B_all]))),
+                       shape=(system.n_exchange, nx))
+    L = (system.D @ P).tolil()
+    s0 = system.D @ q0
+    if len(system.source_vol):
+        s0 = s0 + system.S @ coefs.source
+    if len(system.gas_idx):
+        m, R, V, Vd = coefs.gas
+        for j, g in enumerate(system.gas_idx):
+            L[g, g] += -m[j] * R[j] * Vd[j] / V[j]
+    L = L.tocsr()
+    Lb = (system.Db @ P).tocsr()
+    sb = system.Db @ q0
+    gas_w = np.zeros((len(system.gas_idx), nx))
+    if len(system.gas_idx):
+        m, R, V, Vd = coefs.gas
+        gas_w[np.arange(len(system.gas_idx)), system.gas_idx] = -m * R * Vd / V
+    return coefs, P.tocsr(), q0, L, s0, Lb, sb, gas_w, system.mass_rate(coefs)
+
+
+def _explicit_affine_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, stats, prog):
+    """Explicit Euler on ``dE/dt = L Tx + s``: a few vector operations per step (dense below 200 volumes)."""
+    coefs, P, q0, L, s0, Lb, sb, gas_w, dM = _affine_operator(system)
+    n = system.n
+    dense = n <= 200
+    if dense:
+        L, Lb = L.toarray(), Lb.toarray()
+    Tx = np.concatenate([T, system.boundary_T(t0)])
+    c0, c1, Tr = system.c0, system.c1, system.Tr
+    quad = bool(np.any(c1))
+    src = coefs.source
+    nsrc = len(src)
+    has_liq = bool(np.any(dM))
+    t_out = rec.t_eval
+    k_out = 0
+    rec.push(t0, T, M, P @ Tx + q0, src)
+    prev = None
+    for step in range(nsteps):
+        h = dt if step + 1 < nsteps else t1 - (t0 + step * dt)
+        dE = L @ Tx + s0
+        E = E + h * dE
+        if system.nb:
+            bnd_J += h * (Lb @ Tx + sb)
+        if len(gas_w):
+            src_J[nsrc:] += h * (gas_w @ Tx)
+        if has_liq:
+            M = M + h * dM
+            e = E / M
+        else:
+            e = E / M
+        Tn = Tr + (2.0 * e / (c0 + np.sqrt(c0 * c0 + 2.0 * c1 * e)) if quad else e / c0)
+        t_new = t0 + (step + 1) * dt if step + 1 < nsteps else t1
+        while k_out < len(t_out) and t_out[k_out] <= t_new + 1e-9 * max(1.0, abs(t_new)):
+            if prev is None or prev[0] != t_new - h:
+                rec.push(t_new - h, Tx[:n], M - (h * dM if has_liq else 0.0), P @ Tx + q0, src)
+            Tx_new = np.concatenate([Tn, Tx[n:]])
+            rec.push(t_new, Tn, M, P @ Tx_new + q0, src)
+            prev = (t_new,)
+            k_out = rec.k
+            break
+        Tx[:n] = Tn
+        if step % 4096 == 0:
+            _check_finite(system, Tn, t_new)
+            prog(t_new)
+    src_J[:nsrc] += src * (t1 - t0)
+    stats.steps = nsteps
+    T = Tx[:n].copy()
+    _check_finite(system, T, t1)
+    return T, M, E

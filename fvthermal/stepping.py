@@ -1,0 +1,120 @@
+"""What every time-stepper shares: input checks, the recorder of outputs, the solution assembly, progress."""
+
+from __future__ import annotations
+
+import time
+import numpy as np
+
+from .compiled import CompiledNetwork
+from .errors import SolverError
+from .solution import EnergyLedger, Solution
+
+def _as_system(system) -> CompiledNetwork:
+    if isinstance(system, CompiledNetwork):
+        return system
+    return system.compile()
+
+
+def _initial(system: CompiledNetwork, T0) -> np.ndarray:
+    T = np.broadcast_to(np.asarray(T0, dtype=float), (system.n,)).copy()
+    if not np.all(np.isfinite(T)) or np.any(T <= 0):
+        i = int(np.flatnonzero(~np.isfinite(T) | (T <= 0))[0])
+        raise SolverError(f"initial temperature of {system.names[i]!r} = {float(T[i])!r} K, allowed: finite > 0 K")
+    return T
+
+
+def _check_finite(system, T, t):
+    if not np.all(np.isfinite(T)):
+        i = int(np.flatnonzero(~np.isfinite(T))[0])
+        raise SolverError(f"non-finite temperature in volume {system.names[i]!r} at t = {t:.6g} s; no result written")
+
+
+class _Recorder:
+    """Collects states at the output times by linear interpolation between steps."""
+
+    def __init__(self, system, t_eval, save_heat_rates: bool):
+        self.t_eval = np.asarray(t_eval, dtype=float)
+        self.k = 0
+        nt = len(self.t_eval)
+        self.T = np.empty((nt, system.n))
+        self.M = np.empty((nt, system.n))
+        self.save_q = save_heat_rates
+        self.Q = np.empty((nt, system.n_exchange)) if save_heat_rates else None
+        self.S = np.empty((nt, len(system.source_names)))
+        self.prev = None
+
+    def push(self, t, T, M, Q, S):
+        if self.prev is None:
+            self.prev = (t, T.copy(), M.copy(), None if Q is None else Q.copy(), S.copy())
+            while self.k < len(self.t_eval) and self.t_eval[self.k] <= t + 1e-12:
+                self._store(self.prev, self.prev, 0.0)
+            return
+        t0 = self.prev[0]
+        cur = (t, T, M, Q, S)
+        while self.k < len(self.t_eval) and self.t_eval[self.k] <= t + 1e-9 * max(1.0, abs(t)):
+            w = 1.0 if t == t0 else min(1.0, max(0.0, (self.t_eval[self.k] - t0) / (t - t0)))
+            self._store(self.prev, cur, w)
+        self.prev = (t, T.copy(), M.copy(), None if Q is None else Q.copy(), S.copy())
+
+    def _store(self, p, c, w):
+        k = self.k
+        self.T[k] = (1 - w) * p[1] + w * c[1]
+        self.M[k] = (1 - w) * p[2] + w * c[2]
+        if self.save_q and p[3] is not None and c[3] is not None:
+            self.Q[k] = (1 - w) * p[3] + w * c[3]
+        self.S[k] = (1 - w) * p[4] + w * c[4]
+        self.k += 1
+
+    def done(self):
+        if self.k < len(self.t_eval):
+            raise SolverError(f"solver stopped before the output time {self.t_eval[self.k]:.6g} s")
+
+
+def _default_t_eval(t_span, n=201):
+    return np.linspace(t_span[0], t_span[1], n)
+
+
+def _path_list(system):
+    out = []
+    for k in ("conduction", "convection", "radiation", "advection"):
+        out += system.path_names[k]
+    return out
+
+
+def _make_solution(system, rec, ledger_parts, stats, M_end, T_end, E0, M0, meta=None):
+    src_J, bnd_J = ledger_parts
+    stored = system.energy(M_end, T_end) - E0
+    ledger = EnergyLedger.close(
+        {n: float(v) for n, v in zip(system.source_names + [f"{g}.work" for g in system.gas_names], src_J)},
+        {n: float(v) for n, v in zip(system.names, stored)},
+        {n: float(v) for n, v in zip(system.boundary_names, bnd_J)},
+    )
+    return Solution(
+        t=rec.t_eval.copy(),
+        T=rec.T,
+        names=list(system.names),
+        M=rec.M,
+        path_names=_path_list(system),
+        Q=rec.Q,
+        source_names=list(system.source_names),
+        source_Q=rec.S,
+        ledger=ledger,
+        stats=stats,
+        boundary_names=list(system.boundary_names),
+        meta=meta or {},
+    )
+
+
+class _Progress:
+    def __init__(self, callback, t_end):
+        self.cb = callback
+        self.t_end = t_end
+        self.last = time.perf_counter()
+
+    def __call__(self, t, force=False):
+        if self.cb is None:
+            return
+        now = time.perf_counter()
+        if force or now - self.last > 0.25:
+            self.last = now
+            self.cb(t, self.t_end)
