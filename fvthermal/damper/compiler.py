@@ -39,7 +39,8 @@ from ..network import Advection, Boundary, Conduction, Convection, Gas, Liquid, 
 from .clamps import add_clamps
 from .expansion import expansion_setup, part_shift, widen, zone_shift
 from .heat import ConvectionClasses
-from .signal import DamperSignal, Rows
+from .rows import Rows
+from .signal import DamperSignal
 
 __all__ = ["LayoutCompiler", "LAYOUT_FUNCTIONS", "METHOD_PARAMS"]
 
