@@ -268,6 +268,9 @@ class CompiledNetwork:
         self._adv_m = _CoefArray("advection", "transferred", [0.0 if m is None else m for m in transferred],
                                  self.path_names["advection"])
         self.time_cache = TimePartCache()
+        #: average through the signal groups' ``averager`` where every group has one (False: sample by sample)
+        self.group_means = True
+        self._plan = None
         self.all_static = all(c.static for k in _EXCHANGE for c in self._coef[k]) and self._src.static \
             and self._gasV.static and self._gasVd.static and not self.has_transferred
 
@@ -399,6 +402,13 @@ class CompiledNetwork:
             weights = np.asarray(weights, dtype=float)
             if weights.shape != (K,) or not np.all(np.isfinite(weights)) or abs(weights.sum() - 1.0) > 1e-9:
                 raise SolverError(f"coefficients_mean: weights of shape {weights.shape}, allowed: ({K},), finite, summing to 1")
+        if self.group_means:
+            if self._plan is None:
+                from .averaged import GroupMeans
+
+                self._plan = GroupMeans(self)
+            if self._plan.ok:
+                return self._coefficients_mean_grouped(ts, T, want_mdot, weights)
         per = max(1, int(2e7 // max(1, 2 * self.n_exchange + len(self.source_names) + 1)))
         if K <= per:
             return self._coefficients_mean(ts, T, want_mdot, weights)
@@ -424,6 +434,24 @@ class CompiledNetwork:
         mdot = sum(wi * c.mdot for (c, _), wi in zip(parts, w))
         samples = {"mdot": np.concatenate([c.samples["mdot"] for c, _ in parts])} if want_mdot else None
         return Coefs(ex, src, gas, mdot, averaged=True, samples=samples)
+
+    def _coefficients_mean_grouped(self, ts, T, want_mdot, weights) -> Coefs:
+        """:meth:`coefficients_mean` through the groups' averagers (:class:`fvthermal.averaged.GroupMeans`): the same
+        means, each product asked of the group that knows its structure."""
+        ex, src, V, Vd, m = self._plan(ts, T, weights)
+        if weights is None:
+            def mean(x):
+                return np.mean(x, axis=0)
+        else:
+            def mean(x):
+                return weights @ x
+        exchange = {"conduction": ex["conduction"], "convection": (ex["convection"], np.ones(len(ex["convection"]))),
+                    "radiation": (ex["radiation"], np.ones(len(ex["radiation"])))}
+        c0, c1, Tr = self._adv_u
+        exchange["advection"] = (mean(np.maximum(m, 0)), mean(np.maximum(-m, 0)), c0, c1, Tr)
+        gas = (self._gas_m, self._gas_R, np.ones(V.shape[1]), mean(Vd / V))
+        samples = {"mdot": np.array(m, dtype=float, copy=True)} if want_mdot else None
+        return Coefs(exchange, src, gas, mean(m), averaged=True, samples=samples)
 
     def _coefficients_mean(self, ts, T, want_mdot=False, weights=None) -> Coefs:
         """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, issue 6).

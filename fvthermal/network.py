@@ -88,6 +88,16 @@ class SignalGroup:
         solver that re-averages at new temperatures over the same times only
         calls ``combine``. ``func`` is still required (the reference the split
         must reproduce); give both or neither.
+    averager : callable, optional
+        ``averager(ts, T, weights, pairs, columns) -> (means, samples)``: what a
+        period averaging needs of this group, computed the way the group knows
+        best (:mod:`fvthermal.averaged`). ``pairs`` (P, 2) asks for the mean over
+        the times ``ts`` (weighted by ``weights`` (K,) summing to 1, or plain
+        where ``weights`` is None) of ``sig[i] * sig[j]`` per row, of ``sig[i]``
+        alone where ``j == -1``; ``columns`` (C,) for the values of those entries
+        at each time, ``(K, C)``. It must equal the sample means of ``func`` to
+        round-off; the engine uses it when every averaged coefficient comes from
+        groups that have one.
     """
 
     name: str
@@ -96,6 +106,7 @@ class SignalGroup:
     vectorized_time: bool = False
     time_part: Callable | None = None
     combine: Callable | None = None
+    averager: Callable | None = None
 
     def __post_init__(self):
         if not isinstance(self.size, (int, np.integer)) or self.size < 1:

@@ -1,0 +1,143 @@
+"""Period means of a network's coefficients through the signal groups' own averagers (issue 13).
+
+The default averaging (:meth:`fvthermal.compiled.CompiledNetwork.coefficients_mean`) evaluates every signal at every
+sample of the period and forms the products the templates need (h·A) per sample and path: its cost is
+``samples × paths``. A :class:`~fvthermal.network.SignalGroup` that knows the structure of its entries can do better:
+with an ``averager`` it is asked, once per averaging, for exactly what the averaged network needs:
+
+* ``pairs`` (P, 2): the (weighted) mean over the samples of ``sig[i] · sig[j]`` for each row ``(i, j)``, or of
+  ``sig[i]`` alone where ``j == -1``;
+* ``columns`` (C,): the per-sample values of those entries (the mass flows, whose positive and negative parts are
+  averaged apart, and the gas volumes and their rates, whose ratio is averaged).
+
+The averager must reproduce the sample means of ``func`` to round-off; :class:`GroupMeans` assembles them into the
+same :class:`~fvthermal.compiled.Coefs` as the default path. The damper's signal
+(:mod:`fvthermal.damper.averaging`) uses it to average its piecewise-linear overlaps analytically against each
+chamber's shared h(t), so that an averaging costs ``samples × chambers + paths`` instead of ``samples × paths``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["GroupMeans"]
+
+
+class _Field:
+    """Where the entries of one coefficient field come from: a constant background, or a pair/column slot of a group."""
+
+    def __init__(self, n):
+        self.const = np.ones(n)  # the value (no group), or the constant factor of a group's mean
+        self.pos = {}  # group id -> (positions in the field, slot in that group's answer)
+
+
+class GroupMeans:
+    """The plan that maps every coefficient of a compiled network onto requests to its groups' averagers.
+
+    ``GroupMeans(system).ok`` is false when some coefficient is a plain callable, comes from a group without an
+    averager, or is a product of two different groups; the engine then averages sample by sample.
+    """
+
+    def __init__(self, system):
+        self.ok = False
+        self.groups, gid = [], {}
+        arrays = [c for k in ("conduction", "convection", "radiation", "advection") for c in system._coef[k]]
+        arrays += [system._src, system._gasV, system._gasVd]
+        for arr in arrays:
+            if arr.calls:
+                return
+            for g, _, _ in arr.groups:
+                if getattr(g, "averager", None) is None:
+                    return
+                if id(g) not in gid:
+                    gid[id(g)] = len(self.groups)
+                    self.groups.append(g)
+        if not self.groups:
+            return
+        self._pairs = [[] for _ in self.groups]
+        self._cols = [[] for _ in self.groups]
+        sys_ = system
+        self.conduction = tuple(self._plain(c, gid) for c in sys_._coef["conduction"])
+        self.convection = self._product(*sys_._coef["convection"], gid)
+        self.radiation = self._product(*sys_._coef["radiation"], gid)
+        if self.convection is None or self.radiation is None:
+            return
+        self.mdot = self._columns(sys_._coef["advection"][0], gid)
+        self.source = self._plain(sys_._src, gid)
+        self.V = self._columns(sys_._gasV, gid)
+        self.Vd = self._columns(sys_._gasVd, gid)
+        self.pairs = [np.array(p, dtype=np.int64).reshape(-1, 2) for p in self._pairs]
+        self.columns = [np.array(c, dtype=np.int64) for c in self._cols]
+        self.ok = True
+
+    @staticmethod
+    def _sources(arr, gid):
+        """(group id, index) of every entry, -1 where the entry is a constant."""
+        g_of = np.full(arr.n, -1, dtype=np.int64)
+        i_of = np.full(arr.n, -1, dtype=np.int64)
+        for g, pos, idx in arr.groups:
+            g_of[pos] = gid[id(g)]
+            i_of[pos] = idx
+        return g_of, i_of
+
+    def _request(self, store, g, keys):
+        start = len(store[g])
+        store[g].extend(keys)
+        return np.arange(start, start + len(keys))
+
+    def _plain(self, arr, gid):
+        f = _Field(arr.n)
+        f.const = np.array(arr.const, dtype=float)
+        g_of, i_of = self._sources(arr, gid)
+        for g in np.unique(g_of[g_of >= 0]):
+            pos = np.flatnonzero(g_of == g)
+            f.const[pos] = 1.0
+            f.pos[int(g)] = (pos, self._request(self._pairs, int(g), [(int(i), -1) for i in i_of[pos]]))
+        return f
+
+    def _product(self, a, b, gid):
+        n = a.n
+        f = _Field(n)
+        ga, ia = self._sources(a, gid)
+        gb, ib = self._sources(b, gid)
+        if np.any((ga >= 0) & (gb >= 0) & (ga != gb)):
+            return None
+        f.const = np.where(ga >= 0, 1.0, a.const) * np.where(gb >= 0, 1.0, b.const)
+        g_any = np.where(ga >= 0, ga, gb)
+        for g in np.unique(g_any[g_any >= 0]):
+            pos = np.flatnonzero(g_any == g)
+            i = np.where(ga[pos] >= 0, ia[pos], ib[pos])
+            j = np.where((ga[pos] >= 0) & (gb[pos] >= 0), ib[pos], -1)
+            f.pos[int(g)] = (pos, self._request(self._pairs, int(g), list(zip(i.tolist(), j.tolist()))))
+        return f
+
+    def _columns(self, arr, gid):
+        f = _Field(arr.n)
+        f.const = np.array(arr.const, dtype=float)
+        g_of, i_of = self._sources(arr, gid)
+        for g in np.unique(g_of[g_of >= 0]):
+            pos = np.flatnonzero(g_of == g)
+            f.pos[int(g)] = (pos, self._request(self._cols, int(g), i_of[pos].tolist()))
+        return f
+
+    # ------------------------------------------------------------ one averaging
+    def __call__(self, ts, T, weights):
+        """``(exchange fields, source, V samples, Vd samples, mdot samples)`` averaged over ``ts`` at ``T``."""
+        answers = [g.averager(ts, T, weights, self.pairs[k], self.columns[k]) for k, g in enumerate(self.groups)]
+        K = len(ts)
+
+        def mean_of(f):
+            out = f.const.copy()
+            for g, (pos, slot) in f.pos.items():
+                out[pos] = f.const[pos] * answers[g][0][slot]
+            return out
+
+        def samples_of(f):
+            out = np.tile(f.const, (K, 1))
+            for g, (pos, slot) in f.pos.items():
+                out[:, pos] = answers[g][1][:, slot]
+            return out
+
+        exchange = {"conduction": tuple(mean_of(f) for f in self.conduction),
+                    "convection": mean_of(self.convection), "radiation": mean_of(self.radiation)}
+        return exchange, mean_of(self.source), samples_of(self.V), samples_of(self.Vd), samples_of(self.mdot)
