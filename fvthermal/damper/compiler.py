@@ -35,7 +35,7 @@ import correlations as cr
 from geometry.components import overlap_extrema
 
 from ..errors import ConfigError
-from ..network import Advection, Boundary, Conduction, Convection, Gas, Liquid, Network, Radiation, SignalGroup, Solid, Source
+from ..network import Advection, Boundary, Conduction, Convection, Gas, Liquid, Network, Radiation, Signal, SignalGroup, Solid, Source
 from .clamps import add_clamps
 from .expansion import expansion_setup, part_shift, widen, zone_shift
 from .heat import ConvectionClasses
@@ -62,6 +62,15 @@ METHOD_PARAMS = {
 }
 _WETS_KEYS = {"fluid", "surface", "method", "z", "at", "area", "perimeter", "emissivity", *{k for p in METHOD_PARAMS.values() for k in p}}
 _EPS = 1e-15
+_WALL_METHODS = ("disc", "free_air", "free_gas", "tube_ext", "rod_ext", "gap")  # their h reads the wall's temperature
+
+
+def _radial_half(ri, ro, k, side) -> float:
+    """Per-length resistance [K m/W] from a shell's mean radius to its ``side`` (outer: the solid rod's 1/(8 pi k))."""
+    rm = 0.5 * (ri + ro)
+    if side == "outer":
+        return 1 / (8 * math.pi * k) if ri == 0 else math.log(ro / rm) / (2 * math.pi * k)
+    return math.log(rm / ri) / (2 * math.pi * k)
 
 
 class LayoutCompiler:
@@ -76,6 +85,7 @@ class LayoutCompiler:
         self.net = Network(cfg.get("title", "damper"))
         self.rows = Rows()
         self.conv, self.slide, self.rad = [], [], []
+        self._conv_blocks = []  # (method, parameter dicts, count) per rule, in the order of conv
         self.clamps, self.info, self.used = (), {}, set()
         ht = cfg.get("heat_transfer")
         self.Rc = float(ht["contact_resistance_m2K_W"])
@@ -175,7 +185,8 @@ class LayoutCompiler:
         R.validate(self.used)
         sig = DamperSignal(self)
         self.signal = sig
-        group = SignalGroup("damper", sig, sig.size, vectorized_time=True, time_part=sig.time_part, combine=sig.combine)
+        group = SignalGroup("damper", sig, sig.size, vectorized_time=True, time_part=sig.time_part, combine=sig.combine,
+                            averager=sig.averager)
         self._attach(group, sig)
         ends = {e for p in net.paths.values() for e in net.ends(p)}
         lonely = [v for v in net.volumes if v not in ends]
@@ -185,12 +196,23 @@ class LayoutCompiler:
         return net
 
     def _axial_chain(self, p):
-        A = p.section_areas()
-        L = p.segments.lengths
-        for j in range(p.segments.n - 1):
-            a, b = p.names[j], p.names[j + 1]
-            self.net.add(Conduction.from_resistances(f"{a}-{b}", a, b, L[j] / (2 * p.material.k * A[j]),
-                                                     L[j + 1] / (2 * p.material.k * A[j + 1]), self.Rc / min(A[j], A[j + 1])))
+        """Consecutive segments in series: two half-lengths L/(2kA) and the contact R''_c / min(A) (docs/model.md eq. 24),
+        computed for the whole part at once (the same floating-point operations as one path at a time)."""
+        if p.segments.n < 2:
+            return
+        A, L, k = p.section_areas(), p.segments.lengths, p.material.k
+        r1, r2 = L[:-1] / (2 * k * A[:-1]), L[1:] / (2 * k * A[1:])
+        r3 = self.Rc / np.minimum(A[:-1], A[1:])
+        names = p.names
+        if not (np.all(np.isfinite(r1) & np.isfinite(r2) & np.isfinite(r3)) and np.all((r1 >= 0) & (r2 >= 0) & (r3 >= 0))
+                and np.all(r1 + r2 + r3 > 0)):
+            for j in range(p.segments.n - 1):  # one path at a time: the first bad one is refused by name
+                Conduction.from_resistances(f"{names[j]}-{names[j + 1]}", names[j], names[j + 1], r1[j], r2[j], r3[j])
+        G = (1.0 / (r1 + r2 + r3)).tolist()
+        add = self.net.add
+        for j, g in enumerate(G):
+            a, b = names[j], names[j + 1]
+            add(Conduction(f"{a}-{b}", a, b, g))
 
     def _wets(self, rule, where):
         bad = sorted(set(rule) - _WETS_KEYS)
@@ -223,11 +245,12 @@ class LayoutCompiler:
             a0, a1, b0, b1 = self._zone(rule, fluid, where)
             shift = (0.0, 0.0) if "z" in rule else self._shift(fluid)
             js, lo, hi = self._lateral(obj, a0, a1, b0, b1, shift)
+            if not len(js):
+                return
             r = obj.r_out if side == "outer" else obj.r_in
-            for j in js:
-                perim = self.ev(rule["perimeter"], where + ".perimeter") if "perimeter" in rule else 2 * math.pi * float(r[j])
-                row = (lo[j], hi[j], obj.frame[1], a0, a1, b0, b1, perim, *shift, self._moves(obj))
-                self._add_conv(fluid, obj.names[j], method, prm, row, eps)
+            perim = self.ev(rule["perimeter"], where + ".perimeter") if "perimeter" in rule else 2 * math.pi * r[js]
+            cols = (lo[js], hi[js], obj.frame[1], a0, a1, b0, b1, perim, *shift, self._moves(obj))
+            self._add_convs(fluid, [obj.names[j] for j in js.tolist()], method, prm, cols, eps)
         else:
             up = side == "top"
             if hasattr(obj, "segments"):
@@ -239,19 +262,28 @@ class LayoutCompiler:
             prm = dict(prm, up=up)
             if method == "disc":
                 prm["fluid"] = idx(fname)
-            self._add_conv(fluid, wall, method, prm, (0.0, 1.0, 0.0, -1e3, 0.0, 1e3, 0.0, area, 0.0, 0.0, 0.0), eps)
+            self._add_convs(fluid, [wall], method, prm, (0.0, 1.0, 0.0, -1e3, 0.0, 1e3, 0.0, area, 0.0, 0.0, 0.0), eps)
 
-    def _add_conv(self, fluid, wall, method, prm, row, eps):
-        prm = dict(prm)
-        if method in ("disc", "free_air", "free_gas", "tube_ext", "rod_ext", "gap"):
-            prm["wall"] = self.net.index_of(wall)
-        if fluid.kind == "ambient":
-            a, b, name = wall, fluid.name, f"{wall}-{fluid.name}"
+    def _add_convs(self, fluid, walls, method, prm, cols, eps):
+        """Convection paths from ``fluid`` to each of ``walls`` (one rule), the overlap rows ``cols`` (columns: numbers
+        or arrays over the walls), and with ``eps`` > 0 towards the ambient a radiation path beside each."""
+        n = len(walls)
+        rows = self.rows.add_block(*cols)
+        if method in _WALL_METHODS:
+            idx = self.net.index_of
+            prms = [dict(prm, wall=idx(w)) for w in walls]
         else:
-            a, b, name = fluid.name, wall, f"{fluid.name}-{wall}"
-        self.conv.append((name, a, b, method, prm, self.rows.add(*row)))
+            prm = dict(prm)
+            prms = [prm] * n  # one parameter set, shared by the rule's paths (never changed after the build)
+        fn = fluid.name
+        if fluid.kind == "ambient":
+            self.conv.extend((f"{w}-{fn}", w, fn, method, q, r) for w, q, r in zip(walls, prms, rows))
+        else:
+            self.conv.extend((f"{fn}-{w}", fn, w, method, q, r) for w, q, r in zip(walls, prms, rows))
+        self._conv_blocks.append((method, prms, n))
         if self.radiation and eps > 0 and fluid.kind == "ambient":
-            self.rad.append((f"rad:{wall}-{fluid.name}", wall, fluid.name, eps, self.rows.add(*row)))
+            rad_rows = self.rows.add_block(*cols)
+            self.rad.extend((f"rad:{w}-{fn}", w, fn, eps, r) for w, r in zip(walls, rad_rows))
 
     # ------------------------------------------------------------ solid contacts
     def _half(self, part, j, side, where, override=None, area=None):
@@ -260,11 +292,7 @@ class LayoutCompiler:
             return self.ev(override, where, k=k, L=float(part.segments.lengths[j]), A=area)
         if side in ("top", "bottom"):
             return float(part.segments.lengths[j]) / (2 * k * area)
-        ri, ro = float(part.r_in[j]), float(part.r_out[j])
-        rm = 0.5 * (ri + ro)
-        if side == "outer":
-            return 1 / (8 * math.pi * k) if ri == 0 else math.log(ro / rm) / (2 * math.pi * k)
-        return math.log(rm / ri) / (2 * math.pi * k)
+        return _radial_half(float(part.r_in[j]), float(part.r_out[j]), k, side)
 
     def _contact(self, rule, where):
         pa, sa = self._part_or_fluid(rule.get("a"), where)
@@ -283,27 +311,60 @@ class LayoutCompiler:
         raise ConfigError(f"layout {self.R.name!r}: {where}: a contact joins outer ~ inner (radial) or top ~ bottom (axial); "
                           f"got {rule.get('a')!r} ~ {rule.get('b')!r}")
 
+    @staticmethod
+    def _radial_halves(part, side, idx) -> np.ndarray:
+        """Per-length radial half resistances [K m/W] of the segments ``idx`` of ``part`` towards ``side``."""
+        u, inv = np.unique(idx, return_inverse=True)
+        k, ri, ro = part.material.k, part.r_in[u].tolist(), part.r_out[u].tolist()
+        return np.array([_radial_half(a, b, k, side) for a, b in zip(ri, ro)], dtype=float)[inv.ravel()]
+
+    def _pairs(self, pa, pb, wa, wb):
+        """(i, j) of the segments of ``pa`` and ``pb`` whose axial intervals (widened by wa, wb) can overlap over the
+        stroke, i-major and j ascending: a superset of the pairs with a positive overlap, from sorted edges."""
+        x0, x1 = self.R.stroke
+        rel = pa.frame[1] - pb.frame[1]
+        dmin, dmax = min(rel * x0, rel * x1), max(rel * x0, rel * x1)
+        off = pa.frame[0] - pb.frame[0]
+        tol = 1e-9 * (1.0 + abs(pa.edges[-1]) + abs(pb.edges[-1]) + abs(off) + abs(dmin) + abs(dmax))
+        lo_a, hi_a = pa.edges[:-1] + off - wa, pa.edges[1:] + off + wa
+        blo, bhi = pb.edges[:-1] - wb, pb.edges[1:] + wb
+        j0 = np.searchsorted(bhi, lo_a + dmin - tol, side="right")
+        j1 = np.searchsorted(blo, hi_a + dmax + tol, side="left")
+        cnt = np.maximum(j1 - j0, 0)
+        I = np.repeat(np.arange(len(cnt)), cnt)
+        start = np.cumsum(cnt) - cnt
+        return I, j0[I] + (np.arange(len(I)) - start[I])
+
     def _radial(self, pa, sa, pb, sb, rule, where):
+        """Radial contacts of every pair of segments that meet at one radius and can overlap axially: the same
+        overlap extrema, filters and resistances as one pair at a time, computed for all candidate pairs at once."""
         ra = pa.r_out if sa == "outer" else pa.r_in
         rb = pb.r_out if sb == "outer" else pb.r_in
         ma, mb = self._moves(pa), self._moves(pb)  # a part the expanding oil pushes slides on the other
         slide = pa.frame[1] != pb.frame[1] or ma != mb
         _, _, wa = self._widen(0.0, 0.0, ma)
         _, _, wb = self._widen(0.0, 0.0, mb)
-        for i in range(pa.segments.n):
-            lo_a, hi_a = pa.edges[i] + pa.frame[0], pa.edges[i + 1] + pa.frame[0]
-            blo, bhi = pb.edges[:-1] + pb.frame[0], pb.edges[1:] + pb.frame[0]
-            _, omax = overlap_extrema(lo_a - wa, hi_a + wa, pa.frame[1], blo - wb, pb.frame[1], bhi + wb, pb.frame[1],
-                                      *self.R.stroke)
-            for j in np.flatnonzero((omax > _EPS) & (np.abs(rb - ra[i]) <= 1e-9 * max(ra[i], 1e-3))):
-                r_c = float(ra[i])
-                Rl = self._half(pa, i, sa, where) + self._half(pb, j, sb, where) + self.Rc / (2 * math.pi * r_c)
-                name, a, b = f"{pa.names[i]}-{pb.names[j]}", pa.names[i], pb.names[j]
-                if slide:
-                    self.slide.append((name, a, b, self.rows.add(lo_a, hi_a, pa.frame[1], blo[j], pb.frame[1], bhi[j], pb.frame[1],
-                                                                 1.0 / Rl, mb, mb, ma)))
-                else:
-                    self.net.add(Conduction(name, a, b, float(omax[j]) / Rl))
+        I, J = self._pairs(pa, pb, wa, wb)
+        keep = np.abs(rb[J] - ra[I]) <= 1e-9 * np.maximum(ra[I], 1e-3)
+        I, J = I[keep], J[keep]
+        lo_a, hi_a = pa.edges[:-1][I] + pa.frame[0], pa.edges[1:][I] + pa.frame[0]
+        blo, bhi = pb.edges[:-1][J] + pb.frame[0], pb.edges[1:][J] + pb.frame[0]
+        _, omax = overlap_extrema(lo_a - wa, hi_a + wa, pa.frame[1], blo - wb, pb.frame[1], bhi + wb, pb.frame[1], *self.R.stroke)
+        keep = omax > _EPS
+        I, J, omax = I[keep], J[keep], omax[keep]
+        if not len(I):
+            return
+        lo_a, hi_a, blo, bhi = lo_a[keep], hi_a[keep], blo[keep], bhi[keep]
+        Rl = self._radial_halves(pa, sa, I) + self._radial_halves(pb, sb, J) + self.Rc / (2 * math.pi * ra[I])
+        na, nb = pa.names, pb.names
+        ends = [(na[i], nb[j]) for i, j in zip(I.tolist(), J.tolist())]
+        if slide:
+            rows = self.rows.add_block(lo_a, hi_a, pa.frame[1], blo, pb.frame[1], bhi, pb.frame[1], 1.0 / Rl, mb, mb, ma)
+            self.slide.extend((f"{a}-{b}", a, b, r) for (a, b), r in zip(ends, rows))
+        else:
+            add = self.net.add
+            for (a, b), g in zip(ends, (omax / Rl).tolist()):
+                add(Conduction(f"{a}-{b}", a, b, g))
 
     def _radiation(self, rule, where):
         if not self.radiation:
@@ -366,13 +427,29 @@ class LayoutCompiler:
             if not self.friction_targets:
                 raise ConfigError(f"force.friction_deposit = 'solids': layout {self.R.name!r} names no power.friction parts")
 
+    def _classes(self) -> ConvectionClasses:
+        """The convection classes of every path, frozen: the columns of ConvectionClasses.add(method, path=i, **prm)
+        for i in order, filled rule by rule instead of path by path."""
+        classes = ConvectionClasses(len(self.conv))
+        i = 0
+        for method, prms, n in self._conv_blocks:
+            cols = classes.classes.setdefault(method, {k: [] for k in ("path", *prms[0])})
+            cols["path"].extend(range(i, i + n))
+            if n and all(q is prms[0] for q in prms):
+                for k, v in prms[0].items():
+                    cols[k].extend([v] * n)
+            else:
+                for k in prms[0]:
+                    cols[k].extend([q[k] for q in prms])
+            i += n
+        classes.freeze()
+        return classes
+
     def _attach(self, group, sig):
         net = self.net
-        self.classes = ConvectionClasses(len(self.conv))
-        for i, (name, a, b, method, prm, _) in enumerate(self.conv):
-            self.classes.add(method, path=i, **prm)
-            net.add(Convection(name, a, b, h=group[sig.off_h + i], area=group[sig.off_A + i]))
-        self.classes.freeze()
+        self.classes = self._classes()
+        for i, (name, a, b, _, _, _) in enumerate(self.conv):
+            net.add(Convection(name, a, b, h=Signal(group, sig.off_h + i), area=Signal(group, sig.off_A + i)))
         for i, (name, a, b, _) in enumerate(self.slide):
             net.add(Conduction(name, a, b, G=group[sig.off_G + i]))
         for i, (name, a, b, F, _) in enumerate(self.rad):
