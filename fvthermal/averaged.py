@@ -10,7 +10,8 @@ with an ``averager`` it is asked, once per averaging, for exactly what the avera
 * ``columns`` (C,): the per-sample values of those entries (the mass flows, whose positive and negative parts are
   averaged apart, and the gas volumes and their rates, whose ratio is averaged).
 
-The averager must reproduce the sample means of ``func`` to round-off; :class:`GroupMeans` assembles them into the
+The averager must reproduce the sample means of ``func`` to round-off, or return None to decline (the engine then
+averages sample by sample, as it does for a group without one); :class:`GroupMeans` assembles them into the
 same :class:`~fvthermal.compiled.Coefs` as the default path. The damper's signal
 (:mod:`fvthermal.damper.averaging`) uses it to average its piecewise-linear overlaps analytically against each
 chamber's shared h(t), so that an averaging costs ``samples × chambers + paths`` instead of ``samples × paths``.
@@ -64,6 +65,7 @@ class GroupMeans:
             return
         self.mdot = self._columns(sys_._coef["advection"][0], gid)
         self.source = self._plain(sys_._src, gid)
+        self.transferred_ok = not sys_._adv_m.calls and all(id(g) in gid for g, _, _ in sys_._adv_m.groups)
         self.V = self._columns(sys_._gasV, gid)
         self.Vd = self._columns(sys_._gasVd, gid)
         self.pairs = [np.array(p, dtype=np.int64).reshape(-1, 2) for p in self._pairs]
@@ -120,10 +122,25 @@ class GroupMeans:
             f.pos[int(g)] = (pos, self._request(self._cols, int(g), i_of[pos].tolist()))
         return f
 
+    def samples(self, arr, ts, T):
+        """Values of the coefficient array ``arr`` (a field every entry of which is a constant or a group entry) at
+        each of the times ``ts``, through the groups' averagers: (K, n)."""
+        gid = {id(g): k for k, g in enumerate(self.groups)}
+        g_of, i_of = self._sources(arr, gid)
+        out = np.tile(np.asarray(arr.const, dtype=float), (len(ts), 1))
+        for g in np.unique(g_of[g_of >= 0]):
+            pos = np.flatnonzero(g_of == g)
+            _, cols = self.groups[g].averager(ts, T, None, np.zeros((0, 2), np.int64), i_of[pos])
+            out[:, pos] = cols
+        return out
+
     # ------------------------------------------------------------ one averaging
     def __call__(self, ts, T, weights):
-        """``(exchange fields, source, V samples, Vd samples, mdot samples)`` averaged over ``ts`` at ``T``."""
+        """``(exchange fields, source, V samples, Vd samples, mdot samples)`` averaged over ``ts`` at ``T``, or None
+        where a group declined."""
         answers = [g.averager(ts, T, weights, self.pairs[k], self.columns[k]) for k, g in enumerate(self.groups)]
+        if any(a is None for a in answers):
+            return None
         K = len(ts)
 
         def mean_of(f):

@@ -17,6 +17,7 @@ Energy of volume i: ``E_i = M_i u_i(T_i)``, ``u_i = c0_i (T - Tr_i) + c1_i/2 (T 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from operator import attrgetter
 
 import numpy as np
 import scipy.sparse as sps
@@ -220,36 +221,25 @@ class CompiledNetwork:
         self._const_bT = all(not callable(b.T) for b in self.boundaries)
         self._bT = np.array([b.temperature(0.0) for b in self.boundaries]) if self._const_bT else None
 
-        # ---- paths by kind
-        self.path_names = {k: [] for k in _EXCHANGE}
-        ends = {k: ([], []) for k in _EXCHANGE}
-        specs = {k: [] for k in _EXCHANGE}
-        src_names, src_vol, src_specs = [], [], []
-        transferred = []
+        # ---- paths by kind (in the network's order within each kind), their ends and coefficient specs
+        by_kind = {k: [] for k in (*_EXCHANGE, "source")}
         for p in network.paths.values():
-            if isinstance(p, Source):
-                src_names.append(p.name)
-                src_vol.append(self.index[p.volume])
-                src_specs.append(p.Q)
-                continue
-            k = p.kind
-            self.path_names[k].append(p.name)
-            ends[k][0].append(ext_index[p.a])
-            ends[k][1].append(ext_index[p.b])
-            if isinstance(p, Conduction):
-                specs[k].append((p.G,))
-            elif isinstance(p, Convection):
-                specs[k].append((p.h, p.area))
-            elif isinstance(p, Radiation):
-                specs[k].append((p.exchange_factor, p.area))
-            elif isinstance(p, Advection):
-                specs[k].append((p.mdot,))
-                transferred.append(p.transferred)
+            by_kind["source" if isinstance(p, Source) else p.kind].append(p)
+        srcs = by_kind.pop("source")
+        src_names = [p.name for p in srcs]
+        src_vol = [self.index[p.volume] for p in srcs]
+        src_specs = [p.Q for p in srcs]
+        spec_fields = {"conduction": ("G",), "convection": ("h", "area"), "radiation": ("exchange_factor", "area"),
+                       "advection": ("mdot",)}
+        self.path_names = {k: [p.name for p in by_kind[k]] for k in _EXCHANGE}
+        ends = {k: ([ext_index[p.a] for p in by_kind[k]], [ext_index[p.b] for p in by_kind[k]]) for k in _EXCHANGE}
+        columns = {k: [list(map(attrgetter(f), by_kind[k])) for f in spec_fields[k]] for k in _EXCHANGE}
+        transferred = [p.transferred for p in by_kind["advection"]]
         self.a = {k: np.array(ends[k][0], dtype=np.int64) for k in _EXCHANGE}
         self.b = {k: np.array(ends[k][1], dtype=np.int64) for k in _EXCHANGE}
         fields = {"conduction": ("G",), "convection": ("h", "A"), "radiation": ("F", "A"), "advection": ("mdot",)}
         self._coef = {
-            k: tuple(_CoefArray(k, f, [s[j] for s in specs[k]], self.path_names[k]) for j, f in enumerate(fields[k]))
+            k: tuple(_CoefArray(k, f, columns[k][j], self.path_names[k]) for j, f in enumerate(fields[k]))
             for k in _EXCHANGE
         }
         self.source_names = src_names
@@ -402,13 +392,10 @@ class CompiledNetwork:
             weights = np.asarray(weights, dtype=float)
             if weights.shape != (K,) or not np.all(np.isfinite(weights)) or abs(weights.sum() - 1.0) > 1e-9:
                 raise SolverError(f"coefficients_mean: weights of shape {weights.shape}, allowed: ({K},), finite, summing to 1")
-        if self.group_means:
-            if self._plan is None:
-                from .averaged import GroupMeans
-
-                self._plan = GroupMeans(self)
-            if self._plan.ok:
-                return self._coefficients_mean_grouped(ts, T, want_mdot, weights)
+        if self._mean_plan() is not None:
+            out = self._coefficients_mean_grouped(ts, T, want_mdot, weights)
+            if out is not None:
+                return out
         per = max(1, int(2e7 // max(1, 2 * self.n_exchange + len(self.source_names) + 1)))
         if K <= per:
             return self._coefficients_mean(ts, T, want_mdot, weights)
@@ -437,8 +424,11 @@ class CompiledNetwork:
 
     def _coefficients_mean_grouped(self, ts, T, want_mdot, weights) -> Coefs:
         """:meth:`coefficients_mean` through the groups' averagers (:class:`fvthermal.averaged.GroupMeans`): the same
-        means, each product asked of the group that knows its structure."""
-        ex, src, V, Vd, m = self._plan(ts, T, weights)
+        means, each product asked of the group that knows its structure; None where a group declined."""
+        got = self._plan(ts, T, weights)
+        if got is None:
+            return None
+        ex, src, V, Vd, m = got
         if weights is None:
             def mean(x):
                 return np.mean(x, axis=0)
@@ -519,8 +509,23 @@ class CompiledNetwork:
 
     def transferred_many(self, ts, T) -> np.ndarray:
         """:meth:`transferred` at each of the times ``ts``: (K, n_adv)."""
-        m = self._adv_m.many(np.asarray(ts, float), T, {"_time": self.time_cache})
+        ts = np.asarray(ts, float)
+        plan = self._mean_plan()
+        if plan is not None and plan.transferred_ok:
+            m = plan.samples(self._adv_m, ts, T)
+        else:
+            m = self._adv_m.many(ts, T, {"_time": self.time_cache})
         return np.where(self.adv_transferred, m, 0.0)
+
+    def _mean_plan(self):
+        """The :class:`fvthermal.averaged.GroupMeans` plan when averaging through the groups applies, else None."""
+        if not self.group_means:
+            return None
+        if self._plan is None:
+            from .averaged import GroupMeans
+
+            self._plan = GroupMeans(self)
+        return self._plan if self._plan.ok else None
 
     def with_mdot(self, coefs: Coefs, mdot_step: np.ndarray, where=None) -> Coefs:
         """A copy of ``coefs`` whose advection paths (those in ``where``, default: the ones that carry

@@ -30,6 +30,7 @@ Coefficients
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Callable, Union
@@ -53,6 +54,7 @@ __all__ = [
     "Advection",
     "Source",
     "Network",
+    "build_many",
     "axial_resistance",
     "radial_resistance",
 ]
@@ -96,7 +98,7 @@ class SignalGroup:
         where ``weights`` is None) of ``sig[i] * sig[j]`` per row, of ``sig[i]``
         alone where ``j == -1``; ``columns`` (C,) for the values of those entries
         at each time, ``(K, C)``. It must equal the sample means of ``func`` to
-        round-off; the engine uses it when every averaged coefficient comes from
+        round-off, or return None to decline; the engine uses it when every averaged coefficient comes from
         groups that have one.
     """
 
@@ -122,6 +124,12 @@ class SignalGroup:
 
     def __iter__(self):
         return (Signal(self, i) for i in range(self.size))
+
+    def entries(self, start: int, stop: int) -> list:
+        """The entries ``start .. stop - 1`` as a list of :class:`Signal` (one range check for all)."""
+        if not 0 <= start <= stop <= self.size:
+            raise NetworkError(f"signal group {self.name!r}: entries {start}..{stop - 1} outside 0..{self.size - 1}")
+        return _instances(Signal, ("group", "index"), zip([self] * (stop - start), range(start, stop)))
 
 
 @dataclass(frozen=True)
@@ -163,6 +171,16 @@ def _check_name(kind: str, name) -> None:
         raise NetworkError(f"{kind} name {name!r}: a non-empty string is required")
 
 
+def _check_fields(obj) -> None:
+    """The checks of a volume or path declared in its ``_checks``: (field, label, positive, allow_zero)."""
+    _check_name("path" if obj.kind in _PATH_KINDS else obj.kind, obj.name)
+    for f, label, positive, allow_zero in obj._checks:
+        _check_constant(f"{obj.kind} {obj.name!r}", label, getattr(obj, f), positive=positive, allow_zero=allow_zero)
+
+
+_PATH_KINDS = ("conduction", "convection", "radiation", "advection", "source")
+
+
 # ---------------------------------------------------------------- volumes
 @dataclass(frozen=True)
 class Solid:
@@ -171,10 +189,10 @@ class Solid:
     name: str
     C: float
     kind = "solid"
+    _checks = (("C", "C [J/K]", True, False),)
 
     def __post_init__(self):
-        _check_name("solid", self.name)
-        _check_constant(f"solid {self.name!r}", "C [J/K]", self.C, positive=True, allow_zero=False)
+        _check_fields(self)
 
     @classmethod
     def from_mass(cls, name: str, mass: float, cp: float) -> "Solid":
@@ -278,10 +296,10 @@ class Conduction:
     b: str
     G: Coefficient
     kind = "conduction"
+    _checks = (("G", "G [W/K]", True, True),)
 
     def __post_init__(self):
-        _check_name("path", self.name)
-        _check_constant(f"conduction {self.name!r}", "G [W/K]", self.G, positive=True)
+        _check_fields(self)
 
     @classmethod
     def from_resistances(cls, name: str, a: str, b: str, *resistances: float) -> "Conduction":
@@ -304,11 +322,10 @@ class Convection:
     h: Coefficient
     area: Coefficient
     kind = "convection"
+    _checks = (("h", "h [W/m2 K]", True, True), ("area", "area [m2]", True, True))
 
     def __post_init__(self):
-        _check_name("path", self.name)
-        _check_constant(f"convection {self.name!r}", "h [W/m2 K]", self.h, positive=True)
-        _check_constant(f"convection {self.name!r}", "area [m2]", self.area, positive=True)
+        _check_fields(self)
 
 
 @dataclass(frozen=True)
@@ -326,11 +343,10 @@ class Radiation:
     area: Coefficient
     exchange_factor: Coefficient
     kind = "radiation"
+    _checks = (("area", "area [m2]", True, True), ("exchange_factor", "exchange_factor [-]", True, True))
 
     def __post_init__(self):
-        _check_name("path", self.name)
-        _check_constant(f"radiation {self.name!r}", "area [m2]", self.area, positive=True)
-        _check_constant(f"radiation {self.name!r}", "exchange_factor [-]", self.exchange_factor, positive=True)
+        _check_fields(self)
 
 
 @dataclass(frozen=True)
@@ -383,6 +399,53 @@ class Source:
 
 VOLUME_TYPES = (Solid, Liquid, Gas, Junction)
 PATH_TYPES = (Conduction, Convection, Radiation, Advection, Source)
+
+
+def _instances(cls, fields, rows) -> list:
+    """Instances of the frozen dataclass ``cls`` from tuples of field values, without running ``__init__``."""
+    new, out = object.__new__, []
+    for row in rows:
+        o = new(cls)
+        o.__dict__.update(zip(fields, row))
+        out.append(o)
+    return out
+
+
+def _column_ok(values, positive: bool, allow_zero: bool) -> bool:
+    """Whether every value passes :func:`_check_constant` (all Signals, or all finite numbers in range)."""
+    if all(type(v) is Signal for v in values):
+        return True
+    if any(callable(v) or isinstance(v, Signal) for v in values):
+        return False  # mixed: checked one at a time
+    try:
+        a = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    if a.ndim != 1 or not np.all(np.isfinite(a)):
+        return False
+    return not positive or bool(np.all(a >= 0) if allow_zero else np.all(a > 0))
+
+
+def build_many(cls, **columns) -> list:
+    """Many volumes or paths of one type (:class:`Solid`, :class:`Conduction`, :class:`Convection`,
+    :class:`Radiation`) from columns: one equally long sequence per field (a plain value is repeated).
+
+    The checks of one instance are applied column by column; when any fails, the instances are built one at a time,
+    so that the first bad one is refused with its own message. Same objects as ``[cls(...) for ...]``, built about
+    five times faster (a 10^5-volume damper makes ~4 x 10^5 of them)."""
+    fields = tuple(f.name for f in dataclasses.fields(cls))
+    if set(columns) != set(fields) or not hasattr(cls, "_checks"):
+        raise NetworkError(f"build_many({cls.__name__}): fields {sorted(columns)}, required: {list(fields)}")
+    seqs = [c for c in columns.values() if isinstance(c, (list, tuple, np.ndarray, range))]
+    n = len(seqs[0]) if seqs else 1
+    if any(len(c) != n for c in seqs):
+        raise NetworkError(f"build_many({cls.__name__}): columns of lengths {sorted({len(c) for c in seqs})}, allowed: one length")
+    cols = {f: (list(columns[f]) if isinstance(columns[f], (list, tuple, np.ndarray, range)) else [columns[f]] * n) for f in fields}
+    names = cols["name"]
+    ok = all(type(v) is str for v in names) and all(map(str.strip, names)) and all(
+        _column_ok(cols[f], positive, zero) for f, _, positive, zero in cls._checks)
+    rows = zip(*(cols[f] for f in fields))
+    return _instances(cls, fields, rows) if ok else [cls(*row) for row in rows]
 
 
 def axial_resistance(length: float, k: float, area: float) -> float:
@@ -438,7 +501,16 @@ class Network:
         return element
 
     def extend(self, elements) -> "Network":
-        for e in elements:
+        """Add many elements (as :meth:`add`, in order); a list of paths or of volumes is added in one step."""
+        elements = list(elements)
+        for kinds, store, taken in ((PATH_TYPES, self.paths, (self.paths,)),
+                                    (VOLUME_TYPES, self.volumes, (self.volumes, self.boundaries))):
+            if elements and all(type(e) in kinds for e in elements):
+                new = {e.name: e for e in elements}
+                if len(new) == len(elements) and all(t.keys().isdisjoint(new) for t in taken):
+                    store.update(new)
+                    return self
+        for e in elements:  # one at a time: a duplicate is refused by name
             self.add(e)
         return self
 
@@ -469,6 +541,43 @@ class Network:
         """Check names, ends and that every volume reaches a boundary (if any); raise :class:`NetworkError`."""
         if not self.volumes:
             raise NetworkError(f"network {self.title!r} has no volumes")
+        a, b, bad = self._end_indices()
+        if bad:
+            self._check_paths()  # names the first bad path
+        else:
+            for p in self.paths.values():
+                if isinstance(p, Advection):
+                    self._check_advection(p)
+        self._check_reaches_boundary(a, b)
+
+    def _end_indices(self):
+        """(a, b) indices of the exchange paths' ends (volumes, then boundaries; -1 if unknown) and whether any path
+        fails a check of :meth:`_check_paths` other than the advection ones (an unknown end, a source on a boundary,
+        a path joining a volume to itself or two boundaries)."""
+        index = {n: i for i, n in enumerate([*self.volumes, *self.boundaries])}
+        nv = len(self.volumes)
+        ex, src = [], []
+        for p in self.paths.values():
+            (src if isinstance(p, Source) else ex).append(p)
+        a = np.fromiter((index.get(p.a, -1) for p in ex), dtype=np.int64, count=len(ex))
+        b = np.fromiter((index.get(p.b, -1) for p in ex), dtype=np.int64, count=len(ex))
+        s = np.fromiter((index.get(p.volume, -1) for p in src), dtype=np.int64, count=len(src))
+        bad = np.any(a < 0) or np.any(b < 0) or np.any((s < 0) | (s >= nv)) or np.any(a == b) or np.any((a >= nv) & (b >= nv))
+        return a, b, bool(bad)
+
+    def _check_advection(self, p) -> None:
+        for end in (p.a, p.b):
+            if not isinstance(self.volumes.get(end), Liquid):
+                raise NetworkError(f"advection {p.name!r}: end {end!r} is not a liquid volume")
+        la, lb = self.volumes[p.a], self.volumes[p.b]
+        if (la.c0, la.c1, la.T_ref) != (lb.c0, lb.c1, lb.T_ref):
+            raise NetworkError(
+                f"advection {p.name!r}: liquids {p.a!r} and {p.b!r} have different u(T) "
+                f"(c0, c1, T_ref) = {(la.c0, la.c1, la.T_ref)!r} and {(lb.c0, lb.c1, lb.T_ref)!r}; a stream must join volumes of one fluid"
+            )
+
+    def _check_paths(self) -> None:
+        """Every path, one at a time: raises on the first whose ends are wrong."""
         known = set(self.volumes) | set(self.boundaries)
         for p in self.paths.values():
             for end in self.ends(p):
@@ -486,18 +595,9 @@ class Network:
             if p.a in self.boundaries and p.b in self.boundaries:
                 raise NetworkError(f"{p.kind} path {p.name!r} joins two boundaries ({p.a!r}, {p.b!r})")
             if isinstance(p, Advection):
-                for end in (p.a, p.b):
-                    if not isinstance(self.volumes.get(end), Liquid):
-                        raise NetworkError(f"advection {p.name!r}: end {end!r} is not a liquid volume")
-                la, lb = self.volumes[p.a], self.volumes[p.b]
-                if (la.c0, la.c1, la.T_ref) != (lb.c0, lb.c1, lb.T_ref):
-                    raise NetworkError(
-                        f"advection {p.name!r}: liquids {p.a!r} and {p.b!r} have different u(T) "
-                        f"(c0, c1, T_ref) = {(la.c0, la.c1, la.T_ref)!r} and {(lb.c0, lb.c1, lb.T_ref)!r}; a stream must join volumes of one fluid"
-                    )
-        self._check_reaches_boundary()
+                self._check_advection(p)
 
-    def _check_reaches_boundary(self) -> None:
+    def _check_reaches_boundary(self, a, b) -> None:
         """Every volume must reach a boundary, unless the network has none at all.
 
         A network without any boundary is an adiabatic (closed) system: valid,
@@ -507,20 +607,13 @@ class Network:
         """
         if not self.boundaries:
             return
-        adj = {n: set() for n in list(self.volumes) + list(self.boundaries)}
-        for p in self.paths.values():
-            if isinstance(p, (Conduction, Convection, Radiation, Advection)):
-                adj[p.a].add(p.b)
-                adj[p.b].add(p.a)
-        seen = set(self.boundaries)
-        stack = list(self.boundaries)
-        while stack:
-            n = stack.pop()
-            for m in adj[n]:
-                if m not in seen:
-                    seen.add(m)
-                    stack.append(m)
-        isolated = [v for v in self.volumes if v not in seen]
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        # every exchange path joins its two ends (sources join nothing)
+        nv, nn = len(self.volumes), len(self.volumes) + len(self.boundaries)
+        _, label = connected_components(coo_matrix((np.ones(len(a)), (a, b)), shape=(nn, nn)), directed=False)
+        isolated = [v for v, lab in zip(self.volumes, np.isin(label[:nv], label[nv:])) if not lab]
         if isolated:
             raise NetworkError(
                 f"volume(s) {', '.join(map(repr, isolated))} have no heat path to any boundary "

@@ -90,85 +90,97 @@ class ConvectionClasses:
         j = p["amb_pos"]
         return tuple(a[j] for a in ctx.air)
 
+    #: classes whose h reads the stroke speed |v(t)|; the others depend on the temperatures only
+    MOVING = ("internal", "disc", "tube_ext")
+
     def h(self, ctx) -> np.ndarray:
         """h [W/m² K] of every convection path, shape (K, n)."""
+        out = np.zeros((ctx.K, self.n))
+        for cls, p in self.arr.items():
+            out[:, p["path"]] = self.class_h(cls, ctx)
+        return out
+
+    def internal_unique(self, ctx) -> np.ndarray:
+        """h of each distinct internal-flow parameter set, (K, U); path j of the class has column ``u_inv[j]``."""
+        p = self.arr["internal"]
+        ci = p["u_chamber"]
+        nu, k, Pr = ctx.oil_nu[ci], ctx.oil_k[ci], ctx.oil_Pr[ci]
+        Re = p["u_vfac"] * np.abs(ctx.v) * p["u_D"] / nu
+        if ctx.correlations == "regime":  # laminar (developing) / transition / turbulent (docs/model.md §7)
+            Nu = cr.nusselt_internal_regime(Re, Pr, p["u_L"], p["u_D"], Nu_fd=p["u_floor"], check=False)
+        else:  # the paper's fitted Colburn form with the laminar floor
+            Nu = np.maximum(ctx.C_int * Re ** ctx.m_int * Pr ** (1 / 3), p["u_floor"])
+        return ctx.scale["internal"] * Nu * k / p["u_D"]
+
+    def class_h(self, cls, ctx) -> np.ndarray:
+        """h [W/m² K] of the paths of one class (in the order of its ``path`` array), shape (K, n_class)."""
         K = ctx.K
-        out = np.zeros((K, self.n))
+        p = self.arr[cls]
+        idx = p["path"]
         av = np.abs(ctx.v)  # (K, 1)
         T = ctx.T
         hs = ctx.scale
-        for cls, p in self.arr.items():
-            idx = p["path"]
-            if cls == "internal":
-                ci = p["u_chamber"]
-                nu, k, Pr = ctx.oil_nu[ci], ctx.oil_k[ci], ctx.oil_Pr[ci]
-                Re = p["u_vfac"] * av * p["u_D"] / nu
-                if ctx.correlations == "regime":  # laminar (developing) / transition / turbulent (docs/model.md §7)
-                    Nu = cr.nusselt_internal_regime(Re, Pr, p["u_L"], p["u_D"], Nu_fd=p["u_floor"], check=False)
-                else:  # the paper's fitted Colburn form with the laminar floor
-                    Nu = np.maximum(ctx.C_int * Re ** ctx.m_int * Pr ** (1 / 3), p["u_floor"])
-                out[:, idx] = (hs["internal"] * Nu * k / p["u_D"])[:, p["u_inv"]]
-            elif cls == "disc":
-                ci = p["chamber"]
-                nu, k, Pr, beta = ctx.oil_nu[ci], ctx.oil_k[ci], ctx.oil_Pr[ci], ctx.oil_beta[ci]
-                D = p["D"]
-                Re = p["vfac"] * av * D / nu
-                if ctx.correlations == "regime":  # a laminar stagnation-flow branch below Sparrow-Geiger's range
-                    Nu_f = cr.nusselt_disc_regime(Re, Pr, check=False)
-                else:
-                    Nu_f = cr.nusselt_disc_in_uniform_stream(Re, Pr, check=False)
-                dT = T[p["wall"]] - T[p["fluid"]]
-                L = D / 4
-                Ra = G_EARTH * beta * np.abs(dT) * L**3 / nu**2 * Pr
-                Nu_free = _free_plate(Ra, p["up"], dT > 0)
-                out[:, idx] = hs["disc"] * np.maximum(Nu_f * k / D, Nu_free * k / L)
-            elif cls == "free_air":
-                Tw, Tf, nu, k, Pr = self._air(ctx, p)
-                L = p["L"]
-                Ra = G_EARTH / Tf * np.abs(Tw - ctx.T_amb) * L**3 / nu**2 * Pr
-                Nu = _free_plate(Ra, p["up"], Tw > ctx.T_amb)
-                out[:, idx] = hs["free"] * (Nu * k / L)
-            elif cls == "free_gas":
-                Tw = T[p["wall"]]
-                Tg = ctx.T_gas
-                nu, k, Pr = ctx.gas_nu, ctx.gas_k, ctx.gas_Pr
-                L = p["L"]
-                Ra = G_EARTH / Tg * np.abs(Tw - Tg) * L**3 / nu**2 * Pr
-                Nu = _free_plate(Ra, p["up"], Tw > Tg)
-                out[:, idx] = hs["free"] * Nu * k / L
-            elif cls == "tube_ext":
-                Tw, Tf, nu, k, Pr = self._air(ctx, p)
-                L, D = p["L"], p["D"]
-                Re_L = av * L / nu
-                h_ax = ctx.C_ext * Re_L ** ctx.m_ext * Pr ** (1 / 3) * k / L
-                h = h_ax
-                if ctx.fan > 0:
-                    h_fan = cr.nusselt_cylinder_churchill_bernstein(ctx.fan * D / nu, Pr, check=False) * k / D
-                    h = np.maximum(h, h_fan)
-                Ra = G_EARTH / Tf * np.abs(Tw - ctx.T_amb) * L**3 / nu**2 * Pr
-                Ra = np.maximum(Ra, 1e-6)
-                h_free = cr.nusselt_vertical_cylinder_popiel_churchill(Ra, Pr, L, D, check=False) * k / L
-                out[:, idx] = hs["external"] * np.maximum(h, h_free)
-            elif cls == "rod_ext":
-                Tw, Tf, nu, k, Pr = self._air(ctx, p)
-                L, D = p["L"], p["D"]
-                Ra = np.maximum(G_EARTH / Tf * np.abs(Tw - ctx.T_amb) * L**3 / nu**2 * Pr, 1e-6)
-                h = cr.nusselt_vertical_cylinder_popiel_churchill(Ra, Pr, L, D, check=False) * k / L
-                if ctx.fan > 0:
-                    h = np.maximum(h, cr.nusselt_cylinder_churchill_bernstein(ctx.fan * D / nu, Pr, check=False) * k / D)
-                out[:, idx] = hs["free"] * h
-            elif cls == "gap":
-                Tw = T[p["wall"]]
-                Tg = ctx.T_gas
-                k = ctx.gas_k
-                Lc = p["Lc"]
-                if ctx.gap_model == "raithby_hollands":
-                    Ra_L = G_EARTH / Tg * np.abs(Tw - Tg) * 2 * Lc**3 / ctx.gas_nu**2 * ctx.gas_Pr
-                    ratio = cr.conductivity_ratio_concentric_annulus_raithby_hollands(
-                        np.maximum(Ra_L, 1e-9), ctx.gas_Pr, p["D_i"], p["D_o"], check=False)
-                else:  # pure conduction across the narrow gap (docs/data.md §1.7: Ra_c* ~ 35-174, Nu ~ 1)
-                    ratio = 1.0
-                out[:, idx] = hs["gas_gap"] * np.broadcast_to(2 * k * ratio / (p["D"] * p["lnr"]), (K, len(idx)))
-            else:  # pragma: no cover - guarded by add()
-                raise ValueError(cls)
-        return out
+        if cls == "internal":
+            return self.internal_unique(ctx)[:, p["u_inv"]]
+        if cls == "disc":
+            ci = p["chamber"]
+            nu, k, Pr, beta = ctx.oil_nu[ci], ctx.oil_k[ci], ctx.oil_Pr[ci], ctx.oil_beta[ci]
+            D = p["D"]
+            Re = p["vfac"] * av * D / nu
+            if ctx.correlations == "regime":  # a laminar stagnation-flow branch below Sparrow-Geiger's range
+                Nu_f = cr.nusselt_disc_regime(Re, Pr, check=False)
+            else:
+                Nu_f = cr.nusselt_disc_in_uniform_stream(Re, Pr, check=False)
+            dT = T[p["wall"]] - T[p["fluid"]]
+            L = D / 4
+            Ra = G_EARTH * beta * np.abs(dT) * L**3 / nu**2 * Pr
+            Nu_free = _free_plate(Ra, p["up"], dT > 0)
+            return np.broadcast_to(hs["disc"] * np.maximum(Nu_f * k / D, Nu_free * k / L), (K, len(idx)))
+        if cls == "free_air":
+            Tw, Tf, nu, k, Pr = self._air(ctx, p)
+            L = p["L"]
+            Ra = G_EARTH / Tf * np.abs(Tw - ctx.T_amb) * L**3 / nu**2 * Pr
+            Nu = _free_plate(Ra, p["up"], Tw > ctx.T_amb)
+            return np.broadcast_to(hs["free"] * (Nu * k / L), (K, len(idx)))
+        if cls == "free_gas":
+            Tw = T[p["wall"]]
+            Tg = ctx.T_gas
+            nu, k, Pr = ctx.gas_nu, ctx.gas_k, ctx.gas_Pr
+            L = p["L"]
+            Ra = G_EARTH / Tg * np.abs(Tw - Tg) * L**3 / nu**2 * Pr
+            Nu = _free_plate(Ra, p["up"], Tw > Tg)
+            return np.broadcast_to(hs["free"] * Nu * k / L, (K, len(idx)))
+        if cls == "tube_ext":
+            Tw, Tf, nu, k, Pr = self._air(ctx, p)
+            L, D = p["L"], p["D"]
+            Re_L = av * L / nu
+            h_ax = ctx.C_ext * Re_L ** ctx.m_ext * Pr ** (1 / 3) * k / L
+            h = h_ax
+            if ctx.fan > 0:
+                h_fan = cr.nusselt_cylinder_churchill_bernstein(ctx.fan * D / nu, Pr, check=False) * k / D
+                h = np.maximum(h, h_fan)
+            Ra = G_EARTH / Tf * np.abs(Tw - ctx.T_amb) * L**3 / nu**2 * Pr
+            Ra = np.maximum(Ra, 1e-6)
+            h_free = cr.nusselt_vertical_cylinder_popiel_churchill(Ra, Pr, L, D, check=False) * k / L
+            return np.broadcast_to(hs["external"] * np.maximum(h, h_free), (K, len(idx)))
+        if cls == "rod_ext":
+            Tw, Tf, nu, k, Pr = self._air(ctx, p)
+            L, D = p["L"], p["D"]
+            Ra = np.maximum(G_EARTH / Tf * np.abs(Tw - ctx.T_amb) * L**3 / nu**2 * Pr, 1e-6)
+            h = cr.nusselt_vertical_cylinder_popiel_churchill(Ra, Pr, L, D, check=False) * k / L
+            if ctx.fan > 0:
+                h = np.maximum(h, cr.nusselt_cylinder_churchill_bernstein(ctx.fan * D / nu, Pr, check=False) * k / D)
+            return np.broadcast_to(hs["free"] * h, (K, len(idx)))
+        if cls == "gap":
+            Tw = T[p["wall"]]
+            Tg = ctx.T_gas
+            k = ctx.gas_k
+            Lc = p["Lc"]
+            if ctx.gap_model == "raithby_hollands":
+                Ra_L = G_EARTH / Tg * np.abs(Tw - Tg) * 2 * Lc**3 / ctx.gas_nu**2 * ctx.gas_Pr
+                ratio = cr.conductivity_ratio_concentric_annulus_raithby_hollands(
+                    np.maximum(Ra_L, 1e-9), ctx.gas_Pr, p["D_i"], p["D_o"], check=False)
+            else:  # pure conduction across the narrow gap (docs/data.md §1.7: Ra_c* ~ 35-174, Nu ~ 1)
+                ratio = 1.0
+            return np.broadcast_to(hs["gas_gap"] * 2 * k * ratio / (p["D"] * p["lnr"]), (K, len(idx)))
+        raise ValueError(cls)  # pragma: no cover - guarded by add()

@@ -84,6 +84,7 @@ class DamperSignal:
             scale[k] = float(v)
         self.scale = scale
         self._power_rule(cfg)
+        self._averager = None
 
     def _power_rule(self, cfg):
         c = self.c
@@ -145,13 +146,18 @@ class DamperSignal:
     def time_part(self, t):
         """The time-only part (x, v, the moving overlaps, a prescribed force) at times ``t``: computed once per sample
         grid by the engine's cache (:class:`fvthermal.network.SignalGroup` ``time_part``/``combine``)."""
+        x, v, F_given = self.kinematics(t)
+        ov = self.overlaps_rows(x, self.var) if len(self.var) else np.zeros((x.shape[0], 0))
+        return (np.ndim(t) == 0, x, v, ov, F_given)
+
+    def kinematics(self, t):
+        """Extension x, speed v (K, 1) and the prescribed force (or None) at times ``t``."""
         ta = np.atleast_1d(np.asarray(t, dtype=float))
         ex = self.c.ex
         x = np.asarray(ex.x(ta), dtype=float).reshape(-1, 1)
         v = np.asarray(ex.v(ta), dtype=float).reshape(-1, 1)
-        ov = self.overlaps_rows(x, self.var) if len(self.var) else np.zeros((ta.size, 0))
         F_given = np.asarray(ex.force(ta), dtype=float).reshape(v.shape) if getattr(ex, "has_force", False) else None
-        return (np.ndim(t) == 0, x, v, ov, F_given)
+        return x, v, F_given
 
     def context(self, K, v, T):
         """What the convection classes read at temperatures ``T`` and speeds ``v`` (K, 1): properties, constants."""
@@ -185,31 +191,42 @@ class DamperSignal:
         if len(self.var):
             out[:, self.off_A + self.var] = ov
         T = np.asarray(T, dtype=float)
-        oil = c.oil
+        delta = self.delta(x, T)
+        if len(self.var_T):
+            out[:, self.off_A + self.var_T] = self.overlaps_rows(x, self.var_T, delta)
+        nc = len(c.conv)
+        if nc:
+            out[:, self.off_h:self.off_h + nc] = c.classes.h(self.context(K, v, T))
+        out[:, self.off_mdot:] = self.tail(x, v, F_given, T, delta)
+        return out[0] if scalar else out
+
+    def delta(self, x, T):
+        """The free-surface excursion of the expanding oil at extensions ``x`` (0 without thermal expansion)."""
+        return self.expansion_shift(x, T[self.idx_ch]) if self.c.expansion is not None else 0.0
+
+    def tail(self, x, v, F_given, T, delta):
+        """The entries after the areas, ``[mdot | sources | gas V, dV/dt | mass moved]``, at extensions ``x`` and speeds
+        ``v`` (K, 1): what does not grow with the subdivision, (K, size - off_mdot)."""
+        c, oil = self.c, self.c.oil
+        K = x.shape[0]
+        out = np.empty((K, self.size - self.off_mdot))
+        o_src, o_gas, o_tr = (self.off_src - self.off_mdot, self.off_gas - self.off_mdot, self.off_tr - self.off_mdot)
         Tch = T[self.idx_ch]
-        delta = 0.0
-        if c.expansion is not None:
-            delta = self.expansion_shift(x, Tch)
-            if len(self.var_T):
-                out[:, self.off_A + self.var_T] = self.overlaps_rows(x, self.var_T, delta)
-        ctx = self.context(K, v, T)
         if c.gas is not None:
             species, R, cv, m_gas = c.gas_props
             Tg = T[self.idx_gas]
-        nc = len(c.conv)
-        if nc:
-            out[:, self.off_h:self.off_h + nc] = c.classes.h(ctx)
         ns = len(self.rates)
         if ns:
             if self.stream_density == "mean":
                 rho = float(oil.density(float(np.mean(Tch)), check=False))
             else:
                 rho = oil.density(np.where(v >= 0, Tch[self.up], Tch[self.down]), check=False)
-            out[:, self.off_mdot:self.off_mdot + ns] = rho * self.rates * v
+            out[:, :ns] = rho * self.rates * v
             # its antiderivative, so that a step moves exactly the mass the kinematics move (docs/model.md §4)
-            out[:, self.off_tr:self.off_tr + ns] = rho * self.rates * (x - c.x0)
+            out[:, o_tr:o_tr + ns] = rho * self.rates * (x - c.x0)
         nl = len(self.idx_ch)
         q = np.zeros((K, nl))
+        out[:, o_src + nl:o_gas] = 0.0
         if self.has_power:
             reb = v >= 0
             if F_given is not None:
@@ -227,15 +244,14 @@ class DamperSignal:
             q = np.where(reb, self.coef[0], self.coef[1]) * P
             if self.kin is not None:
                 ik, Kk, r_o = self.kin
-                ek = Kk * np.abs(out[:, [self.off_mdot + ik]]) * 0.5 * (r_o * v) ** 2
+                ek = Kk * np.abs(out[:, [ik]]) * 0.5 * (r_o * v) ** 2
                 u, d = self.up[ik], self.down[ik]
                 q[:, [u]] += np.where(reb, -ek, ek)
                 q[:, [d]] += np.where(reb, ek, -ek)
             if fr:
                 pf = fr * np.abs(v[:, 0]) * (np.abs(v[:, 0]) > 0) / len(c.friction_targets)
-                for j in range(len(c.friction_targets)):
-                    out[:, self.off_src + nl + j] = pf
-        out[:, self.off_src:self.off_src + nl] = q
+                out[:, o_src + nl:o_gas] = pf[:, None]
+        out[:, o_src:o_src + nl] = q
         if c.gas is not None:
             V_gas = c.gas.volume(x[:, 0])
             if c.expansion is not None and c.expansion["gas"] == c.gas.name:
@@ -243,9 +259,18 @@ class DamperSignal:
                 if np.any(V_gas <= 0):
                     raise ConfigError(f"oil.thermal_expansion: the expanding oil fills the gas space {c.gas.name!r} "
                                       f"(oil temperatures {np.round(Tch - 273.15, 1).tolist()} °C)")
-            out[:, self.off_gas] = V_gas
-            out[:, self.off_gas + 1] = c.gas.dV_dx * v[:, 0]
-        return out[0] if scalar else out
+            out[:, o_gas] = V_gas
+            out[:, o_gas + 1] = c.gas.dV_dx * v[:, 0]
+        return out
+
+    def averager(self, ts, T, weights, pairs, columns):
+        """Period means for the engine (:class:`fvthermal.network.SignalGroup` ``averager``): overlaps averaged
+        analytically against each shared h(t) (:mod:`fvthermal.damper.averaging`)."""
+        if self._averager is None:
+            from .averaging import OverlapAverager
+
+            self._averager = OverlapAverager(self)
+        return self._averager(ts, T, weights, pairs, columns)
 
 
 class _Ctx:
