@@ -68,8 +68,8 @@ class GroupMeans:
         self.transferred_ok = not sys_._adv_m.calls and all(id(g) in gid for g, _, _ in sys_._adv_m.groups)
         self.V = self._columns(sys_._gasV, gid)
         self.Vd = self._columns(sys_._gasVd, gid)
-        self.pairs = [np.array(p, dtype=np.int64).reshape(-1, 2) for p in self._pairs]
-        self.columns = [np.array(c, dtype=np.int64) for c in self._cols]
+        self.pairs = [np.concatenate(p).reshape(-1, 2) if p else np.zeros((0, 2), np.int64) for p in self._pairs]
+        self.columns = [np.concatenate(c) if c else np.zeros(0, np.int64) for c in self._cols]
         self.ok = True
 
     @staticmethod
@@ -83,8 +83,9 @@ class GroupMeans:
         return g_of, i_of
 
     def _request(self, store, g, keys):
-        start = len(store[g])
-        store[g].extend(keys)
+        """Append ``keys`` (an int array: (n, 2) pairs or (n,) columns) to group ``g``'s requests; their slots."""
+        start = sum(len(k) for k in store[g])
+        store[g].append(np.asarray(keys, dtype=np.int64))
         return np.arange(start, start + len(keys))
 
     def _plain(self, arr, gid):
@@ -94,7 +95,8 @@ class GroupMeans:
         for g in np.unique(g_of[g_of >= 0]):
             pos = np.flatnonzero(g_of == g)
             f.const[pos] = 1.0
-            f.pos[int(g)] = (pos, self._request(self._pairs, int(g), [(int(i), -1) for i in i_of[pos]]))
+            keys = np.stack([i_of[pos], np.full(len(pos), -1)], axis=1)
+            f.pos[int(g)] = (pos, self._request(self._pairs, int(g), keys))
         return f
 
     def _product(self, a, b, gid):
@@ -110,7 +112,7 @@ class GroupMeans:
             pos = np.flatnonzero(g_any == g)
             i = np.where(ga[pos] >= 0, ia[pos], ib[pos])
             j = np.where((ga[pos] >= 0) & (gb[pos] >= 0), ib[pos], -1)
-            f.pos[int(g)] = (pos, self._request(self._pairs, int(g), list(zip(i.tolist(), j.tolist()))))
+            f.pos[int(g)] = (pos, self._request(self._pairs, int(g), np.stack([i, j], axis=1)))
         return f
 
     def _columns(self, arr, gid):
@@ -119,7 +121,7 @@ class GroupMeans:
         g_of, i_of = self._sources(arr, gid)
         for g in np.unique(g_of[g_of >= 0]):
             pos = np.flatnonzero(g_of == g)
-            f.pos[int(g)] = (pos, self._request(self._cols, int(g), i_of[pos].tolist()))
+            f.pos[int(g)] = (pos, self._request(self._cols, int(g), i_of[pos]))
         return f
 
     def samples(self, arr, ts, T):
