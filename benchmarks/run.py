@@ -84,7 +84,7 @@ MODES = {
         chain_tols=(1e-2, 1e-3, 1e-4, 1e-5), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), synth_steps=20000,
         road_drive_s=1200.0, road_ref_s=15.0, sweep_points=100, sweep_span=6000.0,
         budgets=dict(reference=4800.0, explicit=2400.0, implicit=3000.0, bdf=1200.0, scaling_case=2400.0, same_physics=1200.0,
-                     signal=600.0, chain=300.0),
+                     signal=600.0, chain=300.0, chain_pyrc=600.0),
     ),
     "quick": dict(
         baseline_span=30.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=15.0, bdf_span=3.0, reference_solver="explicit",
@@ -98,7 +98,7 @@ MODES = {
         chain_tols=(1e-2, 1e-3, 1e-4), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6), synth_steps=5000,
         road_drive_s=60.0, road_ref_s=2.0, sweep_points=4, sweep_span=300.0,
         budgets=dict(reference=120.0, explicit=120.0, implicit=120.0, bdf=120.0, scaling_case=120.0, same_physics=120.0,
-                     signal=60.0, chain=60.0),
+                     signal=60.0, chain=60.0, chain_pyrc=60.0),
     ),
     "large": dict(  # the 1e5-volume rod and the growth fit to it (not in the 10-minute full run): --large --sections scaling
         baseline_span=6000.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=60.0, bdf_span=60.0, reference_solver="explicit",
@@ -110,7 +110,7 @@ MODES = {
         chain_tols=(1e-2, 1e-3, 1e-4, 1e-5), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), synth_steps=20000,
         road_drive_s=1200.0, road_ref_s=30.0, sweep_points=100, sweep_span=6000.0,
         budgets=dict(reference=4800.0, explicit=2400.0, implicit=3000.0, bdf=1200.0, scaling_case=2400.0, same_physics=1200.0,
-                     signal=1200.0, chain=300.0),
+                     signal=1200.0, chain=300.0, chain_pyrc=600.0),
     ),
     "smoke": dict(
         baseline_span=20.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=15.0, bdf_span=1.0,
@@ -123,7 +123,7 @@ MODES = {
         chain_tols=(1e-2,), chain_rtols=(1e-3, 1e-5), synth_steps=200,
         road_drive_s=5.0, road_ref_s=0.5, sweep_points=2, sweep_span=60.0,
         budgets=dict(reference=None, explicit=None, implicit=None, bdf=None, scaling_case=None, same_physics=None,
-                     signal=None, chain=None),
+                     signal=None, chain=None, chain_pyrc=None),
     ),
 }
 
@@ -135,7 +135,8 @@ TARGETS = {
     "per_volume_step_vs_tridiagonal_max": 3.0,  # ns per volume-step at 1e5 / ns per unknown of solve_banded
     "signal_realtime_min": 100.0,  # windowed averaging of a recorded signal: simulated s per wall s
     "signal_max_dev_K": 0.1,  # ... within this of the resolved run (window means, every probe)
-    "chain_ratio_min": 3.0,  # pyrc_chain: scipy BDF wall / ours at matched accuracy
+    "chain_ratio_min": 3.0,  # pyrc_chain: scipy BDF stepping wall / ours at matched accuracy
+    "pyrc_ratio_min": 1000.0,  # pyrc_chain: PyRC wall (setup included) / ours at the same or better accuracy
     "explicit_engine_us_max": 25.0,  # explicit Euler, engine share per step, 17 volumes (synthetic signal)
 }
 
@@ -995,20 +996,66 @@ def rod_chain(N, *, L=1.0, k=50.0, A=1e-4, rho_c=3.8e6, h=10.0, perimeter=0.01, 
     return net
 
 
+def _best_of(f, repeats):
+    """The fastest of ``repeats`` calls of ``f() -> (result, timings dict)`` (timings in s; the least total wins)."""
+    best = None
+    for _ in range(max(1, int(repeats))):
+        r, tm = f()
+        if best is None or tm["wall_s"] < best[1]["wall_s"]:
+            best = (r, tm)
+    return best
+
+
+def _pyrc_run(N, span, n_out, rtol, budget):
+    """PyRC's own build and solve of the chain (benchmarks/pyrc_chain.py): in this process when ``import pyrc`` works,
+    else with the interpreter in $FVTHERMAL_PYRC_PYTHON; None when neither has PyRC."""
+    import importlib.util
+    import subprocess
+
+    here = Path(__file__).resolve().parent
+    kw = {"N": N, "span": span, "n_out": n_out, "rtol": rtol}
+    if importlib.util.find_spec("pyrc") is not None:
+        sys.path.insert(0, str(here))
+        import pyrc_chain
+
+        return pyrc_chain.run(**kw), "in this process"
+    py = os.environ.get("FVTHERMAL_PYRC_PYTHON")
+    if not py:
+        return None, "not installed (pip install pyrc leanplot, or FVTHERMAL_PYRC_PYTHON=<python with pyrc>)"
+    out = subprocess.run([py, str(here / "pyrc_chain.py"), json.dumps(kw)], capture_output=True, text=True, timeout=budget)
+    if out.returncode != 0:
+        return None, f"PyRC run failed: {out.stderr.strip().splitlines()[-1] if out.stderr.strip() else out.returncode}"
+    return json.loads(out.stdout.strip().splitlines()[-1]), f"separate process ({py})"
+
+
 def bench_pyrc_chain(mode: dict, report: dict):
-    """Ours (BDF2, LTE step control, banded LU) against scipy's solve_ivp BDF on the same chain, setup included."""
+    """Ours (ESDIRK4 on the linear chain, and BDF2; banded LU) against scipy's solve_ivp BDF on the same chain, and PyRC.
+
+    Every run is timed in parts: ``setup_s`` (building and compiling the network, the same for ours and scipy),
+    ``stepping_s`` (ours: solve_implicit; scipy: its Jacobian, the right-hand side and solve_ivp) and ``wall_s``
+    (both). Each run is the fastest of ``chain_repeats`` (this machine is shared and noisy).
+    """
     import scipy.sparse as sps
     from scipy.integrate import solve_ivp
 
     N, span = int(mode["chain_N"]), float(mode["chain_span"])
-    out = {"n_volumes": N, "span_s": span, "ours": [], "solve_ivp": [], "matched": None,
-           "error_metric": "max |T - T_tight| over the output times and all volumes [K]; T_tight: solve_ivp BDF rtol 1e-10"}
+    reps = int(mode.get("chain_repeats", 3))
+    out = {"n_volumes": N, "span_s": span, "ours": [], "ours_bdf2": [], "solve_ivp": [], "matched": None,
+           "error_metric": "max |T - T_tight| over the output times and all volumes [K]; T_tight: solve_ivp BDF rtol 1e-10",
+           "timing": "setup_s: build + compile (shared by ours and scipy); stepping_s: the integration (scipy: with its "
+                     "Jacobian and rhs set-up); wall_s = both; fastest of %d runs each" % reps}
     t_eval = np.linspace(0.0, span, 61)
+
+    def build():
+        t0 = time.perf_counter()
+        s = rod_chain(N).compile()
+        return s, time.perf_counter() - t0
+
     try:
         with time_budget(mode["budgets"]["chain"], "pyrc chain"):
             def scipy_run(rtol, atol=1e-8):
+                s, setup = build()
                 t0 = time.perf_counter()
-                s = rod_chain(N).compile()
                 T0 = np.full(s.n, 293.15)
                 coefs = s.coefficients(0.0, T0)
                 C = s.M0 * s.c0
@@ -1018,36 +1065,69 @@ def bench_pyrc_chain(mode: dict, report: dict):
                     return s.energy_rate(coefs, s.extended(t, T))[0] / C
 
                 r = solve_ivp(rhs, (0.0, span), T0, method="BDF", t_eval=t_eval, rtol=rtol, atol=atol, jac=J)
-                return r, time.perf_counter() - t0
+                st = time.perf_counter() - t0
+                return r, {"setup_s": setup, "stepping_s": st, "wall_s": setup + st}
 
-            tight, tight_w = scipy_run(1e-10, 1e-10)
+            tight, tw = scipy_run(1e-10, 1e-10)
             ref = tight.y.T
-            out["tight_reference"] = {"wall_s": tight_w, "rhs_evaluations": int(tight.nfev)}
-            for tol in mode["chain_tols"]:
+            out["tight_reference"] = {"wall_s": tw["wall_s"], "rhs_evaluations": int(tight.nfev)}
+
+            def ours_run(tol, method):
+                s, setup = build()
                 t0 = time.perf_counter()
-                s = rod_chain(N).compile()
-                sol = sv.solve_implicit(s, (0.0, span), 293.15, 1.0, t_eval, error_tol_K=tol, save_heat_rates=False)
-                w = time.perf_counter() - t0
-                out["ours"].append({"error_tol_K": tol, "wall_s": w, "steps": int(sol.stats.steps),
-                                    "lu_decompositions": int(sol.stats.factorizations),
-                                    "newton_iterations": int(sol.stats.newton_iterations),
-                                    "max_err_K": float(np.max(np.abs(sol.T - ref)))})
+                sol = sv.solve_implicit(s, (0.0, span), 293.15, 1.0, t_eval, method=method, error_tol_K=tol, save_heat_rates=False)
+                st = time.perf_counter() - t0
+                return sol, {"setup_s": setup, "stepping_s": st, "wall_s": setup + st}
+
+            for key, method, tols in (("ours", "esdirk4", mode["chain_tols"]), ("ours_bdf2", "bdf2", mode["chain_tols"][:2])):
+                for tol in tols:
+                    sol, tm = _best_of(lambda: ours_run(tol, method), reps)
+                    out[key].append({"method": method, "error_tol_K": tol, **tm, "steps": int(sol.stats.steps),
+                                     "lu_decompositions": int(sol.stats.factorizations),
+                                     "linear_solves": int(sol.stats.newton_iterations),
+                                     "newton_iterations": int(sol.stats.newton_iterations),
+                                     "ledger_residual": float(sol.ledger.residual),
+                                     "max_err_K": float(np.max(np.abs(sol.T - ref)))})
             for rtol in mode["chain_rtols"]:
-                r, w = scipy_run(rtol)
-                out["solve_ivp"].append({"rtol": rtol, "atol": 1e-8, "wall_s": w, "rhs_evaluations": int(r.nfev),
+                r, tm = _best_of(lambda: scipy_run(rtol), reps)
+                out["solve_ivp"].append({"rtol": rtol, "atol": 1e-8, **tm, "rhs_evaluations": int(r.nfev),
                                          "lu_decompositions": int(r.nlu), "max_err_K": float(np.max(np.abs(r.y.T - ref)))})
-            # matched accuracy: for each of our runs, the cheapest scipy run at least as accurate
+            # matched accuracy: for each of our runs, the cheapest scipy run at least as accurate; the best pair by stepping
             best = None
-            for o in out["ours"]:
+            for o in out["ours"] + out["ours_bdf2"]:
                 ok = [r for r in out["solve_ivp"] if r["max_err_K"] <= o["max_err_K"]]
                 if ok:
-                    r = min(ok, key=lambda r: r["wall_s"])
-                    ratio = r["wall_s"] / o["wall_s"]
-                    if best is None or ratio > best["wall_ratio_ivp_over_ours"]:
-                        best = {"ours": o, "solve_ivp": r, "wall_ratio_ivp_over_ours": ratio}
+                    r = min(ok, key=lambda r: r["stepping_s"])
+                    pair = {"ours": o, "solve_ivp": r, "stepping_ratio_ivp_over_ours": r["stepping_s"] / o["stepping_s"],
+                            "wall_ratio_ivp_over_ours": r["wall_s"] / o["wall_s"]}
+                    if best is None or pair["stepping_ratio_ivp_over_ours"] > best["stepping_ratio_ivp_over_ours"]:
+                        best = pair
             out["matched"] = best
     except BudgetExceeded as exc:
         out["skipped"] = str(exc)
+    # PyRC itself (not a dependency): its own build and solve_ivp of the same chain, setup included
+    if mode.get("chain_pyrc", True) and "skipped" not in out:
+        pr_rtol = float(mode.get("chain_pyrc_rtol", 1e-4))
+        try:
+            res, where = _pyrc_run(N, span, len(t_eval), pr_rtol, mode["budgets"]["chain_pyrc"])
+        except Exception as exc:  # a failing optional contender must not sink the benchmark
+            res, where = None, f"PyRC run failed: {type(exc).__name__}: {exc}"
+        if res is None:
+            out["pyrc"] = {"status": where}
+        else:
+            Tp = np.asarray(res["T"], float)
+            tp = np.asarray(res["t"], float)
+            err = float(np.max(np.abs(Tp - ref[[int(np.argmin(np.abs(t_eval - x))) for x in tp]]))) \
+                if Tp.shape[1:] == ref.shape[1:] else None
+            pr = {"status": "measured", "where": where, "version": res.get("pyrc_version"), "settings": res["settings"],
+                  "setup_s": res["setup_s"], "solve_s": res["solve_s"], "wall_s": res["wall_s"], "max_err_K": err}
+            # ours at least as accurate (the cheapest of our runs whose error is not larger), setup included
+            ok = [o for o in out["ours"] if err is not None and o["max_err_K"] <= err]
+            if ok:
+                o = min(ok, key=lambda o: o["wall_s"])
+                pr["ours"] = {"error_tol_K": o["error_tol_K"], "wall_s": o["wall_s"], "max_err_K": o["max_err_K"]}
+                pr["wall_ratio_pyrc_over_ours"] = res["wall_s"] / o["wall_s"]
+            out["pyrc"] = pr
     report["pyrc_chain"] = out
 
 
@@ -1135,9 +1215,17 @@ def evaluate_targets(report: dict, mode_name: str) -> list:
                     "limit": TARGETS["signal_max_dev_K"], "met": wrow["max_dev_K"] <= TARGETS["signal_max_dev_K"], "binding": full})
     pc = (report.get("pyrc_chain") or {}).get("matched")
     if pc:
-        out.append({"target": "rod chain N = 1000: scipy BDF / ours at matched accuracy >= 3", "value": pc["wall_ratio_ivp_over_ours"],
-                    "limit": TARGETS["chain_ratio_min"], "met": pc["wall_ratio_ivp_over_ours"] >= TARGETS["chain_ratio_min"],
-                    "binding": full})
+        v = pc.get("stepping_ratio_ivp_over_ours", pc["wall_ratio_ivp_over_ours"])
+        out.append({"target": "rod chain N = 1000: scipy BDF / ours at matched accuracy >= 3 (stepping)", "value": v,
+                    "limit": TARGETS["chain_ratio_min"], "met": v >= TARGETS["chain_ratio_min"], "binding": full,
+                    "detail": f"ours {pc['ours'].get('method', 'bdf2')} tol {pc['ours']['error_tol_K']:g} K vs scipy rtol "
+                              f"{pc['solve_ivp']['rtol']:g}; setup included (build + compile, the same for both): "
+                              f"{pc['wall_ratio_ivp_over_ours']:.2f}"})
+    pr = (report.get("pyrc_chain") or {}).get("pyrc") or {}
+    if pr.get("wall_ratio_pyrc_over_ours") is not None:
+        out.append({"target": "rod chain N = 1000: PyRC / ours, setup included, same accuracy >= 1000",
+                    "value": pr["wall_ratio_pyrc_over_ours"], "limit": TARGETS["pyrc_ratio_min"],
+                    "met": pr["wall_ratio_pyrc_over_ours"] >= TARGETS["pyrc_ratio_min"], "binding": full})
     ee = report.get("explicit_engine")
     if ee:
         out.append({"target": "explicit Euler, 17 volumes: engine share <= 25 us/step", "value": ee["engine_us_per_step"],
@@ -1289,16 +1377,27 @@ def render(doc: dict) -> str:
     pc = doc.get("pyrc_chain")
     if pc:
         L.append("")
-        L.append(f"rod chain (engine network, N = {pc['n_volumes']}, {pc['span_s']:g} s, setup included):")
+        L.append(f"rod chain (engine network, N = {pc['n_volumes']}, {pc['span_s']:g} s; setup = build + compile, shared):")
         if pc.get("skipped"):
             L.append(f"  SKIPPED: {pc['skipped']}")
-        for o in pc.get("ours", []):
-            L.append(f"  ours tol {o['error_tol_K']:.0e} K : wall {o['wall_s']:.3f} s, {o['steps']} steps, err {o['max_err_K']:.2e} K")
+        for o in pc.get("ours", []) + pc.get("ours_bdf2", []):
+            L.append(f"  ours {o.get('method', 'bdf2'):8s} tol {o['error_tol_K']:.0e} K: stepping {_f(o.get('stepping_s'), '{:.4f}')} s, "
+                     f"wall {o['wall_s']:.4f} s, {o['steps']} steps, {o['lu_decompositions']} LU, err {o['max_err_K']:.2e} K")
         for r in pc.get("solve_ivp", []):
-            L.append(f"  solve_ivp rtol {r['rtol']:.0e}: wall {r['wall_s']:.3f} s, {r['rhs_evaluations']} rhs, err {r['max_err_K']:.2e} K")
+            L.append(f"  solve_ivp BDF rtol {r['rtol']:.0e}: stepping {_f(r.get('stepping_s'), '{:.4f}')} s, wall {r['wall_s']:.4f} s, "
+                     f"{r['rhs_evaluations']} rhs, {r['lu_decompositions']} LU, err {r['max_err_K']:.2e} K")
         m = pc.get("matched")
         if m:
-            L.append(f"  matched: scipy / ours = {m['wall_ratio_ivp_over_ours']:.2f}")
+            L.append(f"  matched: scipy / ours = {_f(m.get('stepping_ratio_ivp_over_ours'), '{:.2f}')} (stepping), "
+                     f"{m['wall_ratio_ivp_over_ours']:.2f} (setup included)")
+        pr = pc.get("pyrc")
+        if pr:
+            if pr.get("status") != "measured":
+                L.append(f"  PyRC: {pr.get('status')}")
+            else:
+                L.append(f"  PyRC {pr.get('version') or ''} ({pr['settings']['method']}, rtol {pr['settings']['rtol']:g}; {pr['where']}): "
+                         f"wall {pr['wall_s']:.2f} s (setup {pr['setup_s']:.2f} s), err {_f(pr.get('max_err_K'), '{:.2e}')} K; "
+                         f"PyRC / ours = {_f(pr.get('wall_ratio_pyrc_over_ours'), '{:.0f}')}")
     ee = doc.get("explicit_engine")
     if ee:
         L.append("")

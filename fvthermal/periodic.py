@@ -307,6 +307,7 @@ def solve_periodic_averaged(
     samples: int = 1024,
     dt: float | None = None,
     max_dT: float = 2.0,
+    error_tol_K: float | None = None,
     dt_max: float | None = None,
     reaverage_dT: float = 0.25,
     reaverage_rtol: float | None = None,
@@ -319,7 +320,9 @@ def solve_periodic_averaged(
 
     ``dt`` is the first step (default: one period); the step then adapts so
     that no period-mean temperature changes by more than ``max_dT`` [K] per
-    step, up to ``dt_max`` (default: a tenth of the span).
+    step, up to ``dt_max`` (default: a tenth of the span); with
+    ``error_tol_K`` [K] the step is also bounded by BDF2's local-error
+    estimate (:func:`~fvthermal.solvers.solve_implicit`).
 
     The averages are recomputed when a temperature has moved by more than
     ``reaverage_dT`` [K] since the last average. With ``reaverage_rtol`` (e.g.
@@ -342,7 +345,7 @@ def solve_periodic_averaged(
     avg.seed(T, first)
     sol = solve_implicit(
         system, (t0, t1), T, dt or period, t_eval, method=method, coefficients="lagged", max_dT=max_dT,
-        dt_max=dt_max or (t1 - t0) / 10, save_heat_rates=save_heat_rates, progress=progress,
+        error_tol_K=error_tol_K, dt_max=dt_max or (t1 - t0) / 10, save_heat_rates=save_heat_rates, progress=progress,
         name="periodic-averaged", _coef_fn=avg, _masses=Mbar,
     )
     sol.stats.wall_s = time.perf_counter() - wall0

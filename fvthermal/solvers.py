@@ -6,7 +6,11 @@
   system, coefficients lagged (evaluated at the new time with the old
   temperatures) or Newton-iterated; modified Newton reuses the sparse LU
   factorisation while it still converges fast, and refactors only when the
-  matrix has moved; step control by the largest temperature change per step.
+  matrix has moved; step control by the largest temperature change per step
+  or by a local-error estimate (``error_tol_K``); ``method="esdirk4"``: the
+  fourth-order ESDIRK of :mod:`fvthermal.esdirk` for linear networks with
+  static coefficients. Chains (tridiagonal Jacobians) are factorised by
+  LAPACK's tridiagonal LU (LDL^T when symmetric positive definite).
 * :func:`solve_steady` — sparse Newton on ``dE/dt = 0`` for time-independent loads.
 * :func:`solve_ivp_reference` — :func:`scipy.integrate.solve_ivp` (BDF/Radau)
   with the sparse Jacobian pattern, an independent cross-check.
@@ -27,6 +31,7 @@ from typing import Callable, Literal
 import numpy as np
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
+from scipy.linalg import lapack
 
 from .compiled import CompiledNetwork
 from .errors import SolverError
@@ -51,6 +56,8 @@ class LinearSolver:
         self.lu = None
         self.factorizations = 0
         self._dense = None
+        self._band = None
+        self._tri = None
 
     def factor(self, A: sps.csc_matrix):
         self.factorizations += 1
@@ -76,11 +83,27 @@ class LinearSolver:
         n = system.n
         kl, ku = system.band
         if n > 64 and kl + ku <= 8:
-            from scipy.linalg import lapack
-
             self.factorizations += 1
             ab = np.zeros((2 * kl + ku + 1, n))
             ab.flat[system._band_flat] = data
+            self._tri = None
+            if kl == 1 and ku == 1:
+                # tridiagonal (a chain): LAPACK's tridiagonal LU (gttrf), or LDL^T (pttrf) when the matrix is symmetric
+                # and positive definite (conduction and convection only): several times cheaper solves than gbtrs
+                du, d, dl = ab[1, 1:], ab[2], ab[3, :-1]
+                if np.array_equal(du, dl):
+                    dd, ee, info = lapack.dpttrf(d, dl)
+                    if info == 0:
+                        self._tri = ("pt", dd, ee)
+                if self._tri is None:
+                    dl2, d2, du2, du22, ipiv, info = lapack.dgttrf(dl, d, du)
+                    if info != 0:
+                        raise SolverError(f"tridiagonal LU failed (info = {info}): the system matrix is singular")
+                    self._tri = ("gt", dl2, d2, du2, du22, ipiv)
+                self._band = True
+                self._dense = None
+                self.lu = None
+                return
             lu, piv, info = lapack.dgbtrf(ab, kl, ku)
             if info != 0:
                 raise SolverError(f"banded LU failed (info = {info}): the system matrix is singular")
@@ -93,8 +116,11 @@ class LinearSolver:
 
     def solve(self, b):
         if getattr(self, "_band", None) is not None:
-            from scipy.linalg import lapack
-
+            tri = self._tri
+            if tri is not None:
+                if tri[0] == "pt":
+                    return lapack.dpttrs(tri[1], tri[2], b)[0]
+                return lapack.dgttrs(*tri[1:], b)[0]
             lu, piv, kl, ku = self._band
             x, info = lapack.dgbtrs(lu, kl, ku, b, piv)
             return x
@@ -132,7 +158,7 @@ def solve_implicit(
     dt: float,
     t_eval=None,
     *,
-    method: Literal["backward_euler", "bdf2"] = "bdf2",
+    method: Literal["backward_euler", "bdf2", "esdirk4"] = "bdf2",
     coefficients: Literal["lagged", "newton"] = "lagged",
     max_dT: float | None = None,
     error_tol_K: float | None = None,
@@ -188,8 +214,18 @@ def solve_implicit(
     liquid masses equal ``M0 + D m(t)`` to round-off at any step (issue 11).
     """
     system = _as_system(system)
-    if method not in ("backward_euler", "bdf2"):
-        raise SolverError(f"implicit: method={method!r}, allowed: 'backward_euler', 'bdf2'")
+    if method not in ("backward_euler", "bdf2", "esdirk4"):
+        raise SolverError(f"implicit: method={method!r}, allowed: 'backward_euler', 'bdf2', 'esdirk4'")
+    if method == "esdirk4":
+        if max_dT is not None or _coef_fn is not None or _coef_interval is not None or _masses is not None or _transfer is not None:
+            raise SolverError("implicit: method='esdirk4' takes error_tol_K (or a fixed dt) on the network's own static "
+                              "coefficients; max_dT and averaged coefficients need method='bdf2'")
+        if not (dt > 0 and np.isfinite(dt)):
+            raise SolverError(f"implicit: dt={dt!r} s, allowed: finite > 0")
+        from .esdirk import solve_linear_esdirk
+
+        return solve_linear_esdirk(system, t_span, T0, dt, t_eval, error_tol_K=error_tol_K, dt_min=dt_min, dt_max=dt_max,
+                                   save_heat_rates=save_heat_rates, progress=progress, name=name)
     if coefficients not in ("lagged", "newton"):
         raise SolverError(f"implicit: coefficients={coefficients!r}, allowed: 'lagged', 'newton'")
     t0, t1 = map(float, t_span)
@@ -209,6 +245,7 @@ def solve_implicit(
     fixed_mass = _masses is not None
     E0 = system.energy(M, T)
     t_eval = _default_t_eval((t0, t1)) if t_eval is None else np.asarray(t_eval, float)
+    adaptive = max_dT is not None or error_tol_K is not None
     rec = _Recorder(system, t_eval, save_heat_rates)
     stats = SolverStats(name or f"implicit-{method}")
     lus: dict = {}  # (h, beta, id(coefs)) -> LinearSolver, least recently used first
@@ -221,7 +258,6 @@ def solve_implicit(
     transfer_where = np.ones(len(system.a["advection"]), bool) if _transfer is not None else None
     m_cur = transfer(t0, T) if transfer is not None else None
     m_prev = None
-    adaptive = max_dT is not None or error_tol_K is not None
     ladder = dt if adaptive else None  # adaptive steps are dt * 2^(k/4)
     hist_T = []  # (t, T) of the last accepted states, for the error estimate's predictor
     coefs = coef_fn(t0, T) if _coef_interval is None else _coef_interval(t0, t0 + min(dt, t1 - t0), T)
@@ -241,6 +277,11 @@ def solve_implicit(
     exact_matrix = False
     if reuse_lu is None:
         reuse_lu = system.n > 200
+    # a network whose coefficients depend on neither t nor T: evaluated once, and the rates of the last converged
+    # state serve as the next step's first residual (same coefficients, same temperatures, same boundary values)
+    static_net = _coef_fn is None and _coef_interval is None and transfer is None and system.all_static
+    last_eval = None  # (coefs, boundary temperatures, dE, Q) of the last accepted state
+    hold = 0  # accepted steps since the step last changed (error control: keep h for p + 1 steps, as scipy's BDF)
     while t < t1 - 1e-12 * max(1.0, abs(t1)):
         if ladder is not None and h > 0:
             h = ladder * 2.0 ** (np.floor(4.0 * np.log2(h / ladder) + 1e-9) / 4.0)
@@ -262,7 +303,8 @@ def solve_implicit(
         bh = beta * h
         # lag the coefficients at the extrapolated temperature: keeps BDF2 second order (lagging at T^n makes it first order)
         T_lag = T + (h / h_prev) * (T - T_prev) if (method == "bdf2" and T_prev is not None) else T
-        coefs = coef_fn(tn, T_lag) if _coef_interval is None else _coef_interval(t, tn, T_lag)
+        if not (static_net and coefs.static):
+            coefs = coef_fn(tn, T_lag) if _coef_interval is None else _coef_interval(t, tn, T_lag)
         if transfer is not None:
             m_new = transfer(tn, T_lag)
             if method == "bdf2" and prev is not None:
@@ -270,8 +312,8 @@ def solve_implicit(
             else:
                 mdot_step = (m_new - m_cur) / bh
             coefs = system.with_mdot(coefs, mdot_step, where=transfer_where)
-        Mn = M if fixed_mass else histM + bh * system.mass_rate(coefs)
-        if np.any(Mn[system.liquid] <= 0):
+        Mn = M if (fixed_mass or not has_liquid) else histM + bh * system.mass_rate(coefs)
+        if has_liquid and np.any(Mn[system.liquid] <= 0):
             i = int(np.flatnonzero(system.liquid & (Mn <= 0))[0])
             raise SolverError(f"liquid {system.names[i]!r} would empty (mass {Mn[i]:.3g} kg) at t = {tn:.6g} s")
         bT = system.boundary_T(tn)
@@ -283,8 +325,11 @@ def solve_implicit(
             Tx = np.concatenate([Tk, bT]) if system.nb else Tk
             if coefficients == "newton" and it > 0:
                 coefs = coef_fn(tn, Tk)
-            dE, Q = system.energy_rate(coefs, Tx)
-            stats.rhs_evaluations += 1
+            if it == 0 and last_eval is not None and last_eval[0] is coefs and last_eval[1] is bT:
+                dE, Q = last_eval[2], last_eval[3]  # the rates of the state this step starts from, already evaluated
+            else:
+                dE, Q = system.energy_rate(coefs, Tx)
+                stats.rhs_evaluations += 1
             F = Mn * (system.c0 * (Tk - system.Tr) + 0.5 * system.c1 * (Tk - system.Tr) ** 2) - histE - bh * dE
             if it == 0:
                 # factors for this step size and these coefficients: reuse the cached ones when the matrix is the same
@@ -327,6 +372,7 @@ def solve_implicit(
                     coefs = coef_fn(tn, Tk)
                 dE, Q = system.energy_rate(coefs, Tx)
                 stats.rhs_evaluations += 1
+                conv_eval = (coefs, bT, dE, Q) if static_net else None
                 converged = True
                 break
         if not converged:
@@ -365,6 +411,7 @@ def solve_implicit(
         Lr = _ledger_rates(system, coefs, Q, Tk)
         new = _Hist(system.energy(Mn, Tk), Mn.copy(), histL + bh * Lr)
         prev, cur = cur, new
+        last_eval = conv_eval
         if transfer is not None:
             m_prev, m_cur = m_cur, m_new
         T_prev = T
@@ -382,12 +429,23 @@ def solve_implicit(
             grow = 2.0
             if max_dT is not None:
                 grow = min(grow, max(0.2, 0.9 * max_dT / max(dTmax, 1e-300)))
-            if error_tol_K is not None and err_ratio is not None:
+            if error_tol_K is not None:
                 p1 = 3 if method == "bdf2" else 2
-                grow = min(grow, max(0.2, 0.9 * max(err_ratio, 1e-12) ** (-1.0 / p1)))
+                if err_ratio is None:
+                    grow = 1.0  # no estimate yet (the first steps): keep the first step until there is one
+                else:
+                    grow = min(grow, max(0.2, 0.9 * max(err_ratio, 1e-12) ** (-1.0 / p1)))
+                hold += 1
+                # keep h (and its LU factors) for p + 1 steps after a change, and while the estimate asks for a
+                # change of less than about a quarter; shrink at once when it asks for more than a tenth less
+                if grow >= 0.9 and (hold < p1 or grow < 1.25):
+                    grow = 1.0
+            h_old = h
             h = min(dt_max, max(dt_min, h * grow))
             if method == "bdf2" and h_prev and h / h_prev > 2.0:
                 h = 2.0 * h_prev
+            if h != h_old:
+                hold = 0
         else:
             h = min(dt, 4.0 * h)  # back to the requested step after a retry
     _check_finite(system, T, t)
