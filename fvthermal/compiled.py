@@ -23,18 +23,7 @@ import numpy as np
 import scipy.sparse as sps
 
 from .errors import NetworkError, SolverError
-from .network import (
-    Advection,
-    Conduction,
-    Convection,
-    Gas,
-    Junction,
-    Liquid,
-    Radiation,
-    Signal,
-    Solid,
-    Source,
-)
+from .network import Gas, Junction, Liquid, Signal, Solid, Source
 from .symbolic import TEMPLATES
 
 __all__ = ["CompiledNetwork", "compile_network", "Coefs", "TimePartCache"]
@@ -232,7 +221,7 @@ class CompiledNetwork:
         spec_fields = {"conduction": ("G",), "convection": ("h", "area"), "radiation": ("exchange_factor", "area"),
                        "advection": ("mdot",)}
         self.path_names = {k: [p.name for p in by_kind[k]] for k in _EXCHANGE}
-        ends = {k: ([ext_index[p.a] for p in by_kind[k]], [ext_index[p.b] for p in by_kind[k]]) for k in _EXCHANGE}
+        ends = {k: tuple(list(map(ext_index.__getitem__, map(attrgetter(e), by_kind[k]))) for e in "ab") for k in _EXCHANGE}
         columns = {k: [list(map(attrgetter(f), by_kind[k])) for f in spec_fields[k]] for k in _EXCHANGE}
         transferred = [p.transferred for p in by_kind["advection"]]
         self.a = {k: np.array(ends[k][0], dtype=np.int64) for k in _EXCHANGE}

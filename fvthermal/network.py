@@ -33,6 +33,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from operator import attrgetter
 from typing import Callable, Union
 
 import numpy as np
@@ -401,29 +402,46 @@ VOLUME_TYPES = (Solid, Liquid, Gas, Junction)
 PATH_TYPES = (Conduction, Convection, Radiation, Advection, Source)
 
 
+_MAKERS: dict = {}
+_NUMBERS = {float, int, np.float64, np.int64}
+
+
 def _instances(cls, fields, rows) -> list:
-    """Instances of the frozen dataclass ``cls`` from tuples of field values, without running ``__init__``."""
-    new, out = object.__new__, []
-    for row in rows:
-        o = new(cls)
-        o.__dict__.update(zip(fields, row))
-        out.append(o)
-    return out
+    """Instances of the frozen dataclass ``cls`` from tuples of field values, without running ``__init__`` (the
+    caller has checked them). The loop is generated per class, as ``dataclasses`` generates ``__init__``, so that it
+    stores each field by name without an inner loop (about 0.3 us per instance against 1.5 us through ``__init__``)."""
+    make = _MAKERS.get((cls, fields))
+    if make is None:
+        args = ", ".join(f"v{i}" for i in range(len(fields)))
+        body = "".join(f"        d[{f!r}] = v{i}\n" for i, f in enumerate(fields))
+        src = (f"def make(new, cls, rows):\n    out = []\n    ap = out.append\n    for {args}, in rows:\n"
+               f"        o = new(cls)\n        d = o.__dict__\n{body}        ap(o)\n    return out\n")
+        ns: dict = {}
+        exec(src, ns)  # noqa: S102 - a fixed template over the dataclass's own field names
+        make = _MAKERS[(cls, fields)] = ns["make"]
+    return make(object.__new__, cls, rows)
 
 
 def _column_ok(values, positive: bool, allow_zero: bool) -> bool:
-    """Whether every value passes :func:`_check_constant` (all Signals, or all finite numbers in range)."""
-    if all(type(v) is Signal for v in values):
+    """Whether every value passes :func:`_check_constant` (all Signals, or all finite numbers in range); anything
+    else (callables, other number types, a mix) is left to the one-at-a-time checks."""
+    types = set(map(type, values))
+    if types == {Signal}:
         return True
-    if any(callable(v) or isinstance(v, Signal) for v in values):
-        return False  # mixed: checked one at a time
-    try:
-        a = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
+    if not types <= _NUMBERS:
         return False
+    a = np.asarray(values, dtype=float)
     if a.ndim != 1 or not np.all(np.isfinite(a)):
         return False
     return not positive or bool(np.all(a >= 0) if allow_zero else np.all(a > 0))
+
+
+def _indices(index: dict, names) -> np.ndarray:
+    """``index[name]`` of each name, -1 for a name not in ``index``."""
+    names = list(names)
+    if index.keys() >= set(names):
+        return np.fromiter(map(index.__getitem__, names), dtype=np.int64, count=len(names))
+    return np.array([index.get(n, -1) for n in names], dtype=np.int64)
 
 
 def build_many(cls, **columns) -> list:
@@ -442,7 +460,7 @@ def build_many(cls, **columns) -> list:
         raise NetworkError(f"build_many({cls.__name__}): columns of lengths {sorted({len(c) for c in seqs})}, allowed: one length")
     cols = {f: (list(columns[f]) if isinstance(columns[f], (list, tuple, np.ndarray, range)) else [columns[f]] * n) for f in fields}
     names = cols["name"]
-    ok = all(type(v) is str for v in names) and all(map(str.strip, names)) and all(
+    ok = set(map(type, names)) <= {str} and all(map(str.strip, names)) and all(
         _column_ok(cols[f], positive, zero) for f, _, positive, zero in cls._checks)
     rows = zip(*(cols[f] for f in fields))
     return _instances(cls, fields, rows) if ok else [cls(*row) for row in rows]
@@ -505,8 +523,8 @@ class Network:
         elements = list(elements)
         for kinds, store, taken in ((PATH_TYPES, self.paths, (self.paths,)),
                                     (VOLUME_TYPES, self.volumes, (self.volumes, self.boundaries))):
-            if elements and all(type(e) in kinds for e in elements):
-                new = {e.name: e for e in elements}
+            if elements and set(map(type, elements)) <= set(kinds):
+                new = dict(zip(map(attrgetter("name"), elements), elements))
                 if len(new) == len(elements) and all(t.keys().isdisjoint(new) for t in taken):
                     store.update(new)
                     return self
@@ -559,9 +577,7 @@ class Network:
         ex, src = [], []
         for p in self.paths.values():
             (src if isinstance(p, Source) else ex).append(p)
-        a = np.fromiter((index.get(p.a, -1) for p in ex), dtype=np.int64, count=len(ex))
-        b = np.fromiter((index.get(p.b, -1) for p in ex), dtype=np.int64, count=len(ex))
-        s = np.fromiter((index.get(p.volume, -1) for p in src), dtype=np.int64, count=len(src))
+        a, b, s = (_indices(index, map(attrgetter(f), L)) for f, L in (("a", ex), ("b", ex), ("volume", src)))
         bad = np.any(a < 0) or np.any(b < 0) or np.any((s < 0) | (s >= nv)) or np.any(a == b) or np.any((a >= nv) & (b >= nv))
         return a, b, bool(bad)
 

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .expressions import ExpressionError, affine, evaluate
+from .expressions import ExpressionError, affine, evaluate, names_used
 from .subdivision import GeometryError, parse_subdivision
 from .twintube import Segments
 
@@ -166,16 +166,27 @@ class ResolvedFluid:
 def overlap_extrema(s_lo, s_hi, s1, a0, a1, b0, b1, x0, x1):
     """Exact (min, max) over ``x in [x0, x1]`` of the overlap of ``[s_lo + s1 x, s_hi + s1 x]`` with
     ``[a0 + a1 x, b0 + b1 x]`` (broadcasting). The overlap is piecewise linear in x with kinks where two ends
-    meet, so its extrema lie at the stroke's ends or at those kinks."""
-    s_lo, s_hi, s1, a0, a1, b0, b1 = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (s_lo, s_hi, s1, a0, a1, b0, b1)))
-    cands = [np.full(s_lo.shape, float(x0)), np.full(s_lo.shape, float(x1))]
+    meet, so its extrema lie at the stroke's ends or at those kinks.
+
+    The candidates are taken one at a time (a running min and max: the same values as stacking them, with one
+    array per candidate alive instead of six)."""
+    s_lo, s_hi, s1, a0, a1, b0, b1 = (np.asarray(v, dtype=float) for v in (s_lo, s_hi, s1, a0, a1, b0, b1))
+    shape = np.broadcast_shapes(s_lo.shape, s_hi.shape, s1.shape, a0.shape, a1.shape, b0.shape, b1.shape)
+    x0, x1 = float(x0), float(x1)
+
+    def overlap(X):
+        return np.maximum(np.minimum(s_hi + s1 * X, b0 + b1 * X) - np.maximum(s_lo + s1 * X, a0 + a1 * X), 0.0)
+
+    lo = hi = np.broadcast_to(overlap(x0), shape)
+    ov = overlap(x1)
+    lo, hi = np.minimum(lo, ov), np.maximum(hi, ov)
     with np.errstate(divide="ignore", invalid="ignore"):
         for e, c0, c1 in ((s_lo, a0, a1), (s_hi, b0, b1), (s_hi, a0, a1), (s_lo, b0, b1)):
-            xk = np.where(s1 != c1, (c0 - e) / np.where(s1 != c1, s1 - c1, 1.0), x0)
-            cands.append(np.clip(xk, x0, x1))
-    X = np.stack(cands)
-    ov = np.maximum(np.minimum(s_hi + s1 * X, b0 + b1 * X) - np.maximum(s_lo + s1 * X, a0 + a1 * X), 0.0)
-    return ov.min(axis=0), ov.max(axis=0)
+            moving = s1 != c1
+            xk = np.clip(np.where(moving, (c0 - e) / np.where(moving, s1 - c1, 1.0), x0), x0, x1)
+            ov = overlap(xk)
+            lo, hi = np.minimum(lo, ov), np.maximum(hi, ov)
+    return np.broadcast_to(lo, shape).copy()[()], np.broadcast_to(hi, shape).copy()[()]
 
 
 @dataclass
@@ -363,6 +374,13 @@ def _lookup(dotted, ns):
     return node
 
 
+def _per_segment(text, ns, centres, where) -> np.ndarray:
+    """An expression's value at each segment centre ``z``: once for all when it does not read ``z``."""
+    if "z" not in names_used(text, where):
+        return np.full(len(centres), float(evaluate(text, {**ns, "z": float(centres[0])}, where)))
+    return np.array([float(evaluate(text, {**ns, "z": z}, where)) for z in centres])
+
+
 def _resolve_part(spec, d, ns, subdivisions, materials) -> ResolvedPart:
     name = d["name"]
     w = f"layout {spec.name!r}: part {name!r}"
@@ -380,8 +398,7 @@ def _resolve_part(spec, d, ns, subdivisions, materials) -> ResolvedPart:
         pat, i0 = d.get("names", name + "{i}"), int(d.get("first_index", 1))
         names = tuple(pat.format(i=i0 + i) for i in range(n))
     centres = 0.5 * (edges[:-1] + edges[1:])
-    r_in = np.array([float(evaluate(d.get("r_in", 0.0), {**ns, "z": z}, w + " r_in")) for z in centres])
-    r_out = np.array([float(evaluate(d["r_out"], {**ns, "z": z}, w + " r_out")) for z in centres])
+    r_in, r_out = (_per_segment(e, ns, centres, w + " " + k) for e, k in ((d.get("r_in", 0.0), "r_in"), (d["r_out"], "r_out")))
     if np.any(r_in < 0) or np.any(r_out <= r_in):
         raise GeometryError(f"part {name!r}: radii r_in = {r_in.min():.4g} m, r_out = {r_out.min():.4g} m; allowed: 0 <= r_in < r_out")
     mat_name = evaluate(d.get("material", "'AISI1010'"), ns, w + " material")

@@ -111,8 +111,8 @@ def affine(text, ns: dict, where: str = "expression", var: str = "x") -> tuple:
     return c0, c1
 
 
-def names_used(text) -> set:
+def names_used(text, where: str = "expression") -> set:
     """The top-level names an expression reads (for documentation and validation)."""
     if not isinstance(text, str):
         return set()
-    return {n.id for n in ast.walk(_parse(text, "expression")) if isinstance(n, ast.Name)}
+    return {n.id for n in ast.walk(_parse(text, where)) if isinstance(n, ast.Name)}

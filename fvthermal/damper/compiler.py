@@ -28,6 +28,7 @@ vectorised signal (:class:`fvthermal.damper.signal.DamperSignal`).
 from __future__ import annotations
 
 import math
+from operator import attrgetter
 
 import numpy as np
 
@@ -35,7 +36,8 @@ import correlations as cr
 from geometry.components import overlap_extrema
 
 from ..errors import ConfigError
-from ..network import Advection, Boundary, Conduction, Convection, Gas, Liquid, Network, Radiation, Signal, SignalGroup, Solid, Source
+from ..network import (Advection, Boundary, Conduction, Convection, Gas, Liquid, Network, Radiation, SignalGroup, Solid, Source,
+                       build_many)
 from .clamps import add_clamps
 from .expansion import expansion_setup, part_shift, widen, zone_shift
 from .heat import ConvectionClasses
@@ -168,10 +170,14 @@ class LayoutCompiler:
             net.add(Gas(self.gas.name, mass=m, cv=cv, R=Rg, volume=float(self.gas.volume(0.0)), volume_rate=0.0))
         self._kmap = {}
         for p in R.parts.values():
-            for nm, mass in zip(p.names, p.masses()):
-                net.add(Solid.from_mass(nm, float(mass), p.material.cp))
-                self._kmap[nm] = p.material.k
+            masses, cp = p.masses(), p.material.cp
+            if not (np.all(np.isfinite(masses) & (masses > 0)) and cp > 0):
+                for nm, mass in zip(p.names, masses.tolist()):  # one at a time: the first bad one is refused by name
+                    Solid.from_mass(nm, mass, cp)
+            net.extend(build_many(Solid, name=p.names, C=(masses * float(cp)).tolist()))
+            self._kmap.update(dict.fromkeys(p.names, p.material.k))
         net.add(Boundary(self.amb.name, self.T_amb))
+        self._vol_index = {n: i for i, n in enumerate(net.volumes)}  # net.index_of, for the rules' walls
         for p in R.parts.values():
             self._axial_chain(p)
         for i, rule in enumerate(R.rules.get("wets", [])):
@@ -188,7 +194,10 @@ class LayoutCompiler:
         group = SignalGroup("damper", sig, sig.size, vectorized_time=True, time_part=sig.time_part, combine=sig.combine,
                             averager=sig.averager)
         self._attach(group, sig)
-        ends = {e for p in net.paths.values() for e in net.ends(p)}
+        paths = list(net.paths.values())
+        srcs = [p for p in paths if isinstance(p, Source)]
+        exch = [p for p in paths if not isinstance(p, Source)]
+        ends = {*map(attrgetter("volume"), srcs), *map(attrgetter("a"), exch), *map(attrgetter("b"), exch)}
         lonely = [v for v in net.volumes if v not in ends]
         if lonely:
             raise ConfigError(f"layout {R.name!r}: volume {lonely[0]!r} has no heat path (no rule reaches it); give its "
@@ -208,11 +217,8 @@ class LayoutCompiler:
                 and np.all(r1 + r2 + r3 > 0)):
             for j in range(p.segments.n - 1):  # one path at a time: the first bad one is refused by name
                 Conduction.from_resistances(f"{names[j]}-{names[j + 1]}", names[j], names[j + 1], r1[j], r2[j], r3[j])
-        G = (1.0 / (r1 + r2 + r3)).tolist()
-        add = self.net.add
-        for j, g in enumerate(G):
-            a, b = names[j], names[j + 1]
-            add(Conduction(f"{a}-{b}", a, b, g))
+        self.net.extend(build_many(Conduction, name=[f"{a}-{b}" for a, b in zip(names[:-1], names[1:])], a=names[:-1],
+                                   b=names[1:], G=(1.0 / (r1 + r2 + r3)).tolist()))
 
     def _wets(self, rule, where):
         bad = sorted(set(rule) - _WETS_KEYS)
@@ -270,8 +276,8 @@ class LayoutCompiler:
         n = len(walls)
         rows = self.rows.add_block(*cols)
         if method in _WALL_METHODS:
-            idx = self.net.index_of
-            prms = [dict(prm, wall=idx(w)) for w in walls]
+            idx = self._vol_index
+            prms = [dict(prm, wall=idx[w]) for w in walls]
         else:
             prm = dict(prm)
             prms = [prm] * n  # one parameter set, shared by the rule's paths (never changed after the build)
@@ -362,9 +368,8 @@ class LayoutCompiler:
             rows = self.rows.add_block(lo_a, hi_a, pa.frame[1], blo, pb.frame[1], bhi, pb.frame[1], 1.0 / Rl, mb, mb, ma)
             self.slide.extend((f"{a}-{b}", a, b, r) for (a, b), r in zip(ends, rows))
         else:
-            add = self.net.add
-            for (a, b), g in zip(ends, (omax / Rl).tolist()):
-                add(Conduction(f"{a}-{b}", a, b, g))
+            self.net.extend(build_many(Conduction, name=[f"{a}-{b}" for a, b in ends], a=[a for a, _ in ends],
+                                       b=[b for _, b in ends], G=(omax / Rl).tolist()))
 
     def _radiation(self, rule, where):
         if not self.radiation:
@@ -448,12 +453,16 @@ class LayoutCompiler:
     def _attach(self, group, sig):
         net = self.net
         self.classes = self._classes()
-        for i, (name, a, b, _, _, _) in enumerate(self.conv):
-            net.add(Convection(name, a, b, h=Signal(group, sig.off_h + i), area=Signal(group, sig.off_A + i)))
-        for i, (name, a, b, _) in enumerate(self.slide):
-            net.add(Conduction(name, a, b, G=group[sig.off_G + i]))
-        for i, (name, a, b, F, _) in enumerate(self.rad):
-            net.add(Radiation(name, a, b, area=group[sig.off_rad + i], exchange_factor=float(F)))
+        nc, ns, nr = len(self.conv), len(self.slide), len(self.rad)
+        cols = lambda rows: ([r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows])  # noqa: E731
+        name, a, b = cols(self.conv)
+        net.extend(build_many(Convection, name=name, a=a, b=b, h=group.entries(sig.off_h, sig.off_h + nc),
+                              area=group.entries(sig.off_A, sig.off_A + nc)))
+        name, a, b = cols(self.slide)
+        net.extend(build_many(Conduction, name=name, a=a, b=b, G=group.entries(sig.off_G, sig.off_G + ns)))
+        name, a, b = cols(self.rad)
+        net.extend(build_many(Radiation, name=name, a=a, b=b, area=group.entries(sig.off_rad, sig.off_rad + nr),
+                              exchange_factor=[float(r[3]) for r in self.rad]))
         liq = [f.name for f in self.liquids]
         for i, (name, u, d, _) in enumerate(self.streams):
             net.paths[name] = Advection(name, liq[u], liq[d], mdot=group[sig.off_mdot + i], transferred=group[sig.off_tr + i])

@@ -13,6 +13,8 @@ step, or once per period for the averaged solver (time vectorised).
 
 from __future__ import annotations
 
+import gc
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -65,7 +67,8 @@ class DamperModel:
 
     def compile(self):
         if getattr(self, "_compiled", None) is None:
-            self._compiled = self.network.compile()
+            with gc_paused():
+                self._compiled = self.network.compile()
         return self._compiled
 
     # ------------------------------------------------------------ probes and profiles
@@ -205,8 +208,29 @@ def make_excitation(cfg: DamperConfig):
     return MultiSineCycle(segs, offset=float(cfg.get("test.offset_m")))
 
 
+@contextmanager
+def gc_paused():
+    """Python's cyclic garbage collector paused (and restored) around a bulk build.
+
+    A refined build creates ~10^6 small acyclic objects (volumes, paths, signal entries, names); each collection of
+    the oldest generation walks all of them, which cost about a third of a 10^5-volume build (issue 13). Nothing in a
+    build needs the cycle collector: reference counting frees what it drops, and a collection runs once it resumes."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
 def build_model(cfg: DamperConfig, excitation=None) -> DamperModel:
     """Build the damper network for configuration ``cfg`` (and an optional excitation object)."""
+    with gc_paused():
+        return _build_model(cfg, excitation)
+
+
+def _build_model(cfg: DamperConfig, excitation=None) -> DamperModel:
     R = resolve_layout(cfg)
     try:
         R.validate_spaces()
