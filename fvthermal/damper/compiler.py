@@ -383,20 +383,22 @@ class LayoutCompiler:
             raise ConfigError(f"layout {self.R.name!r}: {where}: radiation needs 'through' = a fluid space and two parts of one frame")
         F = self.ev(rule["exchange"], where + ".exchange")
         ra = pa.r_out if sa == "outer" else pa.r_in
-        for i in range(pa.segments.n):
-            for j in range(pb.segments.n):
-                lo = max(pa.edges[i] + pa.frame[0], pb.edges[j] + pb.frame[0])
-                hi = min(pa.edges[i + 1] + pa.frame[0], pb.edges[j + 1] + pb.frame[0])
-                if hi <= lo:
-                    continue
-                shift = self._shift(fluid)
-                dl, dh, _ = self._widen(*shift)
-                _, omax = overlap_extrema(lo, hi, pa.frame[1], fluid.lo[0] - dl, fluid.lo[1], fluid.hi[0] + dh,
-                                          fluid.hi[1], *self.R.stroke)
-                if omax > _EPS:
-                    perim = self.ev(rule["perimeter"], where + ".perimeter") if "perimeter" in rule else 2 * math.pi * float(ra[i])
-                    row = self.rows.add(lo, hi, pa.frame[1], fluid.lo[0], fluid.lo[1], fluid.hi[0], fluid.hi[1], perim, *shift, 0.0)
-                    self.rad.append((f"rad:{pa.names[i]}-{pb.names[j]}", pa.names[i], pb.names[j], F, row))
+        I, J = self._pairs(pa, pb, 0.0, 0.0)  # the segment pairs that face each other (one frame: a fixed overlap)
+        lo = np.maximum(pa.edges[:-1][I] + pa.frame[0], pb.edges[:-1][J] + pb.frame[0])
+        hi = np.minimum(pa.edges[1:][I] + pa.frame[0], pb.edges[1:][J] + pb.frame[0])
+        keep = hi > lo
+        I, J, lo, hi = I[keep], J[keep], lo[keep], hi[keep]
+        shift = self._shift(fluid)
+        dl, dh, _ = self._widen(*shift)
+        _, omax = overlap_extrema(lo, hi, pa.frame[1], fluid.lo[0] - dl, fluid.lo[1], fluid.hi[0] + dh, fluid.hi[1], *self.R.stroke)
+        keep = omax > _EPS
+        I, J, lo, hi = I[keep], J[keep], lo[keep], hi[keep]
+        if not len(I):
+            return
+        perim = self.ev(rule["perimeter"], where + ".perimeter") if "perimeter" in rule else 2 * math.pi * ra[I]
+        rows = self.rows.add_block(lo, hi, pa.frame[1], fluid.lo[0], fluid.lo[1], fluid.hi[0], fluid.hi[1], perim, *shift, 0.0)
+        na, nb = pa.names, pb.names
+        self.rad.extend((f"rad:{na[i]}-{nb[j]}", na[i], nb[j], F, r) for i, j, r in zip(I.tolist(), J.tolist(), rows))
 
     # ------------------------------------------------------------ streams, power, clamps
     def _streams(self):

@@ -19,6 +19,8 @@ CASES = {
                  "subdivision.pressure_tube": 7},
     "twintube-graded": {"subdivision.rod": {"n": 33, "ratio": 0.2}, "subdivision.pressure_tube": {"n": 6, "ratio": 3.0}},
     "monotube-expansion": {"layout": "monotube", "physics": "recommended", "subdivision.rod": 30},
+    "twintube-radiation": {"subdivision.rod": 20, "subdivision.pressure_tube": 9, "subdivision.reserve_tube": 11,
+                           "heat_transfer.radiation": True},
 }
 
 
@@ -115,3 +117,36 @@ def test_lateral_wets_rows_equal_the_per_segment_rows(model):
             np.testing.assert_array_equal(rows[pos[name]], np.array(ref, dtype=float))
             checked += 1
     assert checked > 20
+
+
+def test_radiation_rules_equal_the_per_pair_loop(model):
+    """Radiation across a fluid between two parts: every facing pair (i, j) whose common interval meets the fluid."""
+    c = model.compiler
+    rules = c.R.rules.get("radiation", []) if c.radiation else []
+    if not rules:
+        pytest.skip("radiation is off in this configuration")
+    sig = c.signal
+    rows = np.stack([sig.s_lo, sig.s_hi, sig.s1, sig.a0, sig.a1, sig.b0, sig.b1, sig.mult, sig.sh_lo, sig.sh_hi, sig.sh_s], axis=1)
+    pos = {e[0]: len(c.conv) + len(c.slide) + k for k, e in enumerate(c.rad)}
+    old = []
+    for rule in rules:
+        (pa, sa), (pb, _) = c.R.surface(rule["a"], ""), c.R.surface(rule["b"], "")
+        fluid = c.R.fluids[rule["through"]]
+        ra = pa.r_out if sa == "outer" else pa.r_in
+        shift = c._shift(fluid)
+        dl, dh, _ = c._widen(*shift)
+        for i in range(pa.segments.n):
+            for j in range(pb.segments.n):
+                lo = max(pa.edges[i] + pa.frame[0], pb.edges[j] + pb.frame[0])
+                hi = min(pa.edges[i + 1] + pa.frame[0], pb.edges[j + 1] + pb.frame[0])
+                if hi <= lo:
+                    continue
+                _, omax = overlap_extrema(lo, hi, pa.frame[1], fluid.lo[0] - dl, fluid.lo[1], fluid.hi[0] + dh, fluid.hi[1], *c.R.stroke)
+                if omax > _EPS:
+                    old.append((f"rad:{pa.names[i]}-{pb.names[j]}",
+                                (lo, hi, pa.frame[1], fluid.lo[0], fluid.lo[1], fluid.hi[0], fluid.hi[1], 2 * math.pi * float(ra[i]),
+                                 *shift, 0.0)))
+    between = [e[0] for e in c.rad if not e[2] == c.amb.name]  # the radiation paths to the ambient come from wets rules
+    assert len(old) > 10 and between == [o[0] for o in old]
+    for name, row in old:
+        np.testing.assert_array_equal(rows[pos[name]], np.array(row, dtype=float))
