@@ -10,6 +10,7 @@ import scipy.sparse as sps
 
 from .compiled import CompiledNetwork
 from .errors import SolverError, StabilityError
+from .explicit_kernel import _explicit_kernel_loop
 from .solution import Solution, SolverStats
 from .stepping import _Progress, _Recorder, _as_system, _check_finite, _default_t_eval, _initial, _make_solution
 
@@ -53,10 +54,12 @@ def solve_explicit(
     ``E^{n+1} = E^n + dt dE/dt(t_n, T^n)``, ``M^{n+1} = M^n + dt dM/dt``,
     ``T^{n+1} = u^{-1}(E^{n+1}/M^{n+1})``. The stability limit (see
     :func:`explicit_stable_step`) is checked at every step by default
-    (``check_stability_every``; it costs one derivative pass over the paths,
-    not a Jacobian): a step beyond it, also one that becomes unstable mid-run
-    because a coefficient grew, raises :class:`~fvthermal.errors.StabilityError`
-    naming the volume and the time, before the step is taken.
+    (``check_stability_every``; the Jacobian's diagonal comes from the same
+    product as the energy rates, the capacities from the inverse of u(T), see
+    :mod:`fvthermal.explicit_kernel`): a step beyond it, also one that becomes
+    unstable mid-run because a coefficient grew, raises
+    :class:`~fvthermal.errors.StabilityError` naming the volume and the time,
+    before the step is taken.
 
     Advection paths that carry ``transferred`` (the antiderivative of their
     mass flow) move exactly ``m(t_{n+1}) - m(t_n)`` per step, so the liquid
@@ -158,176 +161,6 @@ def solve_explicit(
     rec.done()
     prog(t1, force=True)
     return _make_solution(system, rec, (src_J, bnd_J), stats, M, T, E0, system.M0)
-
-
-def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, stats, prog):
-    """The explicit Euler step of :func:`solve_explicit` with everything that does not depend on T or t prepared once.
-
-    Per step: one call per signal group (through the coefficient arrays' shared
-    cache), the path rates from the templates' lambdified expressions on
-    whole arrays, one (dense, for small networks) incidence product for the
-    energy rates, the boundary heats and the stability diagonal, one cheap
-    validity check of the coefficients, and the closed-form inverse of u(T).
-    The state is recorded only at the steps around output times. Same
-    arithmetic as the reference loop (``_path="reference"``), tested equal.
-    """
-    import math
-
-    from .symbolic import TEMPLATES
-
-    n = system.n
-    small = n * max(1, system.n_exchange) <= 40000
-    D = system.D.toarray() if small else system.D
-    Db = system.Db.toarray() if (small and system.nb) else system.Db
-    S = system.S.toarray() if small else system.S
-    Dm = system.Dm.toarray() if small else system.Dm
-    DDb = np.vstack([D, Db]) if (small and system.nb) else None  # one product gives dE/dt and the boundary heats
-    dop = system._diag_op
-    kinds = [k for k in ("conduction", "convection", "radiation", "advection") if len(system.a[k])]
-    q_of = {k: TEMPLATES[k]._q for k in kinds}
-    da_of = {k: TEMPLATES[k]._da for k in kinds}
-    db_of = {k: TEMPLATES[k]._db for k in kinds}
-    sl = {k: system.kind_slices[k] for k in kinds}
-    ends = {k: (system.a[k], system.b[k]) for k in kinds}
-    coef = {k: system._coef[k] for k in kinds}
-    dyn_nonneg = [(k, j) for k in kinds for j, c in enumerate(coef[k]) if not c.static and c.field != "mdot"]
-    has_adv = "advection" in kinds
-    adv_c0, adv_c1, adv_Tr = system._adv_u
-    src_arr, gasV, gasVd = system._src, system._gasV, system._gasVd
-    gas_idx = system.gas_idx
-    has_gas, has_src = len(gas_idx) > 0, len(system.source_names) > 0
-    gm, gR = system._gas_m, system._gas_R
-    nsrc = len(system.source_names)
-    has_liq = bool(system.liquid.any()) and has_adv
-    has_m = system.has_transferred
-    where_m = system.adv_transferred
-    tc = system.time_cache
-    c0, c1, Tr = system.c0, system.c1, system.Tr
-    quad = bool(np.any(c1))
-    bT = system.boundary_T(t0) if system._const_bT else None
-    nE = system.n_exchange
-    Q = np.empty(nE)
-    dd = np.empty(2 * nE)
-    # conduction and convection (contiguous at the front) are linear: Q = g (T_a - T_b), g = G or h A (their templates)
-    n_cc = len(system.a["conduction"]) + len(system.a["convection"])
-    A_cc, B_cc = system.A_all[:n_cc], system.B_all[:n_cc]
-    lin_kinds = [k for k in ("conduction", "convection") if k in kinds]
-    other_kinds = [k for k in kinds if k not in lin_kinds]
-    t_out = rec.t_eval
-    n_out = len(t_out)
-    k_out = rec.k
-    m_cur = system.transferred(t0, T) if has_m else None
-    t = t0
-    names = system.names
-    for step in range(nsteps + 1):
-        cache = {"_time": tc}
-        vals = {k: tuple(c(t, T, cache) for c in coef[k]) for k in kinds}
-        src = src_arr(t, T, cache) if has_src else src_arr.const
-        # cheap validity check; the detailed one (naming the path) only when something is wrong
-        bad = False
-        if dyn_nonneg:
-            v = vals[dyn_nonneg[0][0]][dyn_nonneg[0][1]] if len(dyn_nonneg) == 1 else \
-                np.concatenate([vals[k][j] for k, j in dyn_nonneg])
-            if not (v.min() >= 0.0 and math.isfinite(float(v.sum()))):
-                bad = True
-        if has_src and not math.isfinite(float(src.sum())):
-            bad = True
-        if has_gas:
-            V, Vd = gasV(t, T, cache), gasVd(t, T, cache)
-            if not (V.min() > 0.0 and math.isfinite(float(V.sum() + Vd.sum()))):
-                bad = True
-        if has_adv:
-            mdot = vals["advection"][0]
-            if not math.isfinite(float(np.sum(mdot))):
-                bad = True
-        if bad:
-            system.coefficients(t, T)  # raises the named error
-        last = step == nsteps
-        h = 0.0 if last else (dt if step + 1 < nsteps else t1 - (t0 + step * dt))
-        t_new = t1 if step + 1 >= nsteps else t0 + (step + 1) * dt
-        Tx = np.concatenate([T, bT if bT is not None else system.boundary_T(t)]) if system.nb else T
-        if n_cc:
-            parts = []
-            for k in lin_kinds:
-                v = vals[k]
-                parts.append(v[0] if k == "conduction" else v[0] * v[1])
-            g_cc = parts[0] if len(parts) == 1 else np.concatenate(parts)
-            Q[:n_cc] = g_cc * (Tx[A_cc] - Tx[B_cc])
-            dd[:n_cc] = g_cc
-            dd[nE:nE + n_cc] = -g_cc
-        for k in other_kinds:
-            a, b = ends[k]
-            Ta_, Tb_ = Tx[a], Tx[b]
-            if k == "advection":
-                if has_m and not last:
-                    m_next = system.transferred(t_new, T)
-                    mstep = (m_next - m_cur) / h
-                    m_cur = m_next
-                    mdot = np.where(where_m, mstep, mdot)
-                    g = np.maximum(np.maximum(vals[k][0], 0.0) + np.maximum(-vals[k][0], 0.0), np.abs(mdot))
-                    mp = np.where(where_m, 0.5 * (g + mdot), np.maximum(mdot, 0.0))
-                    mn = np.where(where_m, np.maximum(0.5 * (g - mdot), 0.0), np.maximum(-mdot, 0.0))
-                else:
-                    mp, mn = np.maximum(mdot, 0.0), np.maximum(-mdot, 0.0)
-                cf = (mp, mn, adv_c0, adv_c1, adv_Tr)
-            else:
-                cf = vals[k]
-            s_ = sl[k]
-            Q[s_] = q_of[k](*cf, Ta_, Tb_)
-            dd[s_] = da_of[k](*cf, Ta_, Tb_)
-            dd[nE + s_.start:nE + s_.stop] = db_of[k](*cf, Ta_, Tb_)
-        if DDb is not None:
-            both = DDb @ Q
-            dE, qb = both[:n], both[n:]
-        else:
-            dE = D @ Q
-            qb = None
-        if has_src:
-            dE = dE + S @ src
-        if has_gas:
-            wg = -gm * gR * Vd / V
-            gw = wg * T[gas_idx]
-            dE[gas_idx] += gw
-        if k_out < n_out and t_out[k_out] <= (t_new if not last else t) + 1e-9 * max(1.0, abs(t_new)):
-            rec.push(t, T, M, Q.copy(), src)
-            k_out = rec.k
-        if last:
-            break
-        diag = np.abs(dop @ dd) if nE else np.zeros(n)
-        if has_gas:
-            diag = np.abs((dop @ dd if nE else np.zeros(n)) + np.bincount(gas_idx, weights=wg, minlength=n))
-        cap = M * (c0 + c1 * (T - Tr)) if quad else M * c0
-        if np.any(h * diag > cap):
-            i = int(np.argmax(h * diag / np.where(cap > 0, cap, 1e-300)))
-            lim = float(cap[i] / diag[i])
-            raise StabilityError(
-                f"explicit step dt = {h:.4g} s exceeds the stability limit {lim:.4g} s set by volume {names[i]!r} "
-                f"at t = {t:.6g} s (step {step}); allowed: dt <= {lim:.4g} s (or use an implicit solver)"
-            )
-        E = E + h * dE
-        if has_liq:
-            M = M + h * (Dm @ mdot)
-        if has_src:
-            src_J[:nsrc] += h * src
-        if has_gas:
-            src_J[nsrc:] += h * gw
-        if system.nb:
-            bnd_J += h * (qb if qb is not None else Db @ Q)
-        e = E / M
-        if quad:
-            disc = c0 * c0 + 2.0 * c1 * e
-            if disc.min() < 0:
-                system.temperature_from_energy(E, M)  # raises, naming the volume
-            T = Tr + 2.0 * e / (c0 + np.sqrt(disc))
-        else:
-            T = Tr + e / c0
-        t = t_new
-        stats.steps += 1
-        if step % 1000 == 0:
-            _check_finite(system, T, t)
-            prog(t)
-    _check_finite(system, T, t)
-    return T, M, E
 
 
 def _affine_static(system) -> bool:
