@@ -195,10 +195,12 @@ class CompiledNetwork:
         self.c0 = np.zeros(n)
         self.c1 = np.zeros(n)
         self.Tr = np.full(n, 293.15)
-        for i, v in enumerate(vols):
-            if isinstance(v, Solid):
-                self.M0[i], self.c0[i] = 1.0, float(v.C)
-            elif isinstance(v, Liquid):
+        solid = np.array([isinstance(v, Solid) for v in vols], dtype=bool).reshape(n)  # the many, at once
+        self.M0[solid] = 1.0
+        self.c0[solid] = [float(v.C) for v, s in zip(vols, solid.tolist()) if s]
+        for i in np.flatnonzero(~solid).tolist():
+            v = vols[i]
+            if isinstance(v, Liquid):
                 self.M0[i], self.c0[i], self.c1[i], self.Tr[i] = v.mass0, v.c0, v.c1, v.T_ref
             elif isinstance(v, Gas):
                 self.M0[i], self.c0[i] = v.mass, v.cv
