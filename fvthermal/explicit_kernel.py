@@ -296,13 +296,15 @@ class _Plan:
         nm = n if self.has_liq else 0
         rM, rb, rs, rd = (int(x) for x in np.cumsum([n, nm, nb, ns + ng]))
         self.n_acc, self.r_diag = rd, slice(rd, rd + n)
-        W = np.zeros((rd + n, self.nz))
+        Wr, Wc, Wv = [], [], []  # W in COO form (duplicates add up), then dense for small networks
 
         def add(rows, cols_, val, row0=0, mask=None):
-            rows, cols_ = np.asarray(rows), np.asarray(cols_)
+            rows, cols_ = np.asarray(rows, dtype=np.int64), np.asarray(cols_, dtype=np.int64)
             if mask is not None:
                 rows, cols_ = rows[mask], cols_[mask]
-            np.add.at(W, (row0 + rows, cols_), val)
+            Wr.append(row0 + rows)
+            Wc.append(cols_)
+            Wv.append(np.full(len(rows), float(val)))
 
         va, vb = A < n, B < n
         # Q of each exchange path: its column(s) in z (advection: two halves, mdot+ u(T_a) and -mdot- u(T_b))
@@ -334,7 +336,11 @@ class _Plan:
             add(B[sk], db0 + np.arange(k), 1.0, rd, vb[sk])
         add(s.gas_idx, o[11] + np.arange(ng), 1.0, rd)
         self.k0 = int(o[5])  # the coefficients before the source powers reach W only through the rates after them
-        self.W0 = np.ascontiguousarray(W[:, self.k0:])
+        W = sps.coo_matrix((np.concatenate(Wv), (np.concatenate(Wr), np.concatenate(Wc) - self.k0)),
+                           shape=(rd + n, self.nz - self.k0)).tocsr()
+        W.sum_duplicates()
+        self.dense = W.shape[0] * W.shape[1] <= 60000
+        self.W0 = W.toarray() if self.dense else W
         self.W = self.scaled(dt, dt)
         c0, c1, Tr = s._adv_u
         self.a_C1 = np.stack([np.concatenate([0.5 * c1, 0.5 * c1]), np.concatenate([c1, c1])])
@@ -347,7 +353,7 @@ class _Plan:
 
     def scaled(self, h, dt):
         """W for a step h (accumulated rows times h; the diagonal times dt (1 + 1e-12), to compare with M c)."""
-        W = self.W0.copy()
-        W[:self.n_acc] *= h
-        W[self.r_diag] *= dt * (1.0 + 1e-12)
-        return W if W.size <= 60000 else sps.csr_matrix(W)
+        rows = np.ones(self.W0.shape[0])
+        rows[:self.n_acc] = h
+        rows[self.r_diag] = dt * (1.0 + 1e-12)
+        return rows[:, None] * self.W0 if self.dense else sps.diags(rows) @ self.W0

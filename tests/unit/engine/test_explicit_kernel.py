@@ -121,3 +121,25 @@ def test_kernel_names_a_non_finite_stream_flow():
                 fv.Advection("a", "l1", "l2", mdot=g[0]), fv.Advection("b", "l2", "l1", mdot=g[0])])
     with pytest.raises(fv.SolverError, match=r"advection path 'a': mdot = inf, allowed: finite"):
         fv.solve_explicit(net, (0.0, 2.0), 320.0, 0.01)
+
+
+def test_kernel_equals_the_reference_loop_on_a_network_too_big_for_a_dense_map():
+    """300 solids in a chain, h(t) from a group: W is sparse there; same result as the reference loop."""
+    n = 300
+    g = fv.SignalGroup("h", lambda t, T: np.full(n, 10.0 * (1.5 + np.sin(t))), n)
+    net = fv.Network("chain")
+    net.add(fv.Boundary("amb", T=300.0))
+    for i in range(n):
+        net.add(fv.Solid(f"s{i}", C=50.0 + i))
+        net.add(fv.Convection(f"c{i}", f"s{i}", "amb", h=g[i], area=0.01))
+        if i:
+            net.add(fv.Conduction(f"k{i}", f"s{i - 1}", f"s{i}", G=2.0))
+    net.add(fv.Source("q", "s0", Q=20.0))
+    system = net.compile()
+    from fvthermal.explicit_kernel import _Plan
+
+    assert not _Plan(system, 0.1).dense
+    a = fv.solve_explicit(system, (0.0, 30.0), 320.0, 0.1, [0.0, 15.0, 30.0])
+    b = fv.solve_explicit(system, (0.0, 30.0), 320.0, 0.1, [0.0, 15.0, 30.0], _path="reference")
+    np.testing.assert_allclose(a.T, b.T, rtol=0, atol=1e-10)
+    assert a.ledger.boundaries_J["amb"] == pytest.approx(b.ledger.boundaries_J["amb"], rel=1e-10)
