@@ -84,15 +84,24 @@ class DamperModel:
         e = [self.geometry.parts[p].edges for p in self._chain(part)]
         return np.unique(np.concatenate(e))
 
+    def _profile_index(self, part: str) -> tuple:
+        """(segment centres [m], volume indices, volume names) of a part or profile chain, computed once."""
+        cache = self.__dict__.setdefault("_profile_cache", {})
+        if part not in cache:
+            if "_index" not in cache:
+                cache["_index"] = {n: i for i, n in enumerate(self.volume_names)}
+            z, names = [], []
+            for p in self._chain(part):
+                segs = self.geometry.parts[p].segments
+                z.extend(segs.centres)
+                names.extend(segs.names)
+            cache[part] = (np.asarray(z, dtype=float), np.array([cache["_index"][n] for n in names], dtype=np.int64), names)
+        return cache[part]
+
     def part_profile(self, part: str, T_row) -> tuple:
         """(positions of segment centres [m, the part's frame], temperatures [K], volume names) of a part."""
-        idx = {n: i for i, n in enumerate(self.volume_names)}
-        z, names = [], []
-        for p in self._chain(part):
-            segs = self.geometry.parts[p].segments
-            z.extend(segs.centres)
-            names.extend(segs.names)
-        return np.asarray(z), np.asarray([T_row[idx[n]] for n in names]), names
+        z, idx, names = self._profile_index(part)
+        return z, np.asarray(T_row)[idx], list(names)
 
     @property
     def parts(self) -> list:
@@ -113,37 +122,38 @@ class DamperModel:
         j = int(np.clip(np.searchsorted(edges, probe.position, side="right") - 1, 0, len(names) - 1))
         return names[j]
 
+    def probe_weights(self, probe: Probe, mode: str | None = None) -> tuple:
+        """(volume indices, weights): the probe reads ``weights @ T[indices]``. ``volume`` mode: the volume at the
+        position; else linear between the two nearest segment centres, extended linearly beyond the outermost ones
+        (exact for linear fields)."""
+        mode = mode or self.config.get("probes.mode")
+        cache = self.__dict__.setdefault("_profile_cache", {})
+        key = ("probe", probe.name, probe.part, probe.position, mode)
+        if key not in cache:
+            cache[key] = self._probe_weights(probe, mode)
+        return cache[key]
+
+    def _probe_weights(self, probe, mode):
+        z, idx, names = self._profile_index(probe.part)
+        if mode == "volume":
+            return np.array([idx[names.index(self.probe_volume(probe))]]), np.ones(1)
+        if len(z) == 1:
+            return idx[:1], np.ones(1)
+        j = int(np.clip(np.searchsorted(z, probe.position, side="right") - 1, 0, len(z) - 2))
+        lam = (probe.position - z[j]) / (z[j + 1] - z[j])
+        return idx[j:j + 2], np.array([1.0 - lam, lam])
+
     def read_probes(self, T_row, mode: str | None = None) -> dict:
         """Probe temperatures [K] from one temperature row (interpolated at the position, or the volume there)."""
-        mode = mode or self.config.get("probes.mode")
-        out = {}
-        idx = {n: i for i, n in enumerate(self.volume_names)}
-        for p in self.probes:
-            if mode == "volume":
-                out[p.name] = float(T_row[idx[self.probe_volume(p)]])
-            else:
-                z, Tz, _ = self.part_profile(p.part, T_row)
-                out[p.name] = float(_interp_linear_ends(p.position, z, Tz))
-        return out
+        T_row = np.asarray(T_row, dtype=float)
+        return {p.name: float(T_row[i] @ w) for p, (i, w) in ((p, self.probe_weights(p, mode)) for p in self.probes)}
 
     def probe_histories(self, solution, mode: str | None = None) -> dict:
-        rows = [self.read_probes(r, mode) for r in solution.T]
-        return {p.name: np.array([r[p.name] for r in rows]) for p in self.probes}
+        T = np.asarray(solution.T, dtype=float)
+        return {p.name: T[:, i] @ w for p, (i, w) in ((p, self.probe_weights(p, mode)) for p in self.probes)}
 
     def boundary_groups(self) -> dict:
         return {b: b for b in self.network.boundaries}
-
-
-def _interp_linear_ends(x, xp, fp):
-    """Piecewise-linear through (xp, fp), extended linearly beyond the outermost points (exact for linear fields)."""
-    xp, fp = np.asarray(xp, float), np.asarray(fp, float)
-    if len(xp) == 1:
-        return fp[0]
-    if x < xp[0]:
-        return fp[0] + (x - xp[0]) * (fp[1] - fp[0]) / (xp[1] - xp[0])
-    if x > xp[-1]:
-        return fp[-1] + (x - xp[-1]) * (fp[-1] - fp[-2]) / (xp[-1] - xp[-2])
-    return np.interp(x, xp, fp)
 
 
 def _tables(cfg: DamperConfig):
