@@ -88,15 +88,21 @@ class _CoefArray:
         self.const = np.zeros(self.n)
         groups: dict = {}
         self.calls = []
-        for i, s in enumerate(specs):
-            if isinstance(s, Signal):
-                groups.setdefault(s.group, ([], []))
-                groups[s.group][0].append(i)
-                groups[s.group][1].append(s.index)
-            elif callable(s):
-                self.calls.append((i, s, names[i]))
-            else:
-                self.const[i] = float(s)
+        kinds = set(map(type, specs))
+        if kinds == {Signal} and len({id(s.group) for s in specs}) == 1:  # one group gives every entry (bulk)
+            groups[specs[0].group] = (np.arange(self.n), np.fromiter((s.index for s in specs), np.int64, self.n))
+        elif kinds and kinds <= {float, int, np.float64, np.int64}:  # constants only
+            self.const = np.array(specs, dtype=float)
+        else:
+            for i, s in enumerate(specs):
+                if isinstance(s, Signal):
+                    groups.setdefault(s.group, ([], []))
+                    groups[s.group][0].append(i)
+                    groups[s.group][1].append(s.index)
+                elif callable(s):
+                    self.calls.append((i, s, names[i]))
+                else:
+                    self.const[i] = float(s)
         self.groups = [(g, np.array(pos), np.array(idx)) for g, (pos, idx) in groups.items()]
         self.static = not self.groups and not self.calls
         # the common case: one group gives every entry, as a contiguous block -> a view, no copy
