@@ -279,10 +279,6 @@ def check_output_dir(out_dir, force: bool = False) -> Path:
 
 
 # ---------------------------------------------------------------------------------------- writer steps
-def _fmt(x) -> str:
-    return repr(float(x))
-
-
 def _write_text(path: Path, text: str) -> None:
     with open(path, "w", encoding="utf-8", newline="") as f:
         f.write(text)
@@ -325,19 +321,23 @@ def _write_npz(d: Path, solution: Solution) -> str:
         arrays["Q"] = np.asarray(solution.Q, dtype=float)
     if solution.source_Q is not None:
         arrays["source_Q"] = np.asarray(solution.source_Q, dtype=float)
+    # doubles of temperatures compress about 2:1 at ~40 MB/s: worth it for a small result, not for a refined one
+    # (rod 1e4: 46 MB stored in 0.06 s against 21 MB compressed in 1.0 s); np.load reads either
+    save = np.savez_compressed if sum(a.nbytes for a in arrays.values()) < 16e6 else np.savez
     with open(d / "solution.npz", "wb") as f:
-        np.savez_compressed(f, **arrays)
+        save(f, **arrays)
         f.flush()
         os.fsync(f.fileno())
     return "solution.npz"
 
 
 def _write_csv(path: Path, header: list, columns: list) -> None:
+    """Numbers as ``repr(float)`` (shortest round-trip), one row per output time; rows formatted from Python floats
+    in bulk (``tolist``): the same text as ``repr(float(v))`` of each value."""
+    rows = np.column_stack([np.asarray(c, dtype=float) for c in columns]).tolist() if columns else []
     with open(path, "w", encoding="utf-8", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(header)
-        for row in zip(*columns):
-            w.writerow([_fmt(v) for v in row])
+        csv.writer(f, lineterminator="\n").writerow(header)
+        f.write("".join(",".join(map(repr, r)) + "\n" for r in rows))
         f.flush()
         os.fsync(f.fileno())
 
