@@ -474,6 +474,24 @@ def bench_baseline(mode: dict, report: dict):
                          compared="as periodic; max_dT = reaverage_dT = 0.1 K instead of 2 K / 1 K: what is left is the "
                                   "error of the averaging itself", detail=c))
 
+        # diagnostics of the stepping and of the start: the proposed step control (local error, finer re-averaging),
+        # and the small steps without the mean start (what the start from the period mean removes)
+        for label, kw, what in (
+                ("periodic-error-control", dict(max_dT=dflt["max_dT"], error_tol_K=0.02, dt=P / 8, reaverage_dT=0.25,
+                                                mean_start=True),
+                 "as periodic with error_tol_K = 0.02 K (first step P/8), reaverage_dT = 0.25 K and the mean start "
+                 "(solver.error_tol_K, solver.reaverage_dT_K, solver.mean_start: the proposed defaults)"),
+                ("periodic-fine-mean-start", dict(max_dT=0.1, reaverage_dT=0.1, mean_start=True),
+                 "as periodic-fine, started from the period mean of T0 (periodic.initial_mean_offset): the averaging "
+                 "error that is left")):
+            _log(f"baseline: {label} (diagnostic)")
+            sol = per.solve_periodic_averaged(system, P, (0.0, D), T0, t_out, samples=dflt["samples"], save_heat_rates=False, **kw)
+            c = compare(model, cmp_times, _rows_at(sol.t, sol.T, cmp_times), ref_centred)
+            rows.append(_row(label, sol.stats.wall_s, int(sol.stats.steps), max_dev_K=c["max_dev_K"],
+                             max_dev_end_K=c["max_dev_end_K"], speedup_vs_explicit=speedup(sol.stats.wall_s), extrapolated=False,
+                             span_s=D, diagnostic=True, averagings=sol.stats.extra.get("averagings"),
+                             newton_iterations=int(sol.stats.newton_iterations), compared=what, detail=c))
+
         # diagnostic: the optional ripple correction (second-order averaging)
         _log("baseline: periodic with the ripple correction (diagnostic)")
         sol = per.solve_periodic_averaged(system, P, (0.0, D), T0, t_out, samples=dflt["samples"], max_dT=dflt["max_dT"],
@@ -1275,7 +1293,7 @@ def render(doc: dict) -> str:
         L.append(f"  max_dev_K / end_dev_K: largest probe deviation from the reference ({ref.get('solver')}, dt = {ref.get('dt_s')} s, "
                  f"as period means) over the output times {_f(bi.get('compared_from_s'), '{:g}')}..{bi['duration_s']:g} s "
                  f"every {bi['output_interval_s']:g} s / at the end")
-        hdr = f"  {'solver':<16}{'wall_s':>10}{'steps':>10}{'speedup':>10}{'max_dev_K':>11}{'end_dev_K':>11}  notes"
+        hdr = f"  {'solver':<28}{'wall_s':>10}{'steps':>10}{'speedup':>10}{'max_dev_K':>11}{'end_dev_K':>11}  notes"
         L.append(hdr)
         for r in doc.get("baseline", []):
             notes = []
@@ -1287,13 +1305,17 @@ def render(doc: dict) -> str:
                 notes.append("diagnostic: max_dT = reaverage_dT = 0.1 K")
             if r.get("solver") == "periodic-ripple":
                 notes.append("diagnostic: ripple correction on")
+            if r.get("solver") == "periodic-error-control":
+                notes.append("diagnostic: error_tol_K 0.02 K, reaverage_dT 0.25 K, mean start (proposed defaults)")
+            if r.get("solver") == "periodic-fine-mean-start":
+                notes.append("diagnostic: as periodic-fine, started from the period mean")
             if r.get("extrapolated"):
                 notes.append(f"extrapolated from {r['span_s']:g} s (deviations over that span only)")
             if r.get("solver") == "periodic-steady":
                 notes.append("final values only; steps = Newton iterations")
             if r.get("skipped"):
                 notes.append("SKIPPED: " + r["skipped"])
-            L.append(f"  {r['solver']:<16}{_f(r.get('wall_s'), '{:.3f}'):>10}{_f(r.get('steps'), '{:d}'):>10}"
+            L.append(f"  {r['solver']:<28}{_f(r.get('wall_s'), '{:.3f}'):>10}{_f(r.get('steps'), '{:d}'):>10}"
                      f"{_f(r.get('speedup_vs_explicit'), '{:.1f}'):>10}{_f(r.get('max_dev_K'), '{:.4f}'):>11}"
                      f"{_f(r.get('max_dev_end_K'), '{:.4f}'):>11}  {'; '.join(notes)}")
         sw = doc.get("baseline_samples")

@@ -222,6 +222,7 @@ def solve_windowed_averaged(
     dt_max: float | None = None,
     method: str = "bdf2",
     reaverage_dT: float = 0.25,
+    mean_start: bool = False,
     save_heat_rates: bool = True,
     progress=None,
 ):
@@ -256,6 +257,10 @@ def solve_windowed_averaged(
         A window's mean is kept and reused by later steps in the same window
         while no temperature has moved more than this [K] since it was taken
         (as the periodic solver's ``reaverage_dT``); 0 re-averages at every step.
+    mean_start : bool
+        Start from the window mean that ``T0`` belongs to: ``T0`` plus
+        :func:`fvthermal.periodic.initial_mean_offset` over the first window
+        (as the periodic solver; the first window taken as one period). Off by default, as there.
 
     Returns
     -------
@@ -296,6 +301,12 @@ def solve_windowed_averaged(
             i = int(np.flatnonzero(system.liquid & (M_start <= 0))[0])
             raise SolverError(f"windowed: liquid {system.names[i]!r} empties within the first window")
         transfer = avg.mass_transfer
+    if mean_start:
+        from .periodic import initial_mean_offset
+
+        W = float(window_s)
+        T = T + initial_mean_offset(system, W, samples_per_window, T, t0, M=M_start,
+                                    coefs_mean=avg.interval(t0, t0 + W, T))
     sol = solve_implicit(
         system, (t0, t1), T, dt or float(window_s), t_eval, method=method, coefficients="lagged", max_dT=max_dT,
         dt_max=dt_max or float(window_s), save_heat_rates=save_heat_rates, progress=progress,

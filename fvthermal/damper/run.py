@@ -180,10 +180,16 @@ def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None
             extra["averaging_error_K"] = {"max_abs": est["max_abs_K"], "max_volume": est["max_volume"],
                                           "probes": model.read_probes(np.abs(est["dT_K"]))}
     elif solver == "periodic":
-        sol = per.solve_periodic_averaged(system, period, (0.0, dur), T0, t_eval, samples=samples, dt=dt or cfg_dt or period,
+        # step control by BDF2's local-error estimate where the configuration asks for it (solver.error_tol_K), from a
+        # first step of an eighth of the period (the first steps have no estimate yet)
+        err_tol = cfg.get("solver.error_tol_K")
+        err_tol = None if err_tol is None else float(err_tol)
+        sol = per.solve_periodic_averaged(system, period, (0.0, dur), T0, t_eval, samples=samples,
+                                          dt=dt or cfg_dt or (period / 8 if err_tol else period), error_tol_K=err_tol,
                                           max_dT=float(cfg.get("solver.max_dT_K")), progress=progress,
                                           reaverage_dT=float(cfg.get("solver.reaverage_dT_K")),
                                           ripple=bool(cfg.get("solver.ripple_correction")),
+                                          mean_start=bool(cfg.get("solver.mean_start", False)),
                                           save_heat_rates=system.n_exchange * len(t_eval) < 2e7)
         if error_estimate:
             est = per.averaging_error_estimate(system, period, sol.T[-1], t_start=0.0, periods=2, dt=0.01, samples=samples)
