@@ -39,6 +39,7 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     from .symbolic import TEMPLATES
 
     P = _Plan(system, dt)
+    grids = _announce_steps(P, t0, dt, nsteps)
     n, nb, na, nr, ncc = system.n, system.nb, P.na, P.nr, P.ncc
     W, z, gather, tr = P.W, np.zeros(P.nz), P.gather, P.transferred
     zW = z[P.k0:]
@@ -172,10 +173,29 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
             _check_finite(system, T, t)
             prog(t)
     _check_finite(system, T, t)
+    for announce in grids:
+        announce(t0, dt, 0)
     ns = len(src_J)
     bnd_J[:] = acc[P.n_acc - nb - ns:P.n_acc - ns]
     src_J[:] = acc[P.n_acc - ns:P.n_acc]
     return T, M.copy(), E.copy()
+
+
+def _announce_steps(P, t0, dt, nsteps):
+    """Tell the signal groups that offer it (a ``step_grid(t0, dt, n)`` method of the object their ``time_part`` or
+    ``func`` is bound to) that the steps will ask for the times ``t0 + k * dt``, k < nsteps, so that they can evaluate
+    them in blocks; returns the hooks told."""
+    hooks = {}
+    for gat in (P.gather, P.transferred):
+        for g, _, _ in (gat.groups if gat is not None else ()):
+            for f in (g.time_part, g.func):
+                owner = getattr(f, "__self__", None)
+                hook = getattr(owner, "step_grid", None)
+                if callable(hook):
+                    hooks[id(owner)] = hook
+    for hook in hooks.values():
+        hook(t0, dt, nsteps)
+    return list(hooks.values())
 
 
 def _entry_sources(c):

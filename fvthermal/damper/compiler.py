@@ -22,7 +22,9 @@ any particular damper:
   F·ẋ, its deposition, the kinetic-energy transfer, friction, the gas force).
 
 Every time- and temperature-dependent coefficient is an entry of one
-vectorised signal (:class:`fvthermal.damper.signal.DamperSignal`).
+vectorised signal (:class:`fvthermal.damper.signal.DamperSignal`); the masses
+the streams have moved (``Advection.transferred``) of a second, small group
+(:meth:`~fvthermal.damper.signal.DamperSignal.masses`).
 """
 
 from __future__ import annotations
@@ -466,8 +468,10 @@ class LayoutCompiler:
         net.extend(build_many(Radiation, name=name, a=a, b=b, area=group.entries(sig.off_rad, sig.off_rad + nr),
                               exchange_factor=[float(r[3]) for r in self.rad]))
         liq = [f.name for f in self.liquids]
+        if self.streams:  # the moved masses: their own small group, asked for at times the coefficients are not needed
+            masses = SignalGroup("damper masses", sig.masses, len(self.streams), vectorized_time=True)
         for i, (name, u, d, _) in enumerate(self.streams):
-            net.paths[name] = Advection(name, liq[u], liq[d], mdot=group[sig.off_mdot + i], transferred=group[sig.off_tr + i])
+            net.paths[name] = Advection(name, liq[u], liq[d], mdot=group[sig.off_mdot + i], transferred=masses[i])
         for j, ch in enumerate(liq):
             net.paths[f"power:{ch}"] = Source(f"power:{ch}", ch, Q=group[sig.off_src + j])
         for j, vol in enumerate(self.friction_targets):

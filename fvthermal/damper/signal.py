@@ -1,19 +1,22 @@
 """The damper's one vectorised signal: every time- and temperature-dependent coefficient of a compiled layout.
 
-Layout of the signal vector: ``[h | A | G_sliding | A_radiation | mdot | sources | gas V, dV/dt]``.
+Layout of the signal vector: ``[h | A | G_sliding | A_radiation | mdot | sources | gas V, dV/dt]``; the masses
+the streams have moved are a second, small group (:meth:`DamperSignal.masses`).
 
 * areas and sliding conductances are multiplier × overlap(x) of a row
   ``[s_lo + s1 x, s_hi + s1 x] ∩ [a0 + a1 x, b0 + b1 x]`` (docs/model.md §3);
   rows whose overlap cannot change over the stroke are evaluated once, the
   moving ones per sample: that time-only part (:meth:`DamperSignal.time_part`)
   is cached by the engine per sample grid, so an averaged solver that re-averages
-  at new temperatures over the same period samples computes it once;
+  at new temperatures over the same period samples computes it once; at one time it is kept for the next call
+  (the explicit step asks for the masses at t_n+1, then for the coefficients at t_n+1), and over an announced
+  step grid it is evaluated a block of steps at a time (:class:`_StepBlocks`, the same values to the bit);
 * h from :class:`fvthermal.damper.heat.ConvectionClasses` at the current
   temperatures (oil properties at each chamber's bulk temperature, the gas at
   its temperature and mean-volume pressure);
-* the streams ``mdot = rho · rate · ẋ`` (docs/model.md §4: mean or upstream density) and the mass each has moved
-  since t = 0, ``rho · rate · (x - x(0))``: the solvers move exactly that mass per step, so the chamber masses follow
-  the kinematics at any step, even one that aliases the 10 Hz wave;
+* the streams ``mdot = rho · rate · ẋ`` (docs/model.md §4: mean or upstream density) and, in the second group, the
+  mass each has moved since t = 0, ``rho · rate · (x - x(0))``: the solvers move exactly that mass per step, so the
+  chamber masses follow the kinematics at any step, even one that aliases the 10 Hz wave;
 * the dissipated power ``P = F ẋ`` (F from the force tables at the upstream
   chamber's temperature, or prescribed by the excitation), deposited by the
   paper's rule with the β / α_bv alternative, plus the kinetic-energy transfer
@@ -22,6 +25,8 @@ Layout of the signal vector: ``[h | A | G_sliding | A_radiation | mdot | sources
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -50,8 +55,8 @@ class DamperSignal:
         self.off_mdot = self.off_rad + nr
         self.off_src = self.off_mdot + len(c.streams)
         self.off_gas = self.off_src + nl + len(c.friction_targets)
-        self.off_tr = self.off_gas + (2 if c.gas is not None else 0)  # mass each stream moved since t = 0 [kg]
-        self.size = max(1, self.off_tr + len(c.streams))
+        self.size = max(1, self.off_gas + (2 if c.gas is not None else 0))
+        self.n_streams = len(c.streams)
         order = [r[-1] for r in c.conv] + [r[-1] for r in c.slide] + [r[-1] for r in c.rad]
         (self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, self.mult,
          self.sh_lo, self.sh_hi, self.sh_s) = c.rows.arrays(order)
@@ -83,8 +88,11 @@ class DamperSignal:
                 raise ConfigError(f"heat_transfer.scale.{k} = {v!r}: allowed 0..100")
             scale[k] = float(v)
         self.scale = scale
+        self.stream_density = cfg.get("dissipation")["stream_density"]
         self._power_rule(cfg)
         self._averager = None
+        self._tp_t, self._tp = None, None  # the time part at the last scalar time
+        self.blocks = _StepBlocks(self._time_part)
 
     def _power_rule(self, cfg):
         c = self.c
@@ -121,7 +129,6 @@ class DamperSignal:
         if pw.get("kinetic"):
             ik = names.index(pw["kinetic"])
             self.kin = (ik, float(d["kinetic_K"]), float(d["orifice_velocity_ratio"]))
-        self.stream_density = d["stream_density"]
         f = cfg.get("force")
         self.includes_gas = bool(f["includes_gas_force"])
         self.gas_force_area = c.ev(pw["gas_force_area"], "power.gas_force_area") if self.includes_gas else 0.0
@@ -145,7 +152,23 @@ class DamperSignal:
 
     def time_part(self, t):
         """The time-only part (x, v, the moving overlaps, a prescribed force) at times ``t``: computed once per sample
-        grid by the engine's cache (:class:`fvthermal.network.SignalGroup` ``time_part``/``combine``)."""
+        grid by the engine's cache (:class:`fvthermal.network.SignalGroup` ``time_part``/``combine``); at a scalar
+        time kept for the next call at the same time, and taken from the announced step grid's block when ``t`` is
+        one of its times (:meth:`step_grid`)."""
+        if np.ndim(t) == 0:
+            t = float(t)
+            if t != self._tp_t:
+                self._tp = self.blocks.get(t)
+                self._tp_t = t
+            return self._tp
+        return self._time_part(t)
+
+    def step_grid(self, t0, dt, n):
+        """Announce that the next scalar calls will be at ``t0 + k dt``, k = 0..n - 1 (the explicit step's times):
+        their time parts are then evaluated a block at a time (:class:`_StepBlocks`)."""
+        self.blocks.announce(float(t0), float(dt), int(n))
+
+    def _time_part(self, t):
         x, v, F_given = self.kinematics(t)
         ov = self.overlaps_rows(x, self.var) if len(self.var) else np.zeros((x.shape[0], 0))
         return (np.ndim(t) == 0, x, v, ov, F_given)
@@ -178,6 +201,22 @@ class DamperSignal:
         return ctx
 
     # ------------------------------------------------------------ the signal
+    def stream_rho(self, v, Tch):
+        """The streams' oil density [kg/m³] (docs/model.md §4): at the chambers' mean temperature, or upstream's."""
+        if self.stream_density == "mean":
+            return float(self.c.oil.density(float(np.mean(Tch)), check=False))
+        return self.c.oil.density(np.where(v >= 0, Tch[self.up], Tch[self.down]), check=False)
+
+    def masses(self, t, T):
+        """The mass [kg] each stream has moved since t = 0, ``rho · rate · (x(t) - x(0))`` (docs/model.md §4): the
+        antiderivative of its flow, so that a step moves exactly the mass the kinematics move. The second signal
+        group (the solvers ask for it at t_n+1, where the coefficients are not needed): (n_streams,) or (K, n_streams)."""
+        scalar = np.ndim(t) == 0
+        _, x, v = self.time_part(t)[:3] if scalar else (False, *self.kinematics(t)[:2])
+        T = np.asarray(T, dtype=float)
+        m = self.stream_rho(v, T[self.idx_ch]) * self.rates * (x - self.c.x0)
+        return m[0] if scalar else m
+
     def __call__(self, t, T):
         return self.combine(self.time_part(t), T)
 
@@ -205,25 +244,19 @@ class DamperSignal:
         return self.expansion_shift(x, T[self.idx_ch]) if self.c.expansion is not None else 0.0
 
     def tail(self, x, v, F_given, T, delta):
-        """The entries after the areas, ``[mdot | sources | gas V, dV/dt | mass moved]``, at extensions ``x`` and speeds
+        """The entries after the areas, ``[mdot | sources | gas V, dV/dt]``, at extensions ``x`` and speeds
         ``v`` (K, 1): what does not grow with the subdivision, (K, size - off_mdot)."""
-        c, oil = self.c, self.c.oil
+        c = self.c
         K = x.shape[0]
         out = np.empty((K, self.size - self.off_mdot))
-        o_src, o_gas, o_tr = (self.off_src - self.off_mdot, self.off_gas - self.off_mdot, self.off_tr - self.off_mdot)
+        o_src, o_gas = self.off_src - self.off_mdot, self.off_gas - self.off_mdot
         Tch = T[self.idx_ch]
         if c.gas is not None:
             species, R, cv, m_gas = c.gas_props
             Tg = T[self.idx_gas]
         ns = len(self.rates)
         if ns:
-            if self.stream_density == "mean":
-                rho = float(oil.density(float(np.mean(Tch)), check=False))
-            else:
-                rho = oil.density(np.where(v >= 0, Tch[self.up], Tch[self.down]), check=False)
-            out[:, :ns] = rho * self.rates * v
-            # its antiderivative, so that a step moves exactly the mass the kinematics move (docs/model.md §4)
-            out[:, o_tr:o_tr + ns] = rho * self.rates * (x - c.x0)
+            out[:, :ns] = self.stream_rho(v, Tch) * self.rates * v
         nl = len(self.idx_ch)
         q = np.zeros((K, nl))
         out[:, o_src + nl:o_gas] = 0.0
@@ -271,6 +304,56 @@ class DamperSignal:
 
             self._averager = OverlapAverager(self)
         return self._averager(ts, T, weights, pairs, columns)
+
+
+class _StepBlocks:
+    """The time parts of an announced step grid ``t0 + k dt`` (k = 0..n - 1), evaluated ``size`` steps at a time.
+
+    A fixed-step solver asks for the time part at one time per step: one at a time, that is some twenty numpy calls
+    on one number each. Over an announced grid the times are computed with the solver's own expression
+    ``t0 + k * dt``, evaluated as one array, and a call at exactly one of them gets its row. Elementwise numpy
+    operations give an element the same bits whatever the array's length, so the values are those of the one-time
+    evaluation to the bit: checked on the first row of every block (a mismatch turns the blocks off for good) and in
+    tests/unit/damper/test_signal_fast.py. Any other time is evaluated on its own.
+    """
+
+    def __init__(self, evaluate, size: int = 256):
+        self.evaluate, self.size = evaluate, int(size)
+        self.grid, self.k0, self.block = None, 0, None
+        self.exact = True
+        self.hits = 0
+
+    def announce(self, t0, dt, n):
+        self.grid = (t0, dt, n) if n > 0 and self.exact and math.isfinite(t0) and dt > 0 else None
+        self.block = None
+
+    def get(self, t):
+        g = self.grid
+        if g is not None:
+            t0, dt, n = g
+            k = int(round((t - t0) / dt))
+            if 0 <= k < n and t0 + k * dt == t:
+                b = self.block
+                if b is None or not (self.k0 <= k < self.k0 + len(b[0])):
+                    b = self._fill(k)
+                if b is not None:
+                    i = k - self.k0
+                    self.hits += 1
+                    return (True, b[0][i:i + 1], b[1][i:i + 1], b[2][i:i + 1], None if b[3] is None else b[3][i:i + 1])
+        return self.evaluate(t)
+
+    def _fill(self, k):
+        t0, dt, n = self.grid
+        ts = t0 + np.arange(k, min(n, k + self.size)) * dt  # the solver's t0 + k * dt, element by element
+        _, x, v, ov, F = self.evaluate(ts)
+        one = self.evaluate(float(ts[0]))
+        first = (x[:1], v[:1], ov[:1], None if F is None else F[:1])
+        if not all((a is None and b is None) or (a is not None and b is not None and np.array_equal(a, b))
+                   for a, b in zip(first, one[1:])):
+            self.exact, self.grid, self.block = False, None, None
+            return None
+        self.k0, self.block = k, (x, v, ov, F)
+        return self.block
 
 
 class _Ctx:
