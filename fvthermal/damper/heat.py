@@ -45,10 +45,22 @@ __all__ = ["ConvectionClasses", "G_EARTH"]
 G_EARTH = 9.80665
 
 
-def _free_plate(Ra, faces_up, hotter):
-    up = cr.nusselt_horizontal_plate(Ra, "up", hotter, check=False)
-    down = cr.nusselt_horizontal_plate(Ra, "down", hotter, check=False)
-    return np.where(faces_up, up, down)
+def gas_properties(species, T, p=None):
+    """(ν, k, Pr) of air or nitrogen at T [K] (and p [Pa] for ν; air: the standard atmosphere), with μ and k computed
+    once: the operations of :func:`correlations.air_kinematic_viscosity` / ``_conductivity`` / ``_prandtl`` (and the
+    nitrogen ones), so the same values to the bit (tests/unit/damper/test_signal_fast.py)."""
+    mod = "air" if species == "air" else "nitrogen"
+    mu = getattr(cr, f"{mod}_dynamic_viscosity")(T, check=False)
+    rho = cr.air_density(T, check=False) if p is None else getattr(cr, f"{mod}_density")(T, p, check=False)
+    k = getattr(cr, f"{mod}_conductivity")(T, check=False)
+    return mu / rho, k, mu * getattr(cr, f"{mod}_specific_heat")(T, check=False) / k
+
+
+def _rows(h, K, n):
+    """``h`` (n,) or (K, n) as a (K, n) array (a view)."""
+    if h.ndim == 1 and K == 1:
+        return h[None]
+    return h if h.shape == (K, n) else np.broadcast_to(h, (K, n))
 
 
 class ConvectionClasses:
@@ -79,25 +91,65 @@ class ConvectionClasses:
         for c in ("free_air", "tube_ext", "rod_ext"):
             if c in self.arr:
                 self.arr[c]["amb_pos"] = np.searchsorted(self.amb_walls, self.arr[c]["wall"])
+        for p in self.arr.values():  # where :meth:`h` writes a class: a slice where its paths are consecutive
+            i = p["path"]
+            p["slot"] = slice(int(i[0]), int(i[-1]) + 1) if len(i) and np.array_equal(i, np.arange(i[0], i[-1] + 1)) else i
 
     def _air(self, ctx, p):
         """(T_wall, T_film, nu, k, Pr) of the ambient-facing walls of one class."""
         if ctx.air is None:
             Tw = ctx.T[self.amb_walls]
             Tf = 0.5 * (Tw + ctx.T_amb)
-            ctx.air = (Tw, Tf, cr.air_kinematic_viscosity(Tf, check=False), cr.air_conductivity(Tf, check=False),
-                       cr.air_prandtl(Tf, check=False))
+            ctx.air = (Tw, Tf, *gas_properties("air", Tf))
         j = p["amb_pos"]
         return tuple(a[j] for a in ctx.air)
 
     #: classes whose h reads the stroke speed |v(t)|; the others depend on the temperatures only
     MOVING = ("internal", "disc", "tube_ext")
+    #: the classes whose free convection is a horizontal plate, and those whose is a vertical cylinder (Popiel–Churchill)
+    PLATES, CYLINDERS = ("disc", "free_air", "free_gas"), ("tube_ext", "rod_ext")
 
     def h(self, ctx) -> np.ndarray:
-        """h [W/m² K] of every convection path, shape (K, n)."""
+        """h [W/m² K] of every convection path, shape (K, n): :meth:`class_h` of every class, the free convection of
+        all plates in one correlation call and of all cylinders in another (elementwise: the same values)."""
         out = np.zeros((ctx.K, self.n))
+        free = self.free_nu(ctx, self.arr)
         for cls, p in self.arr.items():
-            out[:, p["path"]] = self.class_h(cls, ctx)
+            out[:, p["slot"]] = self.class_h(cls, ctx, free.get(cls))
+        return out
+
+    def _free_input(self, cls, ctx):
+        """The free-convection inputs of one class at the temperatures (1-D over its paths): a plate's
+        ``(Ra, unstable)`` (a hot face up or a cold face down), a cylinder's ``(Ra, Pr, L, D)``."""
+        p, T = self.arr[cls], ctx.T
+        if cls == "disc":
+            ci = p["chamber"]
+            dT = T[p["wall"]] - T[p["fluid"]]
+            L = p["D"] / 4
+            return G_EARTH * ctx.oil_beta[ci] * np.abs(dT) * L**3 / ctx.oil_nu[ci]**2 * ctx.oil_Pr[ci], p["up"] == (dT > 0)
+        if cls == "free_gas":
+            Tw, Tg = T[p["wall"]], ctx.T_gas
+            return G_EARTH / Tg * np.abs(Tw - Tg) * p["L"]**3 / ctx.gas_nu**2 * ctx.gas_Pr, p["up"] == (Tw > Tg)
+        Tw, Tf, nu, k, Pr = self._air(ctx, p)
+        Ra = G_EARTH / Tf * np.abs(Tw - ctx.T_amb) * p["L"]**3 / nu**2 * Pr
+        if cls == "free_air":
+            return Ra, p["up"] == (Tw > ctx.T_amb)
+        return np.maximum(Ra, 1e-6), Pr, p["L"], p["D"]
+
+    def free_nu(self, ctx, classes) -> dict:
+        """Nu_L of the free convection of each of ``classes`` that has one (:attr:`PLATES`, :attr:`CYLINDERS`)."""
+        out = {}
+        for kind, corr in ((self.PLATES, _plate_nu), (self.CYLINDERS, _cylinder_nu)):
+            cs = [c for c in kind if c in classes and c in self.arr]
+            if len(cs) == 1:
+                out[cs[0]] = corr(*self._free_input(cs[0], ctx))
+            elif cs:
+                Nu = corr(*[np.concatenate(a) for a in zip(*[self._free_input(c, ctx) for c in cs])])
+                i = 0
+                for c in cs:
+                    j = i + len(self.arr[c]["path"])
+                    out[c] = Nu[i:j]
+                    i = j
         return out
 
     def internal_unique(self, ctx) -> np.ndarray:
@@ -112,67 +164,49 @@ class ConvectionClasses:
             Nu = np.maximum(ctx.C_int * Re ** ctx.m_int * Pr ** (1 / 3), p["u_floor"])
         return ctx.scale["internal"] * Nu * k / p["u_D"]
 
-    def class_h(self, cls, ctx) -> np.ndarray:
-        """h [W/m² K] of the paths of one class (in the order of its ``path`` array), shape (K, n_class)."""
+    def class_h(self, cls, ctx, Nu_free=None) -> np.ndarray:
+        """h [W/m² K] of the paths of one class (in the order of its ``path`` array), shape (K, n_class); ``Nu_free``:
+        its free-convection Nu_L from :meth:`free_nu` (computed here if not given)."""
         K = ctx.K
         p = self.arr[cls]
-        idx = p["path"]
-        av = np.abs(ctx.v)  # (K, 1)
-        T = ctx.T
+        n = len(p["path"])
         hs = ctx.scale
         if cls == "internal":
             return self.internal_unique(ctx)[:, p["u_inv"]]
+        if Nu_free is None and (cls in self.PLATES or cls in self.CYLINDERS):
+            Nu_free = self.free_nu(ctx, (cls,))[cls]
         if cls == "disc":
             ci = p["chamber"]
-            nu, k, Pr, beta = ctx.oil_nu[ci], ctx.oil_k[ci], ctx.oil_Pr[ci], ctx.oil_beta[ci]
+            nu, k, Pr = ctx.oil_nu[ci], ctx.oil_k[ci], ctx.oil_Pr[ci]
             D = p["D"]
-            Re = p["vfac"] * av * D / nu
+            Re = p["vfac"] * np.abs(ctx.v) * D / nu
             if ctx.correlations == "regime":  # a laminar stagnation-flow branch below Sparrow-Geiger's range
                 Nu_f = cr.nusselt_disc_regime(Re, Pr, check=False)
             else:
                 Nu_f = cr.nusselt_disc_in_uniform_stream(Re, Pr, check=False)
-            dT = T[p["wall"]] - T[p["fluid"]]
-            L = D / 4
-            Ra = G_EARTH * beta * np.abs(dT) * L**3 / nu**2 * Pr
-            Nu_free = _free_plate(Ra, p["up"], dT > 0)
-            return np.broadcast_to(hs["disc"] * np.maximum(Nu_f * k / D, Nu_free * k / L), (K, len(idx)))
+            return _rows(hs["disc"] * np.maximum(Nu_f * k / D, Nu_free * k / (D / 4)), K, n)
         if cls == "free_air":
-            Tw, Tf, nu, k, Pr = self._air(ctx, p)
-            L = p["L"]
-            Ra = G_EARTH / Tf * np.abs(Tw - ctx.T_amb) * L**3 / nu**2 * Pr
-            Nu = _free_plate(Ra, p["up"], Tw > ctx.T_amb)
-            return np.broadcast_to(hs["free"] * (Nu * k / L), (K, len(idx)))
+            k = self._air(ctx, p)[3]
+            return _rows(hs["free"] * (Nu_free * k / p["L"]), K, n)
         if cls == "free_gas":
-            Tw = T[p["wall"]]
-            Tg = ctx.T_gas
-            nu, k, Pr = ctx.gas_nu, ctx.gas_k, ctx.gas_Pr
-            L = p["L"]
-            Ra = G_EARTH / Tg * np.abs(Tw - Tg) * L**3 / nu**2 * Pr
-            Nu = _free_plate(Ra, p["up"], Tw > Tg)
-            return np.broadcast_to(hs["free"] * Nu * k / L, (K, len(idx)))
+            return _rows(hs["free"] * Nu_free * ctx.gas_k / p["L"], K, n)
         if cls == "tube_ext":
             Tw, Tf, nu, k, Pr = self._air(ctx, p)
             L, D = p["L"], p["D"]
-            Re_L = av * L / nu
-            h_ax = ctx.C_ext * Re_L ** ctx.m_ext * Pr ** (1 / 3) * k / L
-            h = h_ax
+            Re_L = np.abs(ctx.v) * L / nu
+            h = ctx.C_ext * Re_L ** ctx.m_ext * Pr ** (1 / 3) * k / L
             if ctx.fan > 0:
-                h_fan = cr.nusselt_cylinder_churchill_bernstein(ctx.fan * D / nu, Pr, check=False) * k / D
-                h = np.maximum(h, h_fan)
-            Ra = G_EARTH / Tf * np.abs(Tw - ctx.T_amb) * L**3 / nu**2 * Pr
-            Ra = np.maximum(Ra, 1e-6)
-            h_free = cr.nusselt_vertical_cylinder_popiel_churchill(Ra, Pr, L, D, check=False) * k / L
-            return np.broadcast_to(hs["external"] * np.maximum(h, h_free), (K, len(idx)))
+                h = np.maximum(h, cr.nusselt_cylinder_churchill_bernstein(ctx.fan * D / nu, Pr, check=False) * k / D)
+            return _rows(hs["external"] * np.maximum(h, Nu_free * k / L), K, n)
         if cls == "rod_ext":
             Tw, Tf, nu, k, Pr = self._air(ctx, p)
             L, D = p["L"], p["D"]
-            Ra = np.maximum(G_EARTH / Tf * np.abs(Tw - ctx.T_amb) * L**3 / nu**2 * Pr, 1e-6)
-            h = cr.nusselt_vertical_cylinder_popiel_churchill(Ra, Pr, L, D, check=False) * k / L
+            h = Nu_free * k / L
             if ctx.fan > 0:
                 h = np.maximum(h, cr.nusselt_cylinder_churchill_bernstein(ctx.fan * D / nu, Pr, check=False) * k / D)
-            return np.broadcast_to(hs["free"] * h, (K, len(idx)))
+            return _rows(hs["free"] * h, K, n)
         if cls == "gap":
-            Tw = T[p["wall"]]
+            Tw = ctx.T[p["wall"]]
             Tg = ctx.T_gas
             k = ctx.gas_k
             Lc = p["Lc"]
@@ -182,5 +216,15 @@ class ConvectionClasses:
                     np.maximum(Ra_L, 1e-9), ctx.gas_Pr, p["D_i"], p["D_o"], check=False)
             else:  # pure conduction across the narrow gap (docs/data.md §1.7: Ra_c* ~ 35-174, Nu ~ 1)
                 ratio = 1.0
-            return np.broadcast_to(hs["gas_gap"] * 2 * k * ratio / (p["D"] * p["lnr"]), (K, len(idx)))
+            return _rows(hs["gas_gap"] * 2 * k * ratio / (p["D"] * p["lnr"]), K, n)
         raise ValueError(cls)  # pragma: no cover - guarded by add()
+
+
+def _plate_nu(Ra, unstable):
+    """Horizontal plates (McAdams; docs/model.md §7): the unstable form where ``unstable``, else the stable one."""
+    return cr.nusselt_horizontal_plate(Ra, "up", unstable, check=False)
+
+
+def _cylinder_nu(Ra, Pr, L, D):
+    """Vertical cylinders, Popiel–Churchill (docs/model.md §7)."""
+    return cr.nusselt_vertical_cylinder_popiel_churchill(Ra, Pr, L, D, check=False)

@@ -30,9 +30,9 @@ import math
 
 import numpy as np
 
-import correlations as cr
 
 from ..errors import ConfigError
+from .heat import gas_properties
 from .rows import Rows
 
 __all__ = ["DamperSignal", "Rows", "P_ATM"]
@@ -72,6 +72,7 @@ class DamperSignal:
         net = c.net
         self.idx_ch = np.array([net.index_of(f.name) for f in c.liquids], dtype=int)
         self.idx_gas = net.index_of(c.gas.name) if c.gas is not None else None
+        self.V_gas0 = float(c.gas.volume(0.0)) if c.gas is not None else None
         self.rates = np.array([s[3] for s in c.streams])
         self.up = np.array([s[1] for s in c.streams], dtype=int)
         self.down = np.array([s[2] for s in c.streams], dtype=int)
@@ -186,18 +187,16 @@ class DamperSignal:
         """What the convection classes read at temperatures ``T`` and speeds ``v`` (K, 1): properties, constants."""
         c, oil = self.c, self.c.oil
         Tch = T[self.idx_ch]
-        ctx = _Ctx(K, v, T, oil.kinematic_viscosity(Tch, check=False), oil.conductivity(Tch, check=False),
-                   oil.prandtl(Tch, check=False), oil.expansion_coefficient(Tch, check=False), c.T_amb, scale=self.scale,
-                   **self.consts)
+        nu, k = oil.kinematic_viscosity(Tch, check=False), oil.conductivity(Tch, check=False)
+        # Pr = mu c_p / k, mu = rho nu: the operations of OilProperties.prandtl with nu and k computed once
+        Pr = oil.density(Tch, check=False) * nu * oil.specific_heat(Tch, check=False) / k
+        ctx = _Ctx(K, v, T, nu, k, Pr, oil.expansion_coefficient(Tch, check=False), c.T_amb, scale=self.scale, **self.consts)
         if c.gas is not None:
             species, R, cv, m_gas = c.gas_props
             Tg = T[self.idx_gas]
-            p_gas = m_gas * R * Tg / float(c.gas.volume(0.0))  # mean-volume pressure for the properties
-            mod = ("nitrogen" if species == "N2" else "air")
+            p_gas = m_gas * R * Tg / self.V_gas0  # mean-volume pressure for the properties
             ctx.T_gas = Tg
-            ctx.gas_nu = float(getattr(cr, f"{mod}_kinematic_viscosity")(Tg, p_gas, check=False))
-            ctx.gas_k = float(getattr(cr, f"{mod}_conductivity")(Tg, check=False))
-            ctx.gas_Pr = float(getattr(cr, f"{mod}_prandtl")(Tg, check=False))
+            ctx.gas_nu, ctx.gas_k, ctx.gas_Pr = map(float, gas_properties("N2" if species == "N2" else "air", Tg, p_gas))
         return ctx
 
     # ------------------------------------------------------------ the signal

@@ -83,3 +83,48 @@ def test_an_explicit_run_through_the_blocks_equals_one_without(over):
         runs.append(r)
     np.testing.assert_array_equal(runs[0].T, runs[1].T)
     np.testing.assert_array_equal(runs[0].M, runs[1].M)
+
+
+def test_the_shared_property_evaluations_equal_the_property_functions():
+    import correlations as cr
+    from fvthermal.damper.heat import gas_properties
+
+    T = np.linspace(250.0, 450.0, 41)
+    for species, mod, p in (("air", "air", None), ("air", "air", 3e5), ("N2", "nitrogen", 6e5)):
+        nu, k, Pr = gas_properties(species, T, p)
+        nu_ref = getattr(cr, f"{mod}_kinematic_viscosity")(T, *(() if p is None else (p,)), check=False)
+        np.testing.assert_array_equal(nu, nu_ref)
+        np.testing.assert_array_equal(k, getattr(cr, f"{mod}_conductivity")(T, check=False))
+        np.testing.assert_array_equal(Pr, getattr(cr, f"{mod}_prandtl")(T, check=False))
+    import dataclasses
+
+    model = _model({})
+    sig = model.compiler.signal
+    own = sig.c.oil
+    Tv = np.full(model.compile().n, 300.0)
+    Tv[sig.idx_ch] = np.linspace(265.0, 401.0, len(sig.idx_ch))
+    Tch = Tv[sig.idx_ch]
+    try:
+        for oil in (own, dataclasses.replace(cr.REFERENCE_OIL, viscosity_model="vogel")):
+            sig.c.oil = oil
+            ctx = sig.context(1, np.zeros((1, 1)), Tv)
+            np.testing.assert_array_equal(ctx.oil_Pr, oil.prandtl(Tch, check=False))
+            np.testing.assert_array_equal(ctx.oil_nu, oil.kinematic_viscosity(Tch, check=False))
+    finally:
+        sig.c.oil = own
+
+
+@pytest.mark.parametrize("over", CASES + [{"heat_transfer.fan_air_speed_m_s": 3.0, "heat_transfer.gas_gap": "raithby_hollands"}],
+                         ids=IDS + ["fan+raithby"])
+def test_all_classes_at_once_equal_each_class_on_its_own(over):
+    model = _model(over)
+    sig, s = model.compiler.signal, model.compile()
+    cl = sig.c.classes
+    rng = np.random.default_rng(11)
+    for K in (1, 7):
+        T = 290.0 + 80.0 * rng.random(s.n)  # walls hotter and colder than their fluids: both plate forms
+        v = rng.normal(0.0, 0.3, (K, 1))
+        h = cl.h(sig.context(K, v, T))
+        for cls, p in cl.arr.items():
+            np.testing.assert_array_equal(h[:, p["path"]], cl.class_h(cls, sig.context(K, v, T)))
+        assert np.all(np.isfinite(h)) and np.all(h > 0)
