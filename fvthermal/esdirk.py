@@ -33,6 +33,7 @@ import time
 import numpy as np
 
 from .errors import SolverError
+from .linalg import LinearSolver
 from .solution import SolverStats
 from .stepping import _Progress, _Recorder, _check_finite, _default_t_eval, _initial, _make_solution
 
@@ -104,8 +105,6 @@ def solve_linear_esdirk(system, t_span, T0, dt, t_eval=None, *, error_tol_K=None
     ``dt`` is the step (without ``error_tol_K``) or the first step; with ``error_tol_K`` [K] the step adapts so that
     the embedded estimate of the local error stays below it in every volume (bounded by ``dt_min``, ``dt_max``).
     """
-    from .solvers import LinearSolver  # the banded / sparse LU with the network's pattern
-
     why = linear_static_reason(system)
     if why is not None:
         raise SolverError(f"implicit: method='esdirk4' needs a linear network with static coefficients; "
