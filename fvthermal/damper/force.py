@@ -95,7 +95,7 @@ class ForceModel:
         reb = np.interp(s, vv, self._reb[i])
         com = np.interp(s, vv, self._com[i])
         over = s > vv[-1]
-        if np.any(over):
+        if over.any():
             sr = (self._reb[i][-1] - self._reb[i][-2]) / (vv[-1] - vv[-2])
             sc = (self._com[i][-1] - self._com[i][-2]) / (vv[-1] - vv[-2])
             reb = np.where(over, self._reb[i][-1] + sr * (s - vv[-1]), reb)
@@ -127,5 +127,5 @@ class ForceModel:
                 Fk = (1 - w) * self._table_force(k, v) + w * self._table_force(k + 1, v)
                 F = np.where(sel, Fk, F)
         if self.friction:
-            F = F + self.friction * np.where(v >= 0, 1.0, -1.0) * (np.abs(v) > 0)
+            F = F + self.friction * np.sign(v)
         return F

@@ -203,7 +203,7 @@ class DamperSignal:
     def stream_rho(self, v, Tch):
         """The streams' oil density [kg/m³] (docs/model.md §4): at the chambers' mean temperature, or upstream's."""
         if self.stream_density == "mean":
-            return float(self.c.oil.density(float(np.mean(Tch)), check=False))
+            return float(self.c.oil.density(float(Tch.sum() / len(Tch)), check=False))  # np.mean's operations
         return self.c.oil.density(np.where(v >= 0, Tch[self.up], Tch[self.down]), check=False)
 
     def masses(self, t, T):
@@ -257,7 +257,7 @@ class DamperSignal:
         if ns:
             out[:, :ns] = self.stream_rho(v, Tch) * self.rates * v
         nl = len(self.idx_ch)
-        q = np.zeros((K, nl))
+        q = 0.0
         out[:, o_src + nl:o_gas] = 0.0
         if self.has_power:
             reb = v >= 0
@@ -271,17 +271,16 @@ class DamperSignal:
             F_h = F
             fr = c.force.friction if c.friction_targets else 0.0
             if fr:
-                F_h = F - fr * np.where(reb, 1.0, -1.0) * (np.abs(v) > 0)
+                F_h = F - fr * np.sign(v)
             P = np.maximum(F_h * v, 0.0)
             q = np.where(reb, self.coef[0], self.coef[1]) * P
             if self.kin is not None:
                 ik, Kk, r_o = self.kin
-                ek = Kk * np.abs(out[:, [ik]]) * 0.5 * (r_o * v) ** 2
-                u, d = self.up[ik], self.down[ik]
-                q[:, [u]] += np.where(reb, -ek, ek)
-                q[:, [d]] += np.where(reb, ek, -ek)
+                ek = np.where(reb[:, 0], -Kk, Kk) * np.abs(out[:, ik]) * 0.5 * (r_o * v[:, 0]) ** 2  # leaves upstream
+                q[:, self.up[ik]] += ek
+                q[:, self.down[ik]] -= ek
             if fr:
-                pf = fr * np.abs(v[:, 0]) * (np.abs(v[:, 0]) > 0) / len(c.friction_targets)
+                pf = fr * np.abs(v[:, 0]) / len(c.friction_targets)
                 out[:, o_src + nl:o_gas] = pf[:, None]
         out[:, o_src:o_src + nl] = q
         if c.gas is not None:
