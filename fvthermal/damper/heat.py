@@ -85,24 +85,31 @@ class ConvectionClasses:
             p["u_chamber"], p["u_D"], p["u_vfac"], p["u_floor"], p["u_L"] = (uniq[:, 0].astype(int), uniq[:, 1], uniq[:, 2],
                                                                              uniq[:, 3], uniq[:, 4])
             p["u_inv"] = inv.ravel()
-        # air-film properties are evaluated once per call for every wall facing the ambient air
-        walls = [self.arr[c]["wall"] for c in ("free_air", "tube_ext", "rod_ext") if c in self.arr]
-        self.amb_walls = np.unique(np.concatenate(walls)) if walls else np.zeros(0, int)
-        for c in ("free_air", "tube_ext", "rod_ext"):
-            if c in self.arr:
-                self.arr[c]["amb_pos"] = np.searchsorted(self.amb_walls, self.arr[c]["wall"])
+        # air-film properties are evaluated once per call for every wall facing the ambient air, and the air-side
+        # quantities of every such path (the classes one after the other: air_slot) at once
+        air = [c for c in ("free_air", "tube_ext", "rod_ext") if c in self.arr]
+        self.amb_walls = np.unique(np.concatenate([self.arr[c]["wall"] for c in air])) if air else np.zeros(0, int)
+        self.air_pos = np.searchsorted(self.amb_walls, np.concatenate([self.arr[c]["wall"] for c in air])) if air else None
+        self.air_L3 = np.concatenate([self.arr[c]["L"] ** 3 for c in air]) if air else None
+        ends = np.cumsum([0] + [len(self.arr[c]["path"]) for c in air])
+        self.air_slot = {c: slice(int(a), int(b)) for c, a, b in zip(air, ends[:-1], ends[1:])}
         for p in self.arr.values():  # where :meth:`h` writes a class: a slice where its paths are consecutive
             i = p["path"]
             p["slot"] = slice(int(i[0]), int(i[-1]) + 1) if len(i) and np.array_equal(i, np.arange(i[0], i[-1] + 1)) else i
 
-    def _air(self, ctx, p):
-        """(T_wall, T_film, nu, k, Pr) of the ambient-facing walls of one class."""
+    def _air(self, ctx, cls):
+        """(T_wall, T_film, nu, k, Pr, Ra_L) of the paths of one class facing the ambient air: the film properties of
+        every such wall and the Rayleigh numbers g/T_f |T_w - T_amb| L³/ν² Pr of every such path once per call."""
         if ctx.air is None:
             Tw = ctx.T[self.amb_walls]
             Tf = 0.5 * (Tw + ctx.T_amb)
-            ctx.air = (Tw, Tf, *gas_properties("air", Tf))
-        j = p["amb_pos"]
-        return tuple(a[j] for a in ctx.air)
+            nu, k, Pr = gas_properties("air", Tf)
+            a = G_EARTH / Tf * np.abs(Tw - ctx.T_amb)
+            j = self.air_pos
+            Tw, Tf, nu, k, Pr, a = Tw[j], Tf[j], nu[j], k[j], Pr[j], a[j]
+            ctx.air = (Tw, Tf, nu, k, Pr, a * self.air_L3 / nu**2 * Pr)
+        sl = self.air_slot[cls]
+        return tuple(a[sl] for a in ctx.air)
 
     #: classes whose h reads the stroke speed |v(t)|; the others depend on the temperatures only
     MOVING = ("internal", "disc", "tube_ext")
@@ -130,8 +137,7 @@ class ConvectionClasses:
         if cls == "free_gas":
             Tw, Tg = T[p["wall"]], ctx.T_gas
             return G_EARTH / Tg * np.abs(Tw - Tg) * p["L"]**3 / ctx.gas_nu**2 * ctx.gas_Pr, p["up"] == (Tw > Tg)
-        Tw, Tf, nu, k, Pr = self._air(ctx, p)
-        Ra = G_EARTH / Tf * np.abs(Tw - ctx.T_amb) * p["L"]**3 / nu**2 * Pr
+        Tw, Tf, nu, k, Pr, Ra = self._air(ctx, cls)
         if cls == "free_air":
             return Ra, p["up"] == (Tw > ctx.T_amb)
         return np.maximum(Ra, 1e-6), Pr, p["L"], p["D"]
@@ -186,12 +192,12 @@ class ConvectionClasses:
                 Nu_f = cr.nusselt_disc_in_uniform_stream(Re, Pr, check=False)
             return _rows(hs["disc"] * np.maximum(Nu_f * k / D, Nu_free * k / (D / 4)), K, n)
         if cls == "free_air":
-            k = self._air(ctx, p)[3]
+            k = self._air(ctx, cls)[3]
             return _rows(hs["free"] * (Nu_free * k / p["L"]), K, n)
         if cls == "free_gas":
             return _rows(hs["free"] * Nu_free * ctx.gas_k / p["L"], K, n)
         if cls == "tube_ext":
-            Tw, Tf, nu, k, Pr = self._air(ctx, p)
+            Tw, Tf, nu, k, Pr, _ = self._air(ctx, cls)
             L, D = p["L"], p["D"]
             Re_L = np.abs(ctx.v) * L / nu
             h = ctx.C_ext * Re_L ** ctx.m_ext * Pr ** (1 / 3) * k / L
@@ -199,7 +205,7 @@ class ConvectionClasses:
                 h = np.maximum(h, cr.nusselt_cylinder_churchill_bernstein(ctx.fan * D / nu, Pr, check=False) * k / D)
             return _rows(hs["external"] * np.maximum(h, Nu_free * k / L), K, n)
         if cls == "rod_ext":
-            Tw, Tf, nu, k, Pr = self._air(ctx, p)
+            Tw, Tf, nu, k, Pr, _ = self._air(ctx, cls)
             L, D = p["L"], p["D"]
             h = Nu_free * k / L
             if ctx.fan > 0:
