@@ -105,7 +105,12 @@ SCHEMA: dict = {
         "dt_s": (_NUM, None, (0, 1e5), "step; default 0.01 s resolved, adaptive for periodic"),
         "max_dT_K": (_NUM, 2.0, (0, 100), "largest temperature change per step (periodic, adaptive)"),
         "samples_per_period": (int, 2048, (8, 10**7), "periodic averaging samples"),
-        "reaverage_dT_K": (_NUM, 1.0, (0, 100), "re-average the coefficients when a temperature moved this much"),
+        "reaverage_dT_K": (_NUM, 0.25, (0, 100), "re-average the coefficients when a temperature moved this much"),
+        "error_tol_K": (_NUM, 0.02, (0, 100), "periodic: BDF2 local-error tolerance per step [K] (0: step by max_dT_K "
+                                             "alone); with the 0.25 K re-averaging and the mean start, within 0.05 K of "
+                                             "the resolved test (benchmarks/README.md)"),
+        "mean_start": (bool, True, None, "periodic: start from the period mean of the initial state (first-order "
+                                         "averaging's near-identity offset), not from the state at t = 0"),
         "ripple_correction": (bool, False, None, "second-order averaging correction (periodic)"),
         "output_interval_s": (_NUM, 60.0, (0, 1e6), "spacing of the saved history"),
     },

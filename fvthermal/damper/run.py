@@ -183,7 +183,7 @@ def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None
         # step control by BDF2's local-error estimate where the configuration asks for it (solver.error_tol_K), from a
         # first step of an eighth of the period (the first steps have no estimate yet)
         err_tol = cfg.get("solver.error_tol_K")
-        err_tol = None if err_tol is None else float(err_tol)
+        err_tol = float(err_tol) if err_tol else None  # 0: steps by max_dT_K alone
         sol = per.solve_periodic_averaged(system, period, (0.0, dur), T0, t_eval, samples=samples,
                                           dt=dt or cfg_dt or (period / 8 if err_tol else period), error_tol_K=err_tol,
                                           max_dT=float(cfg.get("solver.max_dT_K")), progress=progress,
