@@ -72,11 +72,11 @@ SCALING_KEYS = ("n_volumes", "solver", "wall_s", "build_s", "ns_per_volume_step"
 MODES = {
     "full": dict(
         # <= 10 min on 2 cores: the explicit Euler run is the reference, the resolved implicit and solve_ivp are measured on
-        # shorter spans and scaled (labelled extrapolated), the rod goes to 1e4 volumes (1e5: --sections scaling --large)
+        # shorter spans and scaled (labelled extrapolated), the rod goes to 1e5 volumes (~12 s since the analytic averaging)
         baseline_span=6000.0, dense_dt=0.01, ref_dt=0.005, ref_check_span=30.0, bdf_span=20.0, reference_solver="explicit",
         implicit_span=150.0,
         contenders=("explicit", "implicit", "periodic", "periodic-steady", "bdf"), sample_sweep=(1024, 2048, 4096),
-        scaling_N=(10, 100, 1000, 10_000), scaling_span=6000.0,
+        scaling_N=(10, 100, 1000, 10_000, 100_000), scaling_span=6000.0,
         scaling_bdf_max_N=100, scaling_bdf_span=5.0,
         same_physics_N=(1000,), same_physics_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7),
         fit_range=(1000, 100_000), memory_guard=True, scaling_alt_samples=None, scaling_alt_N=(),
@@ -131,7 +131,11 @@ TARGETS = {
     "default_speedup_min": 300.0,  # periodic vs explicit, full test
     "default_max_dev_K": 0.05,  # every probe, over the whole history
     "growth_exponent_max": 1.1,  # wall ~ n^p from 1e3 to 1e5 volumes
-    "build_s_max": 5.0,  # build + compile of the 1e5 network
+    "build_s_max": 2.0,  # build + compile of the 1e5 network (issue 13)
+    "rod1e4_wall_s_max": 1.0,  # rod 1e4, the full 6000 s test, default solver (solver wall)
+    "rod1e4_vs_17_max": 20.0,  # ... or at most 20x the 17-volume test in the same process
+    "rod1e5_wall_s_max": 10.0,  # rod 1e5, the full test, default solver
+    "explicit_step_us_max": 25.0,  # the paper's explicit Euler, 17 volumes, the whole damper step
     "per_volume_step_vs_tridiagonal_max": 3.0,  # ns per volume-step at 1e5 / ns per unknown of solve_banded
     "signal_realtime_min": 100.0,  # windowed averaging of a recorded signal: simulated s per wall s
     "signal_max_dev_K": 0.1,  # ... within this of the resolved run (window means, every probe)
@@ -241,7 +245,15 @@ def solver_defaults(model) -> dict:
     """The periodic solver's settings as run_model uses them (the configuration with its schema defaults)."""
     sv_cfg = model.config.resolved().get("solver", {})
     return {"samples": int(sv_cfg.get("samples_per_period", 2048)), "max_dT": float(sv_cfg.get("max_dT_K", 2.0)),
-            "reaverage_dT": float(sv_cfg.get("reaverage_dT_K", 1.0))}
+            "reaverage_dT": float(sv_cfg.get("reaverage_dT_K", 0.25)), "error_tol_K": sv_cfg.get("error_tol_K"),
+            "mean_start": bool(sv_cfg.get("mean_start", False))}
+
+
+def _periodic_kw(dflt, P):
+    """solve_periodic_averaged's step settings as run_model derives them from the configuration."""
+    tol = float(dflt["error_tol_K"]) if dflt.get("error_tol_K") else None
+    return dict(max_dT=dflt["max_dT"], reaverage_dT=dflt["reaverage_dT"], error_tol_K=tol, dt=P / 8 if tol else P,
+                mean_start=dflt["mean_start"])
 
 
 def _grid(t0, t1, h):
@@ -477,10 +489,9 @@ def bench_baseline(mode: dict, report: dict):
         # diagnostics of the stepping and of the start: the proposed step control (local error, finer re-averaging),
         # and the small steps without the mean start (what the start from the period mean removes)
         for label, kw, what in (
-                ("periodic-error-control", dict(max_dT=dflt["max_dT"], error_tol_K=0.02, dt=P / 8, reaverage_dT=0.25,
-                                                mean_start=True),
-                 "as periodic with error_tol_K = 0.02 K (first step P/8), reaverage_dT = 0.25 K and the mean start "
-                 "(solver.error_tol_K, solver.reaverage_dT_K, solver.mean_start: the proposed defaults)"),
+                ("periodic-previous-defaults", dict(max_dT=2.0, reaverage_dT=1.0, mean_start=False),
+                 "as periodic with the defaults before issue 13's accuracy work: steps by max_dT = 2 K alone, "
+                 "re-averaging every 1 K, started at T0 (now: error_tol_K 0.02 K, reaverage_dT 0.25 K, mean start)"),
                 ("periodic-fine-mean-start", dict(max_dT=0.1, reaverage_dT=0.1, mean_start=True),
                  "as periodic-fine, started from the period mean of T0 (periodic.initial_mean_offset): the averaging "
                  "error that is left")):
@@ -494,9 +505,8 @@ def bench_baseline(mode: dict, report: dict):
 
         # diagnostic: the optional ripple correction (second-order averaging)
         _log("baseline: periodic with the ripple correction (diagnostic)")
-        sol = per.solve_periodic_averaged(system, P, (0.0, D), T0, t_out, samples=dflt["samples"], max_dT=dflt["max_dT"],
-                                          reaverage_dT=dflt["reaverage_dT"],
-                                          ripple=True, save_heat_rates=False)
+        sol = per.solve_periodic_averaged(system, P, (0.0, D), T0, t_out, samples=dflt["samples"], ripple=True,
+                                          save_heat_rates=False, **_periodic_kw(dflt, P))
         c = compare(model, cmp_times, _rows_at(sol.t, sol.T, cmp_times), ref_centred)
         rows.append(_row("periodic-ripple", sol.stats.wall_s, int(sol.stats.steps), max_dev_K=c["max_dev_K"],
                          max_dev_end_K=c["max_dev_end_K"], speedup_vs_explicit=speedup(sol.stats.wall_s), extrapolated=False,
@@ -507,8 +517,8 @@ def bench_baseline(mode: dict, report: dict):
         sweep = []
         for K in mode["sample_sweep"]:
             _log(f"baseline: periodic with {K} samples per period (diagnostic)")
-            sol = per.solve_periodic_averaged(system, P, (0.0, D), T0, t_out, samples=int(K), max_dT=dflt["max_dT"],
-                                              reaverage_dT=dflt["reaverage_dT"], save_heat_rates=False)
+            sol = per.solve_periodic_averaged(system, P, (0.0, D), T0, t_out, samples=int(K), save_heat_rates=False,
+                                              **_periodic_kw(dflt, P))
             c = compare(model, cmp_times, _rows_at(sol.t, sol.T, cmp_times), ref_centred)
             sweep.append({"samples": int(K), "wall_s": float(sol.stats.wall_s), "steps": int(sol.stats.steps),
                           "max_dev_K": c["max_dev_K"], "max_dev_end_K": c["max_dev_end_K"], "per_probe_K": c["per_probe_K"],
@@ -640,12 +650,15 @@ def same_physics(model, system, span, rtols, budget):
     try:
         with time_budget(budget, f"same-physics comparison at {system.n} volumes"):
             _log(f"same physics, {system.n} volumes: our periodic solver (warm caches)")
+            dflt = solver_defaults(model)
+            # the same averaged network from the same T0 for both: our default step control, without the mean start
+            kw = dict(_periodic_kw(dflt, P), mean_start=False)
+            t_eval = np.linspace(0.0, span, max(2, int(round(span / float(model.config.get("solver.output_interval_s")))) + 1))
             avg_timer = _TimedMean(system)
             with avg_timer:
-                pres = run_model(model, "periodic")
-            t_eval = np.asarray(pres.solution.t, float)
+                psol = per.solve_periodic_averaged(system, P, (0.0, span), T0, t_eval, samples=dflt["samples"],
+                                                   save_heat_rates=False, **kw)
             _log(f"same physics, {system.n} volumes: tight solve_ivp reference of the averaged network (rtol 1e-10)")
-            dflt = solver_defaults(model)
             out["settings"] = dflt
             same_avg = dict(samples=dflt["samples"], reaverage_dT=dflt["reaverage_dT"])
             tight = averaged_ivp(system, P, (0.0, span), T0, t_eval, rtol=1e-10, atol=1e-8, **same_avg)
@@ -656,14 +669,14 @@ def same_physics(model, system, span, rtols, budget):
             def probe_err(T):
                 return compare(model, t_eval, np.asarray(T), tight["T"])["max_dev_K"]
 
-            e_ours = err(pres.solution.T)
-            st = pres.solution.stats
+            e_ours = err(psol.T)
+            st = psol.stats
             out["tight_reference"] = {k: tight[k] for k in ("wall_s", "steps", "rhs_evaluations", "averagings")}
             out["ours"] = {"solver": "periodic (BDF2, modified Newton, sparse LU)", "wall_s": float(st.wall_s),
                            "steps": int(st.steps), "rhs_evaluations": int(st.rhs_evaluations),
                            "lu_decompositions": int(st.factorizations), "averagings": int(st.extra.get("averagings", 0)),
                            "averaging_s": avg_timer.s, "stepping_s": float(st.wall_s) - avg_timer.s, "max_err_K": e_ours,
-                           "max_probe_err_K": probe_err(pres.solution.T)}
+                           "max_probe_err_K": probe_err(psol.T)}
             for rtol in rtols:
                 _log(f"same physics, {system.n} volumes: solve_ivp BDF on the averaged network, rtol {rtol:g}")
                 sys_t = _TimedMean(system)
@@ -1221,8 +1234,27 @@ def evaluate_targets(report: dict, mode_name: str) -> list:
     built = [r for r in rows if r["n_rod"] == nmax and r.get("build_s") is not None and r["solver"].startswith("periodic")]
     if built:
         b_s = built[0]["build_s"]
-        out.append({"target": f"build + compile of the N = {nmax} network < 5 s", "value": b_s, "limit": TARGETS["build_s_max"],
-                    "met": b_s < TARGETS["build_s_max"], "binding": full and nmax == 100_000})
+        out.append({"target": f"build + compile of the N = {nmax} network <= {TARGETS['build_s_max']:g} s", "value": b_s,
+                    "limit": TARGETS["build_s_max"], "met": b_s <= TARGETS["build_s_max"], "binding": full and nmax == 100_000})
+    per_n = {r["n_rod"]: r for r in rows if r["solver"] == "periodic" and r.get("wall_s")}
+    w17 = p.get("wall_s") if p else None
+    if 10_000 in per_n:
+        w = per_n[10_000]["wall_s"]
+        ratio = w / w17 if w17 else None
+        out.append({"target": "rod 1e4, full test, default solver <= 1 s (or <= 20x the 17-volume test)", "value": w,
+                    "limit": TARGETS["rod1e4_wall_s_max"], "binding": full,
+                    "met": w <= TARGETS["rod1e4_wall_s_max"] or (ratio is not None and ratio <= TARGETS["rod1e4_vs_17_max"]),
+                    "detail": f"{ratio:.1f}x the 17-volume test ({w17:.3f} s)" if ratio else "17-volume test not run"})
+    if 100_000 in per_n:
+        w = per_n[100_000]["wall_s"]
+        out.append({"target": "rod 1e5, full test, default solver <= 10 s", "value": w, "limit": TARGETS["rod1e5_wall_s_max"],
+                    "met": w <= TARGETS["rod1e5_wall_s_max"], "binding": full,
+                    "detail": f"build + compile {per_n[100_000]['build_s']:.2f} s on top"})
+    ex = base.get("explicit")
+    if ex and ex.get("wall_s") and ex.get("steps"):
+        us = ex["wall_s"] / ex["steps"] * 1e6
+        out.append({"target": "the paper's explicit Euler, 17 volumes: whole damper step <= 25 us", "value": us,
+                    "limit": TARGETS["explicit_step_us_max"], "met": us <= TARGETS["explicit_step_us_max"], "binding": full})
     rs = report.get("resolved_signal") or {}
     wrow = next((r for r in rs.get("rows", []) if r["solver"] == "windowed"), None)
     if wrow:
