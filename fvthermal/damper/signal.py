@@ -93,6 +93,9 @@ class DamperSignal:
         self._power_rule(cfg)
         self._averager = None
         self._tp_t, self._tp = None, None  # the time part at the last scalar time
+        # an excitation filled while it is being solved (SampledMotion.fill) may change at times already evaluated:
+        # its time parts are never kept
+        self._keep = not callable(getattr(c.ex, "fill", None))
         self.blocks = _StepBlocks(self._time_part)
 
     def _power_rule(self, cfg):
@@ -155,8 +158,8 @@ class DamperSignal:
         """The time-only part (x, v, the moving overlaps, a prescribed force) at times ``t``: computed once per sample
         grid by the engine's cache (:class:`fvthermal.network.SignalGroup` ``time_part``/``combine``); at a scalar
         time kept for the next call at the same time, and taken from the announced step grid's block when ``t`` is
-        one of its times (:meth:`step_grid`)."""
-        if np.ndim(t) == 0:
+        one of its times (:meth:`step_grid`); neither for an excitation that is filled while it is solved."""
+        if np.ndim(t) == 0 and self._keep:
             t = float(t)
             if t != self._tp_t:
                 self._tp = self.blocks.get(t)
@@ -167,7 +170,7 @@ class DamperSignal:
     def step_grid(self, t0, dt, n):
         """Announce that the next scalar calls will be at ``t0 + k dt``, k = 0..n - 1 (the explicit step's times):
         their time parts are then evaluated a block at a time (:class:`_StepBlocks`)."""
-        self.blocks.announce(float(t0), float(dt), int(n))
+        self.blocks.announce(float(t0), float(dt), int(n) if self._keep else 0)
 
     def _time_part(self, t):
         x, v, F_given = self.kinematics(t)

@@ -128,3 +128,21 @@ def test_all_classes_at_once_equal_each_class_on_its_own(over):
         for cls, p in cl.arr.items():
             np.testing.assert_array_equal(h[:, p["path"]], cl.class_h(cls, sig.context(K, v, T)))
         assert np.all(np.isfinite(h)) and np.all(h > 0)
+
+
+def test_a_motion_filled_while_it_is_solved_is_never_kept():
+    from fvthermal.excitation import SampledMotion
+
+    motion = SampledMotion(0.0, 0.01, 100, x_range=(-0.02, 0.02))
+    model = build_model(load_config(), excitation=motion)
+    sig, s = model.compiler.signal, model.compile()
+    T = np.full(s.n, 310.0)
+    motion.fill(0, np.linspace(0.0, 0.01, 11), np.full(10, 100.0))
+    sig.step_grid(0.0, 0.01, 100)
+    assert sig.blocks.grid is None
+    t = 0.25  # not filled yet: the motion rests at its last point
+    before = sig.time_part(t)[1].copy(), sig.masses(t, T).copy()
+    motion.fill(10, np.linspace(0.01, -0.01, 41), np.full(40, 50.0))
+    after = sig.time_part(t)[1], sig.masses(t, T)
+    assert after[0][0, 0] == pytest.approx(float(motion.x(t))) and after[0][0, 0] != before[0][0, 0]
+    assert np.all(after[1] != before[1])
