@@ -30,7 +30,6 @@ import math
 
 import numpy as np
 
-
 from ..errors import ConfigError
 from .heat import gas_properties
 from .rows import Rows
@@ -56,7 +55,6 @@ class DamperSignal:
         self.off_src = self.off_mdot + len(c.streams)
         self.off_gas = self.off_src + nl + len(c.friction_targets)
         self.size = max(1, self.off_gas + (2 if c.gas is not None else 0))
-        self.n_streams = len(c.streams)
         order = [r[-1] for r in c.conv] + [r[-1] for r in c.slide] + [r[-1] for r in c.rad]
         (self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, self.mult,
          self.sh_lo, self.sh_hi, self.sh_s) = c.rows.arrays(order)
