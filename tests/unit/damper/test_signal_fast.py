@@ -65,7 +65,9 @@ def test_the_time_parts_of_an_announced_grid_equal_the_one_time_evaluation(over)
         assert got[0] and ref[0]
         for a, b in zip(got[1:], ref[1:]):
             assert (a is None and b is None) or np.array_equal(a, b)
-    assert sig.blocks.exact and sig.blocks.hits == n
+    if not sig.blocks.exact:  # the runtime check found a last-bit difference: blocks off, every time on its own
+        pytest.skip("this numpy's vectorised functions differ from the scalar ones in the last bit: blocks are off")
+    assert sig.blocks.hits == n
     sig.step_grid(t0, dt, 0)
     assert sig.blocks.grid is None
 
@@ -79,7 +81,7 @@ def test_an_explicit_run_through_the_blocks_equals_one_without(over):
         sig.blocks.exact = blocks  # False: every time evaluated on its own
         T0 = model.T_initial
         r = sv.solve_explicit(s, (0.0, 3.0), T0, 0.01, np.linspace(0.0, 3.0, 31), save_heat_rates=False)
-        assert (sig.blocks.hits > 250) == blocks
+        assert (sig.blocks.hits > 250) == (blocks and sig.blocks.exact)  # exact stays True only where blocks are bitwise
         runs.append(r)
     np.testing.assert_array_equal(runs[0].T, runs[1].T)
     np.testing.assert_array_equal(runs[0].M, runs[1].M)
