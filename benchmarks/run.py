@@ -82,7 +82,7 @@ MODES = {
         fit_range=(1000, 100_000), memory_guard=True, scaling_alt_samples=None, scaling_alt_N=(),
         signal_span=120.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
         chain_tols=(1e-2, 1e-3, 1e-4, 1e-5), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), synth_steps=20000,
-        road_drive_s=1200.0, road_ref_s=15.0, sweep_points=100, sweep_span=6000.0,
+        chain_tols_loose=(5e-2, 2e-2), road_drive_s=1200.0, road_ref_s=15.0, sweep_points=100, sweep_span=6000.0,
         budgets=dict(reference=4800.0, explicit=2400.0, implicit=3000.0, bdf=1200.0, scaling_case=2400.0, same_physics=1200.0,
                      signal=600.0, chain=300.0, chain_pyrc=600.0),
     ),
@@ -1014,15 +1014,15 @@ def rod_chain(N, *, L=1.0, k=50.0, A=1e-4, rho_c=3.8e6, h=10.0, perimeter=0.01, 
     """PyRC's rod chain: N solids in series, each convecting to ambient, a heater at one end (SI)."""
     import fvthermal as fv
 
+    from fvthermal.network import build_many
+
     net = fv.Network("rod chain")
     dx = L / N
-    for i in range(N):
-        net.add(fv.Solid(f"n{i}", C=rho_c * A * dx))
+    nodes = [f"n{i}" for i in range(N)]
+    net.extend(build_many(fv.Solid, name=nodes, C=rho_c * A * dx))  # the engine's bulk constructors (same objects)
     net.add(fv.Boundary("amb", T_amb))
-    for i in range(N - 1):
-        net.add(fv.Conduction(f"k{i}", f"n{i}", f"n{i + 1}", G=k * A / dx))
-    for i in range(N):
-        net.add(fv.Convection(f"h{i}", f"n{i}", "amb", h=h, area=perimeter * dx))
+    net.extend(build_many(fv.Conduction, name=[f"k{i}" for i in range(N - 1)], a=nodes[:-1], b=nodes[1:], G=k * A / dx))
+    net.extend(build_many(fv.Convection, name=[f"h{i}" for i in range(N)], a=nodes, b="amb", h=h, area=perimeter * dx))
     net.add(fv.Source("heater", "n0", Q=q))
     return net
 
@@ -1110,7 +1110,11 @@ def bench_pyrc_chain(mode: dict, report: dict):
                 st = time.perf_counter() - t0
                 return sol, {"setup_s": setup, "stepping_s": st, "wall_s": setup + st}
 
-            for key, method, tols in (("ours", "esdirk4", mode["chain_tols"]), ("ours_bdf2", "bdf2", mode["chain_tols"][:2])):
+            # esdirk4 also at looser tolerances: against a coarse contender (PyRC at rtol 1e-4 is ~0.03 K off) the fair
+            # match is our cheapest run that is still at least as accurate
+            loose = tuple(mode.get("chain_tols_loose", ()))
+            for key, method, tols in (("ours", "esdirk4", loose + tuple(mode["chain_tols"])),
+                                      ("ours_bdf2", "bdf2", mode["chain_tols"][:2])):
                 for tol in tols:
                     sol, tm = _best_of(lambda: ours_run(tol, method), reps)
                     out[key].append({"method": method, "error_tol_K": tol, **tm, "steps": int(sol.stats.steps),

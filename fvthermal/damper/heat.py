@@ -80,10 +80,22 @@ class ConvectionClasses:
         # internal-flow paths of a refined part share h: evaluate each distinct parameter set once
         if "internal" in self.arr:
             p = self.arr["internal"]
-            keys = np.stack([p["chamber"], p["D"], p["vfac"], p["floor"], p["L"]], axis=1)
-            uniq, inv = np.unique(keys, axis=0, return_inverse=True)
-            p["u_chamber"], p["u_D"], p["u_vfac"], p["u_floor"], p["u_L"] = (uniq[:, 0].astype(int), uniq[:, 1], uniq[:, 2],
-                                                                             uniq[:, 3], uniq[:, 4])
+            # the distinct rows of (chamber, D, vfac, floor, L) in lexicographic order, as np.unique(axis=0) gives them:
+            # each column coded by its sorted distinct values, the codes combined most significant first
+            cols = [np.asarray(p[k], dtype=float) for k in ("chamber", "D", "vfac", "floor", "L")]
+            code = np.zeros(len(cols[0]), dtype=np.int64)
+            values = []
+            for c in cols:
+                u, inv_c = np.unique(c, return_inverse=True)
+                values.append(u)
+                code = code * len(u) + inv_c.ravel()
+            ucode, inv = np.unique(code, return_inverse=True)
+            digits = []
+            for u in reversed(values):  # decode the combined codes column by column
+                digits.append(u[ucode % len(u)])
+                ucode = ucode // len(u)
+            ch, D, vfac, floor, L = reversed(digits)
+            p["u_chamber"], p["u_D"], p["u_vfac"], p["u_floor"], p["u_L"] = ch.astype(int), D, vfac, floor, L
             p["u_inv"] = inv.ravel()
         # air-film properties are evaluated once per call for every wall facing the ambient air, and the air-side
         # quantities of every such path (the classes one after the other: air_slot) at once

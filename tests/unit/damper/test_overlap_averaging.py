@@ -98,3 +98,15 @@ def test_periodic_run_through_the_analytic_averages_equals_the_sampled_run(monke
         runs.append(sol)
     np.testing.assert_allclose(runs[0].T, runs[1].T, rtol=0, atol=1e-9)
     assert runs[0].stats.extra["averagings"] == runs[1].stats.extra["averagings"]
+
+
+@pytest.mark.parametrize("over", [{"subdivision.rod": 300, "subdivision.reserve_tube": 7}, {"layout": "monotube"}])
+def test_the_shared_internal_h_columns_are_the_distinct_parameter_rows(over):
+    """ConvectionClasses.freeze groups the internal-flow paths by their distinct (chamber, D, vfac, floor, L), in the
+    lexicographic order of np.unique(axis=0): the columns the analytic averaging shares h(t) over."""
+    p = build_model(load_config().with_overrides(**over)).compiler.classes.arr["internal"]
+    keys = np.stack([p["chamber"], p["D"], p["vfac"], p["floor"], p["L"]], axis=1)
+    uniq, inv = np.unique(keys, axis=0, return_inverse=True)
+    got = np.stack([p["u_chamber"], p["u_D"], p["u_vfac"], p["u_floor"], p["u_L"]], axis=1)
+    np.testing.assert_array_equal(got, uniq)
+    np.testing.assert_array_equal(p["u_inv"], inv.ravel())
