@@ -182,17 +182,14 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
 
 
 def _announce_steps(P, t0, dt, nsteps):
-    """Tell the signal groups that offer it (a ``step_grid(t0, dt, n)`` method of the object their ``time_part`` or
-    ``func`` is bound to) that the steps will ask for the times ``t0 + k * dt``, k < nsteps, so that they can evaluate
-    them in blocks; returns the hooks told."""
+    """Tell the signal groups that offer it (:attr:`fvthermal.network.SignalGroup.step_grid`) that the steps will ask
+    for the times ``t0 + k * dt``, k < nsteps, so that they can evaluate them in blocks; returns the hooks told (one
+    call per distinct hook)."""
     hooks = {}
     for gat in (P.gather, P.transferred):
         for g, _, _ in (gat.groups if gat is not None else ()):
-            for f in (g.time_part, g.func):
-                owner = getattr(f, "__self__", None)
-                hook = getattr(owner, "step_grid", None)
-                if callable(hook):
-                    hooks[id(owner)] = hook
+            if g.step_grid is not None:
+                hooks[(id(getattr(g.step_grid, "__self__", g.step_grid)), getattr(g.step_grid, "__name__", ""))] = g.step_grid
     for hook in hooks.values():
         hook(t0, dt, nsteps)
     return list(hooks.values())

@@ -101,6 +101,11 @@ class SignalGroup:
         at each time, ``(K, C)``. It must equal the sample means of ``func`` to
         round-off, or return None to decline; the engine uses it when every averaged coefficient comes from
         groups that have one.
+    step_grid : callable, optional
+        ``step_grid(t0, dt, n)``: told by a fixed-step solver (explicit Euler)
+        that its next scalar calls will be at ``t0 + k dt``, k < n, so that the
+        group can evaluate their time-only parts in blocks; ``n = 0`` ends it.
+        The values must not change (a group that cannot block ignores it).
     """
 
     name: str
@@ -110,6 +115,7 @@ class SignalGroup:
     time_part: Callable | None = None
     combine: Callable | None = None
     averager: Callable | None = None
+    step_grid: Callable | None = None
 
     def __post_init__(self):
         if not isinstance(self.size, (int, np.integer)) or self.size < 1:
