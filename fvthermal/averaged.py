@@ -12,7 +12,7 @@ with an ``averager`` it is asked, once per averaging, for exactly what the avera
 
 The averager must reproduce the sample means of ``func`` to round-off, or return None to decline (the engine then
 averages sample by sample, as it does for a group without one); :class:`GroupMeans` assembles them into the
-same :class:`~fvthermal.compiled.Coefs` as the default path. The damper's signal
+same :class:`~fvthermal.coefficients.Coefs` as the default path. The damper's signal
 (:mod:`fvthermal.damper.averaging`) uses it to average its piecewise-linear overlaps analytically against each
 chamber's shared h(t), so that an averaging costs ``samples × chambers + paths`` instead of ``samples × paths``.
 """

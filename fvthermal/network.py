@@ -87,7 +87,7 @@ class SignalGroup:
         same ``t`` as ``func`` (a scalar, or with ``vectorized_time`` an array of
         times) and returns anything ``combine`` accepts (an array, a tuple, a
         dict). The engine then computes ``time_part`` once per sample grid and
-        caches it (:class:`fvthermal.compiled.TimePartCache`): an averaging
+        caches it (:class:`fvthermal.coefficients.TimePartCache`): an averaging
         solver that re-averages at new temperatures over the same times only
         calls ``combine``. ``func`` is still required (the reference the split
         must reproduce); give both or neither.
