@@ -61,7 +61,7 @@ from fvthermal import periodic as per  # noqa: E402
 from fvthermal import solvers as sv  # noqa: E402
 from fvthermal.damper.config import load_config  # noqa: E402
 from fvthermal.damper.model import build_model  # noqa: E402
-from fvthermal.damper.run import run_model  # noqa: E402
+from fvthermal.damper.run import periodic_options, run_model  # noqa: E402
 
 SCHEMA_VERSION = 1
 BASELINE_KEYS = ("solver", "wall_s", "steps", "max_dev_K", "speedup_vs_explicit")
@@ -242,18 +242,10 @@ def _model(n_rod=None, duration=None):
 
 
 def solver_defaults(model) -> dict:
-    """The periodic solver's settings as run_model uses them (the configuration with its schema defaults)."""
-    sv_cfg = model.config.resolved().get("solver", {})
-    return {"samples": int(sv_cfg.get("samples_per_period", 2048)), "max_dT": float(sv_cfg.get("max_dT_K", 2.0)),
-            "reaverage_dT": float(sv_cfg.get("reaverage_dT_K", 0.25)), "error_tol_K": sv_cfg.get("error_tol_K"),
-            "mean_start": bool(sv_cfg.get("mean_start", False))}
-
-
-def _periodic_kw(dflt, P):
-    """solve_periodic_averaged's step settings as run_model derives them from the configuration."""
-    tol = float(dflt["error_tol_K"]) if dflt.get("error_tol_K") else None
-    return dict(max_dT=dflt["max_dT"], reaverage_dT=dflt["reaverage_dT"], error_tol_K=tol, dt=P / 8 if tol else P,
-                mean_start=dflt["mean_start"])
+    """The periodic solver's settings as run_model uses them (:func:`fvthermal.damper.run.periodic_options`)."""
+    o = periodic_options(model.config, float(model.excitation.period))
+    return {"samples": o["samples"], "max_dT": o["max_dT"], "reaverage_dT": o["reaverage_dT"],
+            "error_tol_K": o["error_tol_K"], "mean_start": o["mean_start"]}
 
 
 def _grid(t0, t1, h):
@@ -505,8 +497,8 @@ def bench_baseline(mode: dict, report: dict):
 
         # diagnostic: the optional ripple correction (second-order averaging)
         _log("baseline: periodic with the ripple correction (diagnostic)")
-        sol = per.solve_periodic_averaged(system, P, (0.0, D), T0, t_out, samples=dflt["samples"], ripple=True,
-                                          save_heat_rates=False, **_periodic_kw(dflt, P))
+        sol = per.solve_periodic_averaged(system, P, (0.0, D), T0, t_out, save_heat_rates=False,
+                                          **dict(periodic_options(model.config, P), ripple=True))
         c = compare(model, cmp_times, _rows_at(sol.t, sol.T, cmp_times), ref_centred)
         rows.append(_row("periodic-ripple", sol.stats.wall_s, int(sol.stats.steps), max_dev_K=c["max_dev_K"],
                          max_dev_end_K=c["max_dev_end_K"], speedup_vs_explicit=speedup(sol.stats.wall_s), extrapolated=False,
@@ -517,8 +509,8 @@ def bench_baseline(mode: dict, report: dict):
         sweep = []
         for K in mode["sample_sweep"]:
             _log(f"baseline: periodic with {K} samples per period (diagnostic)")
-            sol = per.solve_periodic_averaged(system, P, (0.0, D), T0, t_out, samples=int(K), save_heat_rates=False,
-                                              **_periodic_kw(dflt, P))
+            sol = per.solve_periodic_averaged(system, P, (0.0, D), T0, t_out, save_heat_rates=False,
+                                              **dict(periodic_options(model.config, P), samples=int(K)))
             c = compare(model, cmp_times, _rows_at(sol.t, sol.T, cmp_times), ref_centred)
             sweep.append({"samples": int(K), "wall_s": float(sol.stats.wall_s), "steps": int(sol.stats.steps),
                           "max_dev_K": c["max_dev_K"], "max_dev_end_K": c["max_dev_end_K"], "per_probe_K": c["per_probe_K"],
@@ -652,12 +644,11 @@ def same_physics(model, system, span, rtols, budget):
             _log(f"same physics, {system.n} volumes: our periodic solver (warm caches)")
             dflt = solver_defaults(model)
             # the same averaged network from the same T0 for both: our default step control, without the mean start
-            kw = dict(_periodic_kw(dflt, P), mean_start=False)
-            t_eval = np.linspace(0.0, span, max(2, int(round(span / float(model.config.get("solver.output_interval_s")))) + 1))
+            kw = dict(periodic_options(model.config, P), mean_start=False)
+            t_eval = _grid(0.0, span, float(model.config.get("solver.output_interval_s")))
             avg_timer = _TimedMean(system)
             with avg_timer:
-                psol = per.solve_periodic_averaged(system, P, (0.0, span), T0, t_eval, samples=dflt["samples"],
-                                                   save_heat_rates=False, **kw)
+                psol = per.solve_periodic_averaged(system, P, (0.0, span), T0, t_eval, save_heat_rates=False, **kw)
             _log(f"same physics, {system.n} volumes: tight solve_ivp reference of the averaged network (rtol 1e-10)")
             out["settings"] = dflt
             same_avg = dict(samples=dflt["samples"], reaverage_dT=dflt["reaverage_dT"])

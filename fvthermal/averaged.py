@@ -58,16 +58,16 @@ class GroupMeans:
         self._pairs = [[] for _ in self.groups]
         self._cols = [[] for _ in self.groups]
         sys_ = system
-        self.conduction = tuple(self._plain(c, gid) for c in sys_._coef["conduction"])
+        self.conduction = tuple(self._entries(c, gid, pairs=True) for c in sys_._coef["conduction"])
         self.convection = self._product(*sys_._coef["convection"], gid)
         self.radiation = self._product(*sys_._coef["radiation"], gid)
         if self.convection is None or self.radiation is None:
             return
-        self.mdot = self._columns(sys_._coef["advection"][0], gid)
-        self.source = self._plain(sys_._src, gid)
+        self.mdot = self._entries(sys_._coef["advection"][0], gid, pairs=False)
+        self.source = self._entries(sys_._src, gid, pairs=True)
         self.transferred_ok = not sys_._adv_m.calls and all(id(g) in gid for g, _, _ in sys_._adv_m.groups)
-        self.V = self._columns(sys_._gasV, gid)
-        self.Vd = self._columns(sys_._gasVd, gid)
+        self.V = self._entries(sys_._gasV, gid, pairs=False)
+        self.Vd = self._entries(sys_._gasVd, gid, pairs=False)
         self.pairs = [np.concatenate(p).reshape(-1, 2) if p else np.zeros((0, 2), np.int64) for p in self._pairs]
         self.columns = [np.concatenate(c) if c else np.zeros(0, np.int64) for c in self._cols]
         self.ok = True
@@ -88,15 +88,16 @@ class GroupMeans:
         store[g].append(np.asarray(keys, dtype=np.int64))
         return np.arange(start, start + len(keys))
 
-    def _plain(self, arr, gid):
+    def _entries(self, arr, gid, pairs):
+        """Each group entry of ``arr`` asked for as a mean (``pairs``) or as samples; constants kept as they are."""
         f = _Field(arr.n)
         f.const = np.array(arr.const, dtype=float)
         g_of, i_of = self._sources(arr, gid)
         for g in np.unique(g_of[g_of >= 0]):
             pos = np.flatnonzero(g_of == g)
-            f.const[pos] = 1.0
-            keys = np.stack([i_of[pos], np.full(len(pos), -1)], axis=1)
-            f.pos[int(g)] = (pos, self._request(self._pairs, int(g), keys))
+            f.const[pos] = 1.0  # the factor of a group's mean (samples overwrite these positions)
+            keys = np.stack([i_of[pos], np.full(len(pos), -1)], axis=1) if pairs else i_of[pos]
+            f.pos[int(g)] = (pos, self._request(self._pairs if pairs else self._cols, int(g), keys))
         return f
 
     def _product(self, a, b, gid):
@@ -113,15 +114,6 @@ class GroupMeans:
             i = np.where(ga[pos] >= 0, ia[pos], ib[pos])
             j = np.where((ga[pos] >= 0) & (gb[pos] >= 0), ib[pos], -1)
             f.pos[int(g)] = (pos, self._request(self._pairs, int(g), np.stack([i, j], axis=1)))
-        return f
-
-    def _columns(self, arr, gid):
-        f = _Field(arr.n)
-        f.const = np.array(arr.const, dtype=float)
-        g_of, i_of = self._sources(arr, gid)
-        for g in np.unique(g_of[g_of >= 0]):
-            pos = np.flatnonzero(g_of == g)
-            f.pos[int(g)] = (pos, self._request(self._cols, int(g), i_of[pos]))
         return f
 
     def samples(self, arr, ts, T):

@@ -276,12 +276,7 @@ class CompiledNetwork:
         if got is None:
             return None
         ex, src, V, Vd, m = got
-        if weights is None:
-            def mean(x):
-                return np.mean(x, axis=0)
-        else:
-            def mean(x):
-                return weights @ x
+        mean = _sample_mean(weights, len(ts))
         exchange = {"conduction": ex["conduction"], "convection": (ex["convection"], np.ones(len(ex["convection"]))),
                     "radiation": (ex["radiation"], np.ones(len(ex["radiation"])))}
         c0, c1, Tr = self._adv_u
@@ -298,12 +293,7 @@ class CompiledNetwork:
         the averaged network is the exact period mean of the linear operator.
         """
         cache = {"_time": self.time_cache}
-        if weights is None:
-            def mean(x):
-                return np.mean(x, axis=0)
-        else:
-            def mean(x):
-                return weights @ np.broadcast_to(x, (len(ts),) + np.shape(x)[1:])
+        mean = _sample_mean(weights, len(ts))
         ex = {}
         for k in _EXCHANGE:
             vals = [c.many(ts, T, cache) for c in self._coef[k]]
@@ -555,6 +545,13 @@ class CompiledNetwork:
             m, R, V, Vd = coefs.gas
             rows.append((f"{name}.work", "gas work", "-", name, f"V = {V[j]:.4g} m3, dV/dt = {Vd[j]:.4g} m3/s"))
         return rows
+
+
+def _sample_mean(weights, K):
+    """The mean over K samples (axis 0) of an array (or of a row broadcast to them): plain, or weighted."""
+    if weights is None:
+        return lambda x: np.mean(x, axis=0)
+    return lambda x: weights @ np.broadcast_to(x, (K,) + np.shape(x)[1:])
 
 
 def compile_network(network) -> CompiledNetwork:

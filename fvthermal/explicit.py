@@ -96,18 +96,16 @@ def solve_explicit(
                 f"explicit step dt = {dt:.4g} s exceeds the stability limit {lim:.4g} s set by volume {who!r}; "
                 f"allowed: dt <= {lim:.4g} s (or use an implicit solver)"
             )
-        T, M, E = _explicit_affine_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, stats, prog)
+        loop, path = _explicit_affine_loop, "affine"
+    elif _path == "kernel" and check_stability_every == 1:
+        loop, path = _explicit_kernel_loop, "kernel"
+    else:
+        loop = path = None
+    if loop is not None:
+        T, M, E = loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, stats, prog)
         stats.rhs_evaluations = stats.steps + 1
         stats.wall_s = time.perf_counter() - wall0
-        stats.extra.update(dt=dt, path="affine")
-        rec.done()
-        prog(t1, force=True)
-        return _make_solution(system, rec, (src_J, bnd_J), stats, M, T, E0, system.M0)
-    if _path == "kernel" and check_stability_every == 1:
-        T, M, E = _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, stats, prog)
-        stats.rhs_evaluations = stats.steps + 1
-        stats.wall_s = time.perf_counter() - wall0
-        stats.extra.update(dt=dt, path="kernel")
+        stats.extra.update(dt=dt, path=path)
         rec.done()
         prog(t1, force=True)
         return _make_solution(system, rec, (src_J, bnd_J), stats, M, T, E0, system.M0)

@@ -128,6 +128,20 @@ def _t_eval(duration, interval):
     return np.linspace(0.0, duration, n)
 
 
+def periodic_options(cfg, period: float) -> dict:
+    """:func:`fvthermal.periodic.solve_periodic_averaged`'s settings from the configuration's ``solver`` table.
+
+    Step control by BDF2's local-error estimate where ``solver.error_tol_K`` asks for it (0: by ``max_dT_K``
+    alone), from a first step of an eighth of the period (the first steps have no estimate yet) unless
+    ``solver.dt_s`` gives one."""
+    err_tol = cfg.get("solver.error_tol_K")
+    err_tol = float(err_tol) if err_tol else None
+    return dict(samples=int(cfg.get("solver.samples_per_period")),
+                dt=cfg.get("solver.dt_s") or (period / 8 if err_tol else period), error_tol_K=err_tol,
+                max_dT=float(cfg.get("solver.max_dT_K")), reaverage_dT=float(cfg.get("solver.reaverage_dT_K")),
+                ripple=bool(cfg.get("solver.ripple_correction")), mean_start=bool(cfg.get("solver.mean_start")))
+
+
 def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None = None, duration: float | None = None,
               output_interval: float | None = None, progress=None, error_estimate: bool = False) -> DamperResult:
     """Run the model's test with ``solver`` (default: the configuration's) and read its probes."""
@@ -180,17 +194,11 @@ def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None
             extra["averaging_error_K"] = {"max_abs": est["max_abs_K"], "max_volume": est["max_volume"],
                                           "probes": model.read_probes(np.abs(est["dT_K"]))}
     elif solver == "periodic":
-        # step control by BDF2's local-error estimate where the configuration asks for it (solver.error_tol_K), from a
-        # first step of an eighth of the period (the first steps have no estimate yet)
-        err_tol = cfg.get("solver.error_tol_K")
-        err_tol = float(err_tol) if err_tol else None  # 0: steps by max_dT_K alone
-        sol = per.solve_periodic_averaged(system, period, (0.0, dur), T0, t_eval, samples=samples,
-                                          dt=dt or cfg_dt or (period / 8 if err_tol else period), error_tol_K=err_tol,
-                                          max_dT=float(cfg.get("solver.max_dT_K")), progress=progress,
-                                          reaverage_dT=float(cfg.get("solver.reaverage_dT_K")),
-                                          ripple=bool(cfg.get("solver.ripple_correction")),
-                                          mean_start=bool(cfg.get("solver.mean_start", False)),
-                                          save_heat_rates=system.n_exchange * len(t_eval) < 2e7)
+        opts = periodic_options(cfg, period)
+        if dt:
+            opts["dt"] = dt
+        sol = per.solve_periodic_averaged(system, period, (0.0, dur), T0, t_eval, progress=progress,
+                                          save_heat_rates=system.n_exchange * len(t_eval) < 2e7, **opts)
         if error_estimate:
             est = per.averaging_error_estimate(system, period, sol.T[-1], t_start=0.0, periods=2, dt=0.01, samples=samples)
             j = int(np.argmax(np.abs(est["dT_K"])))
