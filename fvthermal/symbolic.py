@@ -23,12 +23,13 @@ gas work      ``Q = -m R T dV/dt / V`` into the gas (eq. 20)
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import numpy as np
 import sympy as sp
 
-__all__ = ["TEMPLATES", "Template", "Equations", "network_equations"]
+__all__ = ["TEMPLATES", "Template", "Equations", "network_equations", "latex_width_pt", "ARTICLE_TEXTWIDTH_PT"]
 
 Ta, Tb = sp.symbols("T_a T_b")
 
@@ -110,6 +111,26 @@ def _Tsym(name: str):
     return sp.Symbol(f"T_{{{_tex_name(name)}}}")
 
 
+#: The text width of LaTeX's article class at 10 pt on its default paper [pt].
+ARTICLE_TEXTWIDTH_PT = 345.0
+_CMD = re.compile(r"\\[a-zA-Z]+")
+_SCRIPT = re.compile(r"[_^]\{([^{}]*)\}")
+
+
+def latex_width_pt(tex: str, size_pt: float = 10.0) -> float:
+    """A generous estimate of the printed width [pt] of an inline math string at ``size_pt``: every visible
+    character 0.65 em (a subscript's 0.5 em), a command one character; ``\\left``/``\\right`` and braces nothing.
+    Calibrated on the damper equations (their widths in pdflatex's overfull-box reports lie below it), so lines
+    packed to a width by it do not overrun; it is an estimate, not a typesetter."""
+    t = tex.replace(r"\left", "").replace(r"\right", "").replace(r"\frac{d}{d t}", "dd")
+    sub = 0
+    for m in _SCRIPT.finditer(t):
+        sub += len(_CMD.sub("x", m.group(1)).replace(" ", "").replace("{", "").replace("}", ""))
+    t = _SCRIPT.sub("", t)
+    main = len(_CMD.sub("x", t).replace(" ", "").replace("{", "").replace("}", ""))
+    return size_pt * (0.65 * main + 0.5 * sub)
+
+
 @dataclass
 class Equations:
     """The energy equation of every volume, as sympy objects.
@@ -129,6 +150,39 @@ class Equations:
     def latex(self, name: str) -> str:
         return sp.latex(self.lhs[name]) + " = " + (sp.latex(self.rhs[name]) if self.rhs[name] != 0 else "0")
 
+    def latex_lines(self, name: str, width_pt: float = 345.0, indent_pt: float = 0.0) -> list:
+        """The equation of ``name`` broken between the terms of its right-hand side: a list of lines, the first
+        ``lhs = t1 + t2 ...``, the others ``+ t_k ...`` (the same terms, signs and order as :meth:`latex`), each
+        estimated to fit ``width_pt`` [pt] (:func:`latex_width_pt`). A term is never split; one longer than the
+        width gets a line of its own. Lines after the first start ``indent_pt`` in (and get that much less room)."""
+        head = sp.latex(self.lhs[name]) + " = "
+        rhs = self.rhs[name]
+        if rhs == 0:
+            return [head + "0"]
+        terms = []
+        for k, term in enumerate(rhs.as_ordered_terms() if isinstance(rhs, sp.Add) else [rhs]):
+            tex = sp.latex(term)
+            neg = tex.startswith("-")
+            tex = tex[1:].lstrip() if neg else tex
+            terms.append(("- " if neg else ("" if k == 0 else "+ ")) + tex)
+        lines, cur, used, n = [], head, latex_width_pt(head), 0  # n: terms on the current line
+        for t in terms:
+            w = latex_width_pt(t)
+            if n and used + w > width_pt:
+                lines.append(cur.rstrip())
+                cur, used, n = "", indent_pt, 0
+            cur, used, n = cur + ("" if not cur or cur.endswith(" ") else " ") + t, used + w, n + 1
+        lines.append(cur.rstrip())
+        return lines
+
+    def latex_aligned(self, name: str, width_pt: float = 345.0) -> str:
+        r"""The body of an ``align*`` environment: :meth:`latex_lines` aligned after the ``=``, continuation lines
+        indented (``\\`` between lines; with ``\allowdisplaybreaks`` a long equation may also break across pages)."""
+        lhs = sp.latex(self.lhs[name])
+        lines = self.latex_lines(name, width_pt, indent_pt=latex_width_pt(lhs + " =") + 10.0)  # the lhs and the \quad
+        first = lhs + " ={}& " + lines[0][len(lhs) + 3:]
+        return " \\\\\n".join([first] + [r"&\quad " + ln for ln in lines[1:]])
+
     def as_latex(self) -> dict:
         return {v: self.latex(v) for v in self.volumes}
 
@@ -139,8 +193,12 @@ class Equations:
         return "\n".join(lines)
 
     def to_latex_document(self) -> str:
-        body = "\n".join(f"% {v}\n\\begin{{equation}}\n{self.latex(v)}\n\\end{{equation}}" for v in self.volumes)
-        return "\\documentclass{article}\n\\usepackage{amsmath}\n\\begin{document}\n" + body + "\n\\end{document}\n"
+        """A compilable article: each volume's equation in an ``align*``, broken between terms to fit the text width
+        (345 pt, the article's default)."""
+        body = "\n".join(f"% {v}\n\\begin{{align*}}\n{self.latex_aligned(v, 0.85 * ARTICLE_TEXTWIDTH_PT)}\n\\end{{align*}}"
+                         for v in self.volumes)
+        return ("\\documentclass{article}\n\\usepackage{amsmath}\n\\allowdisplaybreaks\n\\begin{document}\n" + body
+                + "\n\\end{document}\n")
 
 
 def network_equations(network) -> Equations:

@@ -12,6 +12,14 @@ without code (docs/model.md §11):
 * **fluid spaces**: oil chambers, a gas space and the ambient air, each an
   axial interval ``[lo(x), hi(x)]`` of the body frame times a cross-section
   ``area`` (so its volume is exact at every stroke);
+* **axes** (``[[axis]]``): every part and fluid space lies on one axis, the
+  body's own (``main``) unless it names another; an axis is a line parallel to
+  the main one at a distance ``offset`` [m] and an azimuth ``angle_deg``, with
+  the same axial datum ``z``. Overlaps, radial contacts, wetted lengths and
+  ``within`` are computed between parts and spaces of one axis only; parts on
+  two axes are checked for clearance (their axes must be farther apart than
+  their outer radii where their extents meet). A piggyback or remote
+  reservoir is its own axis joined to the body by a stream (a hose);
 * **rules** (``wets``, ``contact``, ``radiation``, ``stream``, ``power``):
   kept as data here and turned into heat paths by the composition layer's
   layout compiler (``fvthermal.damper.compiler``).
@@ -35,17 +43,19 @@ from .subdivision import GeometryError, parse_subdivision
 from .twintube import Segments
 
 __all__ = ["LayoutSpec", "ResolvedLayout", "ResolvedPart", "ResolvedFluid", "overlap_extrema", "layout_from_dict",
-           "FLUID_KINDS", "SURFACES"]
+           "FLUID_KINDS", "SURFACES", "MAIN_AXIS"]
 
 FLUID_KINDS = ("oil", "gas", "ambient")
 SURFACES = ("outer", "inner", "top", "bottom")
+MAIN_AXIS = "main"  #: the body's own axis (offset 0): parts and fluids that name no axis lie on it
 _TOL = 1e-12
 
 _TOP_KEYS = {"layout", "defaults", "derived", "check", "kinematics", "part", "fluid", "wets", "contact", "radiation",
-             "stream", "power", "profiles", "adiabatic", "ranges", "expansion"}
+             "stream", "power", "profiles", "adiabatic", "ranges", "expansion", "axis"}
 _PART_KEYS = {"name", "label", "frame", "extent", "r_in", "r_out", "material", "subdivision", "breakpoints", "names",
-              "first_index", "single_name", "refinable"}
-_FLUID_KEYS = {"name", "label", "kind", "z", "area", "within"}
+              "first_index", "single_name", "refinable", "axis"}
+_FLUID_KEYS = {"name", "label", "kind", "z", "area", "within", "axis"}
+_AXIS_KEYS = {"name", "label", "offset", "angle_deg"}
 
 
 def _keys(d, allowed, where):
@@ -106,6 +116,26 @@ def layout_from_dict(tree: dict, where: str = "layout") -> LayoutSpec:
     for d in tree["fluid"]:
         if d.get("kind") not in FLUID_KINDS:
             raise GeometryError(f"{where}: fluid {d['name']!r}: kind = {d.get('kind')!r}, allowed: {', '.join(FLUID_KINDS)}")
+    axes = tree.get("axis", [])
+    if not isinstance(axes, list):
+        raise GeometryError(f"{where}: axis must be an array of tables ([[axis]])")
+    names = {MAIN_AXIS}
+    for i, d in enumerate(axes):
+        _keys(d, _AXIS_KEYS, f"{where}: axis[{i}]")
+        nm = d.get("name")
+        if not isinstance(nm, str) or not nm.isidentifier() or nm in names:
+            raise GeometryError(f"{where}: axis[{i}].name = {nm!r}: allowed: a new identifier (not {', '.join(sorted(names))})")
+        if "offset" not in d:
+            raise GeometryError(f"{where}: axis {nm!r}: offset (the distance of its line from the main axis [m]) is required")
+        names.add(nm)
+    for kind in ("part", "fluid"):
+        for d in tree[kind]:
+            ax = d.get("axis", MAIN_AXIS)
+            if kind == "fluid" and d["kind"] == "ambient" and "axis" in d:
+                raise GeometryError(f"{where}: fluid {d['name']!r}: the ambient surrounds every axis; remove axis = {ax!r}")
+            if ax not in names:
+                raise GeometryError(f"{where}: {kind} {d['name']!r}: axis = {ax!r}: no such axis; axes: {', '.join(sorted(names))} "
+                                    f"(declare it in [[axis]])")
     return LayoutSpec(head["name"], head.get("description", ""), head.get("source", ""), tree)
 
 
@@ -120,6 +150,7 @@ class ResolvedPart:
     r_in: np.ndarray
     r_out: np.ndarray
     material: object
+    axis: str = MAIN_AXIS
 
     @property
     def edges(self):
@@ -151,6 +182,11 @@ class ResolvedFluid:
     hi: tuple
     area: float
     within: str | None = None
+    axis: str | None = MAIN_AXIS  # None: the ambient, around every axis
+
+    def on_axis(self, axis: str) -> bool:
+        """Whether this space can meet a part on ``axis`` (the ambient meets every axis)."""
+        return self.axis is None or self.axis == axis
 
     def length(self, x):
         return (self.hi[0] - self.lo[0]) + (self.hi[1] - self.lo[1]) * np.asarray(x, dtype=float)
@@ -200,6 +236,12 @@ class ResolvedLayout:
     stroke: tuple
     profiles: dict = field(default_factory=dict)
     geometry_keys: set = field(default_factory=set)
+    axes: dict = field(default_factory=lambda: {MAIN_AXIS: (0.0, 0.0)})  # name -> (X, Y) of its line [m]
+
+    def axis_distance(self, a: str, b: str) -> float:
+        """The distance [m] between two (parallel) axes."""
+        (xa, ya), (xb, yb) = self.axes[a], self.axes[b]
+        return math.hypot(xa - xb, ya - yb)
 
     @property
     def name(self):
@@ -288,6 +330,9 @@ class ResolvedLayout:
                 if f.within not in self.parts:
                     raise GeometryError(f"fluid {f.name!r}: within = {f.within!r}: no such part; parts: {', '.join(self.parts)}")
                 p = self.parts[f.within]
+                if p.axis != f.axis:
+                    raise GeometryError(f"fluid {f.name!r}: within = {f.within!r}: the part lies on axis {p.axis!r}, the "
+                                        f"fluid on axis {f.axis!r}; a fluid lies within a part of its own axis")
                 for x in (x0, x1):
                     plo, phi = p.edges[0] + p.frame[0] + p.frame[1] * x, p.edges[-1] + p.frame[0] + p.frame[1] * x
                     flo, fhi = f.lo[0] + f.lo[1] * x, f.hi[0] + f.hi[1] * x
@@ -301,6 +346,9 @@ class ResolvedLayout:
         items = list(self.parts.values())
         for i, a in enumerate(items):
             for b in items[i + 1:]:
+                if a.axis != b.axis:
+                    self._check_clearance(a, b)
+                    continue
                 ra = np.stack([a.r_in, a.r_out], axis=1)[:, None, :]
                 rb = np.stack([b.r_in, b.r_out], axis=1)[None, :, :]
                 radial = np.minimum(ra[..., 1], rb[..., 1]) - np.maximum(ra[..., 0], rb[..., 0])
@@ -317,6 +365,24 @@ class ResolvedLayout:
                     raise GeometryError(f"parts {a.name!r} ({a.names[i_a]}) and {b.name!r} ({b.names[i_b]}) overlap in space by "
                                         f"{float(omax[i_a, i_b]):.4g} m axially and {float(radial[i_a, i_b]):.4g} m radially "
                                         f"within the stroke")
+
+    def _check_clearance(self, a, b) -> None:
+        """Parts on two parallel axes: where their extents can meet over the stroke, the axes must be at least the sum
+        of the outer radii apart (the parts' solids of revolution then never intersect)."""
+        d = self.axis_distance(a.axis, b.axis)
+        reach = a.r_out[:, None] + b.r_out[None, :]
+        if not np.any(reach > d + 1e-9):
+            return
+        s_lo, s_hi = (a.edges[:-1] + a.frame[0])[:, None], (a.edges[1:] + a.frame[0])[:, None]
+        z_lo, z_hi = (b.edges[:-1] + b.frame[0])[None, :], (b.edges[1:] + b.frame[0])[None, :]
+        _, omax = overlap_extrema(s_lo, s_hi, a.frame[1], z_lo, b.frame[1], z_hi, b.frame[1], *self.stroke)
+        bad = (omax > 1e-9) & (reach > d + 1e-9)
+        if np.any(bad):
+            i_a, i_b = map(int, np.argwhere(bad)[0])
+            raise GeometryError(f"parts {a.name!r} ({a.names[i_a]}, axis {a.axis!r}) and {b.name!r} ({b.names[i_b]}, axis "
+                                f"{b.axis!r}) overlap in space: their axes are {d:.4g} m apart, their outer radii add up to "
+                                f"{float(reach[i_a, i_b]):.4g} m where their extents meet; allowed: an axis offset >= "
+                                f"{float(reach[i_a, i_b]):.4g} m")
 
 
 def resolve(spec: LayoutSpec, params: dict, subdivisions: dict, materials: dict, functions: dict | None = None) -> ResolvedLayout:
@@ -339,9 +405,19 @@ def resolve(spec: LayoutSpec, params: dict, subdivisions: dict, materials: dict,
         z = d.get("z", ["-far", "far"])
         lo, hi = affine(z[0], ns, w + " z[0]"), affine(z[1], ns, w + " z[1]")
         area = float(evaluate(d.get("area", 0.0), ns, w + " area"))
-        fluids[d["name"]] = ResolvedFluid(d["name"], d.get("label", d["name"]), d["kind"], lo, hi, area, d.get("within"))
+        axis = None if d["kind"] == "ambient" else d.get("axis", MAIN_AXIS)
+        fluids[d["name"]] = ResolvedFluid(d["name"], d.get("label", d["name"]), d["kind"], lo, hi, area, d.get("within"), axis)
     prof = {k: list(v) for k, v in spec.tree.get("profiles", {}).items()}
-    return ResolvedLayout(spec, ns, parts, fluids, (-stroke / 2, stroke / 2), prof, geometry_keys)
+    axes = {MAIN_AXIS: (0.0, 0.0)}
+    for d in spec.tree.get("axis", []):
+        w = f"layout {spec.name!r}: axis {d['name']!r}"
+        off = float(evaluate(d["offset"], ns, w + " offset"))
+        ang = float(evaluate(d.get("angle_deg", 0.0), ns, w + " angle_deg"))
+        if not (math.isfinite(off) and off > 0) or not math.isfinite(ang):
+            raise GeometryError(f"{w}: offset = {off:.6g} m, angle_deg = {ang:.6g}; allowed: offset > 0 (the distance of the "
+                                f"axis from the main axis), a finite angle")
+        axes[d["name"]] = (off * math.cos(math.radians(ang)), off * math.sin(math.radians(ang)))
+    return ResolvedLayout(spec, ns, parts, fluids, (-stroke / 2, stroke / 2), prof, geometry_keys, axes)
 
 
 def _run_checks(spec, ns, geometry_keys, late: bool) -> None:
@@ -404,7 +480,8 @@ def _resolve_part(spec, d, ns, subdivisions, materials) -> ResolvedPart:
     mat_name = evaluate(d.get("material", "'AISI1010'"), ns, w + " material")
     if mat_name not in materials:
         raise GeometryError(f"part {name!r}: material {mat_name!r} is unknown; known: {', '.join(sorted(materials))}")
-    return ResolvedPart(name, d.get("label", name), frame, Segments(name, edges, names), r_in, r_out, materials[mat_name])
+    return ResolvedPart(name, d.get("label", name), frame, Segments(name, edges, names), r_in, r_out, materials[mat_name],
+                        d.get("axis", MAIN_AXIS))
 
 
 __all__ += ["resolve", "ExpressionError"]

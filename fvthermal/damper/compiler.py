@@ -151,6 +151,15 @@ class LayoutCompiler:
         _, omax = overlap_extrema(lo - ds, hi + ds, o1, a0 - dl, a1, b0 + dh, b1, *self.R.stroke)
         return np.flatnonzero(omax > _EPS), lo, hi
 
+    def _same_axis(self, a, b, where, what="wets"):
+        """A fluid wets, and two parts touch radially or radiate, only on one axis (the ambient meets every axis)."""
+        ax_a, ax_b = getattr(a, "axis", None), getattr(b, "axis", None)
+        if ax_a is None or ax_b is None or ax_a == ax_b:
+            return
+        raise ConfigError(f"layout {self.R.name!r}: {where}: {what} {a.name!r} (axis {ax_a!r}) and {b.name!r} (axis {ax_b!r}) "
+                          f"lie on two axes; allowed: one axis (parts on two axes meet only by an axial contact with an "
+                          f"area, their oil only by a stream)")
+
     def _k(self, vol):
         return self._kmap[vol]
 
@@ -247,6 +256,7 @@ class LayoutCompiler:
         if method in ("free_gas", "gap") and fluid.kind != "gas":
             raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r} needs the gas space, {fname!r} is {fluid.kind}")
         obj, side = self._part_or_fluid(rule.get("surface"), where)
+        self._same_axis(fluid, obj, where)
         eps = self.ev(rule["emissivity"], where + ".emissivity") if "emissivity" in rule else 0.0
         idx = self.net.index_of
         if side in ("outer", "inner"):
@@ -308,6 +318,7 @@ class LayoutCompiler:
         if not (hasattr(pa, "segments") and hasattr(pb, "segments")):
             raise ConfigError(f"layout {self.R.name!r}: {where}: a contact joins two parts")
         if {sa, sb} == {"outer", "inner"}:
+            self._same_axis(pa, pb, where, "radial contact of")
             return self._radial(pa, sa, pb, sb, rule, where)
         if {sa, sb} <= {"top", "bottom"} and sa != sb:
             i, j = self._face_index(pa, sa, rule.get("a_at"), where), self._face_index(pb, sb, rule.get("b_at"), where)
@@ -381,6 +392,9 @@ class LayoutCompiler:
         pa, sa = self._part_or_fluid(rule.get("a"), where)
         pb, sb = self._part_or_fluid(rule.get("b"), where)
         fluid = self.R.fluids.get(rule.get("through"))
+        self._same_axis(pa, pb, where, "radiation between")
+        if fluid is not None:
+            self._same_axis(fluid, pa, where, "radiation through")
         if fluid is None or pa.frame[1] != pb.frame[1]:
             raise ConfigError(f"layout {self.R.name!r}: {where}: radiation needs 'through' = a fluid space and two parts of one frame")
         F = self.ev(rule["exchange"], where + ".exchange")

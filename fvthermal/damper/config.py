@@ -309,7 +309,9 @@ def _with_layout_defaults(tree: dict) -> dict:
     for i, p in enumerate(tree.get("probe", [])):
         if isinstance(p, dict) and p.get("part") not in allowed:
             raise ConfigError(f"probe[{i}].part = {p.get('part')!r}: not a part of layout {spec.name!r}; allowed: {', '.join(allowed)}")
-    out = merge(physics_preset(tree.get("physics", "paper")), tree)
+    own = {k: v for k, v in d.items() if k not in ("geometry", "probe")}  # the layout's own title, gas fill, ... (§11)
+    _validate(own, SCHEMA, f"layout {spec.name!r}: [defaults]: ")
+    out = merge(physics_preset(tree.get("physics", "paper")), merge(own, tree))
     out["geometry"] = merge(d.get("geometry", {}), geo_user)
     if "probe" not in out:
         out["probe"] = copy.deepcopy(d.get("probe", []))

@@ -13,7 +13,11 @@ from __future__ import annotations
 
 from ..network import Gas, Liquid, Solid
 
-__all__ = ["latex_document", "path_rules", "METHOD_LATEX"]
+__all__ = ["latex_document", "path_rules", "METHOD_LATEX", "EQUATION_WIDTH_PT"]
+
+#: The width [pt] the energy equations are packed to (fvthermal.symbolic.Equations.latex_lines): 80 % of the
+#: document's text width, the margin of the width estimate.
+EQUATION_WIDTH_PT = 0.8 * 678.0
 
 #: The h of each convection method (fvthermal/damper/heat.py), as LaTeX.
 METHOD_LATEX = {
@@ -94,7 +98,7 @@ def latex_document(model) -> str:
         rule = (_tt(r["method"]) + "; " if r["method"] else "") + _tt(r["rule"])
         lines.append(f"{_tt(r['name'])} & {r['type']} & {_tt(r['a'])} & {_tt(r['b'])} & {rule} \\\\")
     lines += [r"\end{longtable}", r"\subsection*{Energy equations}"]
-    for v in eq.volumes:
-        lines += [f"% {v}", r"\begin{multline*}", eq.latex(v), r"\end{multline*}"]
+    for v in eq.volumes:  # broken between terms to fit the page (landscape letter, 2 cm margins: 678 pt)
+        lines += [f"% {v}", r"\begin{align*}", eq.latex_aligned(v, EQUATION_WIDTH_PT), r"\end{align*}"]
     lines.append(r"\end{document}")
     return "\n".join(lines) + "\n"
