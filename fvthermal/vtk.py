@@ -136,7 +136,7 @@ def layout_meshes(layout, *, x: float = 0.0, sections: int = 32, include_fluids:
         for i, name in enumerate(part.names):
             z0, z1 = o0 + o1 * x + e[i], o0 + o1 * x + e[i + 1]
             if z1 > z0 and float(part.r_out[i]) > float(part.r_in[i]):
-                out[name] = _ring(float(part.r_in[i]), float(part.r_out[i]), z0, z1, sections, "solid")
+                out[name] = _on_axis(_ring(float(part.r_in[i]), float(part.r_out[i]), z0, z1, sections, "solid"), layout, part)
     if not include_fluids:
         return out
     for f in layout.fluids.values():
@@ -153,8 +153,17 @@ def layout_meshes(layout, *, x: float = 0.0, sections: int = 32, include_fluids:
         r_i2 = r_o**2 - float(f.area) / np.pi
         if r_o <= 0 or r_i2 < -1e-12 * r_o**2:
             continue
-        out[f.name] = _ring(math.sqrt(max(r_i2, 0.0)), r_o, z0, z1, sections, "gas" if f.kind == "gas" else "liquid")
+        out[f.name] = _on_axis(_ring(math.sqrt(max(r_i2, 0.0)), r_o, z0, z1, sections, "gas" if f.kind == "gas" else "liquid"),
+                               layout, host)
     return out
+
+
+def _on_axis(mesh, layout, part):
+    """``mesh`` moved onto the axis of ``part`` (a part beside the body, docs/model.md §11: its axis's X, Y)."""
+    X, Y = getattr(layout, "axes", {}).get(getattr(part, "axis", None), (0.0, 0.0))
+    if X or Y:
+        mesh.apply_translation((float(X), float(Y), 0.0))
+    return mesh
 
 
 def _rows(solution, times) -> list:

@@ -44,7 +44,7 @@ def describe(refs=None) -> list:
     except ImportError as exc:
         raise FvthermalError(f"layouts: the layout catalogue (fvthermal.damper.layouts.describe_layouts) "
                              f"is not available in this version ({exc})") from None
-    return list(describe_layouts(refs or None))
+    return list(describe_layouts(refs) if refs else describe_layouts())
 
 
 def _names(v) -> str:

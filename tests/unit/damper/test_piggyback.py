@@ -137,8 +137,11 @@ def test_a_radial_contact_across_axes_is_refused(tmp_path):
     ('offset = "axis_offset"', 'offset = "-axis_offset"', r"axis 'reservoir': offset = -0\.044 m.*allowed: offset > 0"),
     ('name = "amb"\nlabel', 'name = "amb"\naxis = "reservoir"\nlabel', r"the ambient surrounds every axis"),
     ('angle_deg = "0"', 'angle = "0"', r"axis\[0\]: unknown key 'angle'"),
+    ('kinetic = "piston"', 'kinetic = "pistn"', r"power\.kinetic: 'pistn' is not a stream; streams: piston, hose"),
+    ('shares = { hose = "alpha_bv" }', 'shares = { hoses = "alpha_bv" }', r"power\.shares\.hoses: 'hoses' is not a stream"),
+    ('gas_force_area = "A_r"', 'gas_force = "A_r"', r"power\.gas_force: unknown key; allowed: friction, gas, gas_force_area"),
 ])
-def test_bad_axes_are_refused_with_the_field_named(tmp_path, old, new, pattern):
+def test_bad_axes_and_power_entries_are_refused_with_the_field_named(tmp_path, old, new, pattern):
     f = _edit(tmp_path, old, new)
     with pytest.raises(ConfigError, match=pattern):
         build_model(load_config().with_overrides(layout=f))
@@ -220,3 +223,26 @@ def test_latex_documents_have_no_overfull_line(tmp_path, layout):
         assert run.returncode == 0, run.stdout[-2000:]
         log = (tmp_path / f"{name}.log").read_text(errors="replace")
         assert "Overfull \\hbox" not in log, [ln for ln in log.splitlines() if "Overfull" in ln][:5]
+
+
+def test_a_missing_gas_force_area_is_named_when_the_gas_force_is_included(tmp_path):
+    f = _edit(tmp_path, 'gas_force_area = "A_r"\n', "")
+    build_model(load_config().with_overrides(layout=f))  # the default: the force table is hydraulic force only
+    with pytest.raises(ConfigError, match=r"force\.includes_gas_force = true: .*power\.gas_force_area .* is not given"):
+        build_model(load_config().with_overrides(layout=f, **{"force.includes_gas_force": True}))
+
+
+def test_paraview_draws_the_reservoir_on_its_axis(pb_model):
+    pytest.importorskip("trimesh")
+    from fvthermal.vtk import layout_meshes
+
+    R = pb_model.geometry
+    meshes = layout_meshes(R)
+    X, Y = R.axes["reservoir"]
+    for name in ("rs1", "rs2", "rsb", "rst", "fp", "gas", "reso"):
+        np.testing.assert_allclose(meshes[name].bounds.mean(axis=0)[:2], (X, Y), atol=1e-9)
+    for name in ("pt1", "cco", "cap"):
+        np.testing.assert_allclose(meshes[name].bounds.mean(axis=0)[:2], (0.0, 0.0), atol=1e-9)
+    # the reservoir's wall clears the body's: the axes are farther apart than the outer radii
+    gap = meshes["rs1"].bounds[0][0] - meshes["pt2"].bounds[1][0]
+    assert gap == pytest.approx(R.ns["reservoir"]["clearance_m"], abs=1e-3)
