@@ -176,7 +176,7 @@ class Equations:
         return lines
 
     def latex_aligned(self, name: str, width_pt: float = 345.0) -> str:
-        r"""The body of an ``align*`` environment: :meth:`latex_lines` aligned after the ``=``, continuation lines
+        r"""The body of an ``align*`` or ``aligned`` environment: :meth:`latex_lines` aligned after the ``=``, continuation lines
         indented (``\\`` between lines; with ``\allowdisplaybreaks`` a long equation may also break across pages)."""
         lhs = sp.latex(self.lhs[name])
         lines = self.latex_lines(name, width_pt, indent_pt=latex_width_pt(lhs + " =") + 10.0)  # the lhs and the \quad
@@ -193,10 +193,10 @@ class Equations:
         return "\n".join(lines)
 
     def to_latex_document(self) -> str:
-        """A compilable article: each volume's equation in an ``align*``, broken between terms to fit the text width
-        (345 pt, the article's default)."""
-        body = "\n".join(f"% {v}\n\\begin{{align*}}\n{self.latex_aligned(v, 0.85 * ARTICLE_TEXTWIDTH_PT)}\n\\end{{align*}}"
-                         for v in self.volumes)
+        """A compilable article: each volume's equation numbered (one ``equation`` each), an ``aligned`` block broken
+        between terms to fit the text width (345 pt, the article's default, less the equation number)."""
+        body = "\n".join(f"% {v}\n\\begin{{equation}}\n\\begin{{aligned}}\n{self.latex_aligned(v, 0.8 * ARTICLE_TEXTWIDTH_PT)}"
+                         f"\n\\end{{aligned}}\n\\end{{equation}}" for v in self.volumes)
         return ("\\documentclass{article}\n\\usepackage{amsmath}\n\\allowdisplaybreaks\n\\begin{document}\n" + body
                 + "\n\\end{document}\n")
 
