@@ -66,7 +66,6 @@ METHOD_PARAMS = {
 }
 _WETS_KEYS = {"fluid", "surface", "method", "z", "at", "area", "perimeter", "emissivity", *{k for p in METHOD_PARAMS.values() for k in p}}
 _EPS = 1e-15
-_POWER_KEYS = {"stream", "shares", "kinetic", "friction", "gas_force_area", "gas"}
 _WALL_METHODS = ("disc", "free_air", "free_gas", "tube_ext", "rod_ext", "gap")  # their h reads the wall's temperature
 
 
@@ -439,8 +438,10 @@ class LayoutCompiler:
             self.net.add(Advection(s[0], names[s[1]], names[s[2]], mdot=0.0))
         for f in self.liquids:
             self.net.add(Source(f"power:{f.name}", f.name, Q=0.0))
-        pw = self.R.rules.get("power", {})
-        self._check_power(pw)
+        pw = self.R.rules.get("power", {})  # its keys and stream names were checked at load (damper/layouts.py)
+        if self.gas is not None and self.cfg.get("force.includes_gas_force") and pw.get("stream") and "gas_force_area" not in pw:
+            raise ConfigError(f"force.includes_gas_force = true: layout {self.R.name!r}: power.gas_force_area (the area the gas "
+                              f"pushes the rod out by) is not given")
         self.friction_targets = []
         f = self.cfg.get("force")
         if f["friction_deposit"] == "solids" and self.force.friction > 0:
@@ -451,25 +452,6 @@ class LayoutCompiler:
                 self.net.add(Source(f"friction:{vol}", vol, Q=0.0))
             if not self.friction_targets:
                 raise ConfigError(f"force.friction_deposit = 'solids': layout {self.R.name!r} names no power.friction parts")
-
-    def _check_power(self, pw):
-        """The ``[power]`` table's keys and the streams it names (docs/model.md §11.1: which entries are optional)."""
-        w = f"layout {self.R.name!r}: power"
-        if not isinstance(pw, dict):
-            raise ConfigError(f"{w}: must be a table [power]")
-        bad = sorted(set(pw) - _POWER_KEYS)
-        if bad:
-            raise ConfigError(f"{w}.{bad[0]}: unknown key; allowed: {', '.join(sorted(_POWER_KEYS))}")
-        names = [s[0] for s in self.streams]
-        shares = pw.get("shares", {})
-        if not isinstance(shares, dict):
-            raise ConfigError(f"{w}.shares = {shares!r}: allowed: a table {{stream = expression}}")
-        for k, v in [("kinetic", pw.get("kinetic"))] + [(f"shares.{n}", n) for n in shares]:
-            if v is not None and v not in names:
-                raise ConfigError(f"{w}.{k}: {v!r} is not a stream; streams: {', '.join(names) or 'none'}")
-        if self.gas is not None and self.cfg.get("force.includes_gas_force") and "gas_force_area" not in pw and pw.get("stream"):
-            raise ConfigError(f"force.includes_gas_force = true: {w}.gas_force_area (the area the gas pushes the rod out by) "
-                              f"is not given")
 
     def _classes(self) -> ConvectionClasses:
         """The convection classes of every path, frozen: the columns of ConvectionClasses.add(method, path=i, **prm)

@@ -40,9 +40,32 @@ def _read(text: str, where: str):
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"layout {where}: not valid TOML: {exc}") from None
     try:
-        return layout_from_dict(tree, f"layout {where}")
+        spec = layout_from_dict(tree, f"layout {where}")
     except geo.GeometryError as exc:
         raise ConfigError(str(exc)) from None
+    _check_power(spec)
+    return spec
+
+
+_POWER_KEYS = {"stream", "shares", "kinetic", "friction", "gas_force_area", "gas"}
+
+
+def _check_power(spec) -> None:
+    """The ``[power]`` table's keys and the streams it names (docs/model.md §11.1: which entries are optional)."""
+    pw = spec.tree.get("power", {})
+    w = f"layout {spec.name!r}: power"
+    if not isinstance(pw, dict):
+        raise ConfigError(f"{w}: must be a table [power]")
+    bad = sorted(set(pw) - _POWER_KEYS)
+    if bad:
+        raise ConfigError(f"{w}.{bad[0]}: unknown key; allowed: {', '.join(sorted(_POWER_KEYS))}")
+    names = [s.get("name") for s in spec.tree.get("stream", []) if isinstance(s, dict)]
+    shares = pw.get("shares", {})
+    if not isinstance(shares, dict):
+        raise ConfigError(f"{w}.shares = {shares!r}: allowed: a table {{stream = expression}}")
+    for k, v in [("stream", pw.get("stream")), ("kinetic", pw.get("kinetic"))] + [(f"shares.{n}", n) for n in shares]:
+        if v is not None and v not in names:
+            raise ConfigError(f"{w}.{k}: {v!r} is not a stream; streams: {', '.join(map(str, names)) or 'none'}")
 
 
 def load_layout(ref: str | None = None):
