@@ -246,3 +246,23 @@ def test_paraview_draws_the_reservoir_on_its_axis(pb_model):
     # the reservoir's wall clears the body's: the axes are farther apart than the outer radii
     gap = meshes["rs1"].bounds[0][0] - meshes["pt2"].bounds[1][0]
     assert gap == pytest.approx(R.ns["reservoir"]["clearance_m"], abs=1e-3)
+
+
+def test_oil_expansion_pushes_the_reservoirs_floating_piston_into_the_gas():
+    """With oil thermal expansion (the recommended preset) the expanded oil volume leaves the gas: V_gas(x, T) =
+    V_gas(x) - dV_th, dV_th = sum_i V_i(x) (rho_0 / rho(T) - 1) over the three oil spaces on both axes."""
+    model = build_model(load_config().with_overrides(layout="piggyback", physics="recommended"))
+    c, sig = model.compiler, model.compiler.signal
+    assert c.expansion["reservoir"] == "reso" and c.expansion["moves"] == "floating_piston"
+    t = np.linspace(0.0, 3.0, 31)
+    T = np.full(len(model.volume_names), 293.15)
+    for i in sig.idx_ch:
+        T[i] = 353.15
+    s = sig(t, T)
+    x = model.excitation.x(t)
+    f = model.geometry.fluids
+    rho0, rho = float(c.oil.density(c.T_ini, check=False)), float(c.oil.density(353.15, check=False))
+    dV = sum(f[n].volume(x) for n in ("rco", "cco", "reso")) * (rho0 / rho - 1.0)
+    np.testing.assert_allclose(s[:, sig.off_gas], f["gas"].volume(x) - dV, rtol=1e-9)
+    res = run_model(model, "implicit", dt=0.02, duration=6.0)
+    assert abs(res.solution.ledger.residual) < 1e-9
