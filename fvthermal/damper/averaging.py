@@ -6,8 +6,11 @@ affinely with the extension x (docs/model.md §3), so as a function of x it is p
 
 * a function of the temperatures only (free convection, the gas gap, the rod outside: the classes not in
   :attr:`~fvthermal.damper.heat.ConvectionClasses.MOVING`), or
-* shared by every segment of a part in one chamber (the internal-flow class: one h(t) per distinct parameter set), or
+* shared by every segment of a part in one chamber (the internal-flow class: one h(t) per distinct parameter set;
+  a method's ``columns``), or
 * its own (the disc and the tube-outside classes, whose h also reads the wall temperature; few paths).
+
+Which classes move is each method's ``moving`` (:mod:`fvthermal.damper.methods`).
 
 The mean over the samples t_s (weights w_s) of ``h(t) · A(x(t))`` is therefore, per piece ``[e_q, e_q+1)`` of A,
 ``α_q Σ w_s h_s + β_q Σ w_s h_s x_s`` over the samples whose x lies in the piece: with the samples sorted by x once per
@@ -95,8 +98,8 @@ class OverlapAverager:
 
     def __init__(self, sig):
         self.sig = sig
-        c = sig.c
-        self.nc = len(c.conv)
+        c = sig.rec
+        self.nc = c.n_conv
         nrow = len(sig.mult)
         self.kind = np.zeros(nrow, dtype=np.int8)  # 0 constant, 1 moving (pieces), 2 moving with the expansion
         self.kind[sig.var] = 1
@@ -110,14 +113,9 @@ class OverlapAverager:
         self.static = [k for k in cl.arr if k not in cl.MOVING]
         col = 1
         self.cols = {}
-        for k in self.moving:
-            p = cl.arr[k]
-            if k == "internal":
-                n = len(p["u_D"])
-                self.u[p["path"]] = col + p["u_inv"]
-            else:
-                n = len(p["path"])
-                self.u[p["path"]] = col + np.arange(n)
+        for k in self.moving:  # a method's distinct h(t) (the internal flow: one per parameter set; else one per path)
+            n, inv = cl.columns(k)
+            self.u[cl.arr[k]["path"]] = col + inv
             self.cols[k] = slice(col, col + n)
             col += n
         self.U = col
@@ -135,14 +133,14 @@ class OverlapAverager:
 
     def _h(self, g, T):
         """(H (K, U), scale (nc,)): h of path k at the samples is ``scale[k] * H[:, u[k]]``."""
-        sig, cl = self.sig, self.sig.c.classes
+        sig, cl = self.sig, self.sig.rec.classes
         H = np.empty((g.K, self.U))
         H[:, 0] = 1.0
         scale = np.ones(self.nc)
         if self.moving:
             ctx = sig.context(g.K, g.v, T)
             for k in self.moving:
-                H[:, self.cols[k]] = cl.internal_unique(ctx) if k == "internal" else cl.class_h(k, ctx)
+                H[:, self.cols[k]] = cl.h_columns(k, ctx)
         if self.static:
             ctx1 = sig.context(1, np.zeros((1, 1)), T)
             for k in self.static:

@@ -10,8 +10,8 @@ any particular damper:
   contact resistance R''_c/A; docs/model.md §5, eq. 24);
 * ``wets`` rules: one convection path per (fluid, surface segment) pair that
   can ever overlap over the stroke, area = perimeter × overlap(x) (exact,
-  piecewise linear in x) or a fixed face area; h from the named method of
-  :mod:`fvthermal.damper.heat`; with ``emissivity``, a radiation path beside it;
+  piecewise linear in x) or a fixed face area; h from the named convection method (any registered in
+  :mod:`fvthermal.damper.methods`); with ``emissivity``, a radiation path beside it;
 * ``contact`` rules: radial contacts (outer ~ inner where the radii meet) with
   per-length resistance half_a + half_b + R''_c/(2π r) and conductance
   G = overlap/R' (sliding when the frames differ); axial contacts between two
@@ -30,6 +30,7 @@ the streams have moved (``Advection.transferred``) of a second, small group
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from operator import attrgetter
 
 import numpy as np
@@ -43,10 +44,13 @@ from ..network import (Advection, Boundary, Conduction, Convection, Gas, Liquid,
 from .clamps import add_clamps
 from .expansion import expansion_setup, part_shift, widen, zone_shift
 from .heat import ConvectionClasses
+from .methods import get_method, method_names, method_params
+from .methods.base import RULE_KEYS
+from .record import layout_record
 from .rows import Rows
 from .signal import DamperSignal
 
-__all__ = ["LayoutCompiler", "LAYOUT_FUNCTIONS", "METHOD_PARAMS"]
+__all__ = ["LayoutCompiler", "LAYOUT_FUNCTIONS", "METHOD_PARAMS", "wets_keys"]
 
 #: Functions a layout expression may call (resolved in ``correlations`` by name).
 LAYOUT_FUNCTIONS = {
@@ -54,19 +58,32 @@ LAYOUT_FUNCTIONS = {
     "laminar_tube": lambda: float(cr.nusselt_laminar_tube_constant_wall_temperature()),
     "concentric_cylinders": lambda e1, e2, d1, d2: float(cr.exchange_factor_concentric_cylinders(e1, e2, d1, d2, check=False)),
 }
+
+
+class _MethodParams(Mapping):
+    """{method: {layout key: default}} of every registered convection method, read from the registry when asked
+    (:func:`fvthermal.damper.methods.method_params`; a method registered later is in it)."""
+
+    def __getitem__(self, name):
+        if name not in method_names():
+            raise KeyError(name)
+        return dict(get_method(name).params)
+
+    def __iter__(self):
+        return iter(method_names())
+
+    def __len__(self):
+        return len(method_names())
+
+
 #: Parameters of each convection method written in a layout (the rest are filled in by the compiler).
-METHOD_PARAMS = {
-    "internal": {"D": None, "vfac": 1.0, "floor": None, "L": 0.0},  # L: wetted length (default: the fluid's at x = 0)
-    "disc": {"D": None, "vfac": 1.0},
-    "free_air": {"L": None},
-    "free_gas": {"L": None},
-    "tube_ext": {"L": None, "D": None},
-    "rod_ext": {"L": None, "D": None},
-    "gap": {"Lc": None, "D_i": None, "D_o": None, "D": None, "lnr": None},
-}
-_WETS_KEYS = {"fluid", "surface", "method", "z", "at", "area", "perimeter", "emissivity", *{k for p in METHOD_PARAMS.values() for k in p}}
+METHOD_PARAMS = _MethodParams()
 _EPS = 1e-15
-_WALL_METHODS = ("disc", "free_air", "free_gas", "tube_ext", "rod_ext", "gap")  # their h reads the wall's temperature
+
+
+def wets_keys() -> set:
+    """The keys a ``wets`` rule may hold: the rule's own and every registered method's parameters."""
+    return {*RULE_KEYS, *{k for p in method_params().values() for k in p}}
 
 
 def _radial_half(ri, ro, k, side) -> float:
@@ -191,7 +208,9 @@ class LayoutCompiler:
         self._streams()
         self.clamps = add_clamps(self.net, R, self.cfg.get("clamp") or [], self.amb.name, self.T_amb)
         R.validate(self.used)
-        sig = DamperSignal(self)
+        self.classes = self._classes()
+        self.record = layout_record(self)  # what the signal reads: never the live compiler
+        sig = DamperSignal(self.record)
         self.signal = sig
         group = SignalGroup("damper", sig, sig.size, vectorized_time=True, time_part=sig.time_part, combine=sig.combine,
                             averager=sig.averager, step_grid=sig.step_grid)
@@ -223,28 +242,30 @@ class LayoutCompiler:
                                    b=names[1:], G=(1.0 / (r1 + r2 + r3)).tolist()))
 
     def _wets(self, rule, where):
-        bad = sorted(set(rule) - _WETS_KEYS)
-        if bad:
-            raise ConfigError(f"layout {self.R.name!r}: {where}: unknown key {bad[0]!r}; allowed: {', '.join(sorted(_WETS_KEYS))}")
         fname = rule.get("fluid")
         if fname not in self.R.fluids:
             raise ConfigError(f"layout {self.R.name!r}: {where}: fluid {fname!r} does not exist; fluids: {', '.join(self.R.fluids)}")
         fluid = self.R.fluids[fname]
         method = rule.get("method")
-        if method not in METHOD_PARAMS:
-            raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r}, allowed: {', '.join(METHOD_PARAMS)}")
+        if not isinstance(method, str) or method not in method_names():
+            raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r}, allowed: {', '.join(method_names())} "
+                              f"(or one registered with fvthermal.damper.methods.register_method)")
+        meth = get_method(method)
+        keys = wets_keys()
+        bad = sorted(set(rule) - keys)
+        if bad:
+            raise ConfigError(f"layout {self.R.name!r}: {where}: unknown key {bad[0]!r}; allowed: {', '.join(sorted(keys))}")
         prm = {}
-        for k, default in METHOD_PARAMS[method].items():
+        for k, default in meth.params.items():
             if k not in rule and default is None:
                 raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r} needs {k!r}")
             prm[k] = self.ev(rule.get(k, default), f"{where}.{k}")
-        if method == "internal" and "L" not in rule:
-            prm["L"] = float(fluid.length(0.0))
-        if method in ("internal", "disc"):
+        prm = meth.complete(prm, rule, fluid, self)
+        if meth.fluid == "oil":
             if fluid.kind != "oil":
                 raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r} needs an oil space, {fname!r} is {fluid.kind}")
             prm["chamber"] = [f.name for f in self.liquids].index(fname)
-        if method in ("free_gas", "gap") and fluid.kind != "gas":
+        if meth.fluid == "gas" and fluid.kind != "gas":
             raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r} needs the gas space, {fname!r} is {fluid.kind}")
         obj, side = self._part_or_fluid(rule.get("surface"), where)
         eps = self.ev(rule["emissivity"], where + ".emissivity") if "emissivity" in rule else 0.0
@@ -268,7 +289,7 @@ class LayoutCompiler:
             else:  # a fluid's free surface
                 wall, area = obj.name, self.ev(rule["area"], where + ".area")
             prm = dict(prm, up=up)
-            if method == "disc":
+            if getattr(meth, "reads_fluid", False):
                 prm["fluid"] = idx(fname)
             self._add_convs(fluid, [wall], method, prm, (0.0, 1.0, 0.0, -1e3, 0.0, 1e3, 0.0, area, 0.0, 0.0, 0.0), eps)
 
@@ -277,7 +298,7 @@ class LayoutCompiler:
         or arrays over the walls), and with ``eps`` > 0 towards the ambient a radiation path beside each."""
         n = len(walls)
         rows = self.rows.add_block(*cols)
-        if method in _WALL_METHODS:
+        if get_method(method).reads_wall:
             idx = self._vol_index
             prms = [dict(prm, wall=idx[w]) for w in walls]
         else:
@@ -456,7 +477,6 @@ class LayoutCompiler:
 
     def _attach(self, group, sig):
         net = self.net
-        self.classes = self._classes()
         nc, ns, nr = len(self.conv), len(self.slide), len(self.rad)
         cols = lambda rows: ([r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows])  # noqa: E731
         name, a, b = cols(self.conv)

@@ -1,9 +1,10 @@
 """Heat-transfer coefficients of the damper's paths, vectorised over paths and time samples.
 
-Each convection path belongs to one *class* (docs/model.md §7, one row each); a
-class evaluates its h [W/m² K] for all its paths at once with numpy
-broadcasting over the time samples (shape ``(K, n_paths)``). The velocity
-and length scales are the choices docs/model.md §7 asks us to state:
+Each convection path belongs to one *class*: the registered convection method its ``wets`` rule names
+(:mod:`fvthermal.damper.methods`, one module each; docs/model.md §7, one row each). A class evaluates its h
+[W/m² K] for all its paths at once with numpy broadcasting over the time samples (shape ``(K, n_paths)``);
+:class:`ConvectionClasses` holds the per-class arrays and calls each method. The built-in methods' velocity and
+length scales are the choices docs/model.md §7 asks us to state:
 
 =============  =============================================================  ==========================
 class          correlation                                                    velocity, length
@@ -40,9 +41,12 @@ import numpy as np
 
 import correlations as cr
 
-__all__ = ["ConvectionClasses", "G_EARTH"]
+from .methods import get_method, methods
+from .methods.base import G_EARTH, _rows, cylinder_nu, plate_nu
 
-G_EARTH = 9.80665
+__all__ = ["ConvectionClasses", "G_EARTH", "gas_properties"]
+
+_FREE = {"plate": plate_nu, "cylinder": cylinder_nu}
 
 
 def gas_properties(species, T, p=None):
@@ -56,50 +60,33 @@ def gas_properties(species, T, p=None):
     return mu / rho, k, mu * getattr(cr, f"{mod}_specific_heat")(T, check=False) / k
 
 
-def _rows(h, K, n):
-    """``h`` (n,) or (K, n) as a (K, n) array (a view)."""
-    if h.ndim == 1 and K == 1:
-        return h[None]
-    return h if h.shape == (K, n) else np.broadcast_to(h, (K, n))
-
-
 class ConvectionClasses:
-    """Per-class index arrays and parameters; :meth:`h` fills h for every convection path."""
+    """Per-class index arrays and parameters; :meth:`h` fills h for every convection path.
+
+    ``arr[cls]`` holds the columns of the paths of method ``cls`` (``path``: their indices among the convection
+    paths, one entry per parameter); ``method[cls]`` the method object; ``order``: the classes in the registry's order.
+    """
 
     def __init__(self, n_paths: int):
         self.n = n_paths
         self.classes = {}
 
     def add(self, cls: str, **params):
+        get_method(cls)
         self.classes.setdefault(cls, {k: [] for k in params})
         for k, v in params.items():
             self.classes[cls][k].append(v)
 
     def freeze(self):
-        self.arr = {c: {k: np.asarray(v) for k, v in p.items()} for c, p in self.classes.items()}
-        # internal-flow paths of a refined part share h: evaluate each distinct parameter set once
-        if "internal" in self.arr:
-            p = self.arr["internal"]
-            # the distinct rows of (chamber, D, vfac, floor, L) in lexicographic order, as np.unique(axis=0) gives them:
-            # each column coded by its sorted distinct values, the codes combined most significant first
-            cols = [np.asarray(p[k], dtype=float) for k in ("chamber", "D", "vfac", "floor", "L")]
-            code = np.zeros(len(cols[0]), dtype=np.int64)
-            values = []
-            for c in cols:
-                u, inv_c = np.unique(c, return_inverse=True)
-                values.append(u)
-                code = code * len(u) + inv_c.ravel()
-            ucode, inv = np.unique(code, return_inverse=True)
-            digits = []
-            for u in reversed(values):  # decode the combined codes column by column
-                digits.append(u[ucode % len(u)])
-                ucode = ucode // len(u)
-            ch, D, vfac, floor, L = reversed(digits)
-            p["u_chamber"], p["u_D"], p["u_vfac"], p["u_floor"], p["u_L"] = ch.astype(int), D, vfac, floor, L
-            p["u_inv"] = inv.ravel()
+        reg = [m.name for m in methods()]
+        order = sorted(self.classes, key=lambda c: (reg.index(c) if c in reg else len(reg), c))
+        self.method = {c: get_method(c) for c in order}
+        self.arr = {c: {k: np.asarray(v) for k, v in self.classes[c].items()} for c in order}
+        for c, m in self.method.items():
+            m.freeze(self.arr[c])
         # air-film properties are evaluated once per call for every wall facing the ambient air, and the air-side
         # quantities of every such path (the classes one after the other: air_slot) at once
-        air = [c for c in ("free_air", "tube_ext", "rod_ext") if c in self.arr]
+        air = [c for c in self.arr if self.method[c].faces_air]
         self.amb_walls = np.unique(np.concatenate([self.arr[c]["wall"] for c in air])) if air else np.zeros(0, int)
         self.air_pos = np.searchsorted(self.amb_walls, np.concatenate([self.arr[c]["wall"] for c in air])) if air else None
         self.air_L3 = np.concatenate([self.arr[c]["L"] ** 3 for c in air]) if air else None
@@ -109,7 +96,12 @@ class ConvectionClasses:
             i = p["path"]
             p["slot"] = slice(int(i[0]), int(i[-1]) + 1) if len(i) and np.array_equal(i, np.arange(i[0], i[-1] + 1)) else i
 
-    def _air(self, ctx, cls):
+    @property
+    def MOVING(self) -> tuple:
+        """The classes whose h reads the stroke speed |v(t)|; the others depend on the temperatures only."""
+        return tuple(c for c, m in self.method.items() if m.moving)
+
+    def air(self, ctx, cls):
         """(T_wall, T_film, nu, k, Pr, Ra_L) of the paths of one class facing the ambient air: the film properties of
         every such wall and the Rayleigh numbers g/T_f |T_w - T_amb| L³/ν² Pr of every such path once per call."""
         if ctx.air is None:
@@ -123,46 +115,38 @@ class ConvectionClasses:
         sl = self.air_slot[cls]
         return tuple(a[sl] for a in ctx.air)
 
-    #: classes whose h reads the stroke speed |v(t)|; the others depend on the temperatures only
-    MOVING = ("internal", "disc", "tube_ext")
-    #: the classes whose free convection is a horizontal plate, and those whose is a vertical cylinder (Popiel–Churchill)
-    PLATES, CYLINDERS = ("disc", "free_air", "free_gas"), ("tube_ext", "rod_ext")
+    _air = air
+
+    def free(self, ctx, cls):
+        """Nu_L of the free convection of class ``cls`` at the context (computed with :meth:`free_nu` once per
+        context: every class of its shape at once when :meth:`h` asks first)."""
+        cache = getattr(ctx, "free", None)
+        if cache is None or cls not in cache:
+            got = self.free_nu(ctx, (cls,))
+            if cache is None:
+                cache = {}
+                ctx.free = cache
+            cache.update(got)
+        return cache[cls]
 
     def h(self, ctx) -> np.ndarray:
         """h [W/m² K] of every convection path, shape (K, n): :meth:`class_h` of every class, the free convection of
         all plates in one correlation call and of all cylinders in another (elementwise: the same values)."""
         out = np.zeros((ctx.K, self.n))
-        free = self.free_nu(ctx, self.arr)
+        ctx.free = self.free_nu(ctx, self.arr)
         for cls, p in self.arr.items():
-            out[:, p["slot"]] = self.class_h(cls, ctx, free.get(cls))
+            out[:, p["slot"]] = self.class_h(cls, ctx)
         return out
 
-    def _free_input(self, cls, ctx):
-        """The free-convection inputs of one class at the temperatures (1-D over its paths): a plate's
-        ``(Ra, unstable)`` (a hot face up or a cold face down), a cylinder's ``(Ra, Pr, L, D)``."""
-        p, T = self.arr[cls], ctx.T
-        if cls == "disc":
-            ci = p["chamber"]
-            dT = T[p["wall"]] - T[p["fluid"]]
-            L = p["D"] / 4
-            return G_EARTH * ctx.oil_beta[ci] * np.abs(dT) * L**3 / ctx.oil_nu[ci]**2 * ctx.oil_Pr[ci], p["up"] == (dT > 0)
-        if cls == "free_gas":
-            Tw, Tg = T[p["wall"]], ctx.T_gas
-            return G_EARTH / Tg * np.abs(Tw - Tg) * p["L"]**3 / ctx.gas_nu**2 * ctx.gas_Pr, p["up"] == (Tw > Tg)
-        Tw, Tf, nu, k, Pr, Ra = self._air(ctx, cls)
-        if cls == "free_air":
-            return Ra, p["up"] == (Tw > ctx.T_amb)
-        return np.maximum(Ra, 1e-6), Pr, p["L"], p["D"]
-
     def free_nu(self, ctx, classes) -> dict:
-        """Nu_L of the free convection of each of ``classes`` that has one (:attr:`PLATES`, :attr:`CYLINDERS`)."""
+        """Nu_L of the free convection of each of ``classes`` that has one (a method's ``free``: plates, cylinders)."""
         out = {}
-        for kind, corr in ((self.PLATES, _plate_nu), (self.CYLINDERS, _cylinder_nu)):
-            cs = [c for c in kind if c in classes and c in self.arr]
+        for kind, corr in _FREE.items():
+            cs = [c for c in self.arr if c in classes and self.method[c].free == kind]
             if len(cs) == 1:
-                out[cs[0]] = corr(*self._free_input(cs[0], ctx))
+                out[cs[0]] = corr(*self.method[cs[0]].free_input(ctx, self.arr[cs[0]], self))
             elif cs:
-                Nu = corr(*[np.concatenate(a) for a in zip(*[self._free_input(c, ctx) for c in cs])])
+                Nu = corr(*[np.concatenate(a) for a in zip(*[self.method[c].free_input(ctx, self.arr[c], self) for c in cs])])
                 i = 0
                 for c in cs:
                     j = i + len(self.arr[c]["path"])
@@ -170,79 +154,28 @@ class ConvectionClasses:
                     i = j
         return out
 
+    def columns(self, cls):
+        """(n_columns, column of each path) of class ``cls``: its distinct h(t) (the averager's unit)."""
+        return self.method[cls].columns(self.arr[cls])
+
+    def h_columns(self, cls, ctx) -> np.ndarray:
+        """h of each distinct column of class ``cls``, (K, n_columns)."""
+        return self.method[cls].h_columns(ctx, self.arr[cls], self)
+
     def internal_unique(self, ctx) -> np.ndarray:
         """h of each distinct internal-flow parameter set, (K, U); path j of the class has column ``u_inv[j]``."""
-        p = self.arr["internal"]
-        ci = p["u_chamber"]
-        nu, k, Pr = ctx.oil_nu[ci], ctx.oil_k[ci], ctx.oil_Pr[ci]
-        Re = p["u_vfac"] * np.abs(ctx.v) * p["u_D"] / nu
-        if ctx.correlations == "regime":  # laminar (developing) / transition / turbulent (docs/model.md §7)
-            Nu = cr.nusselt_internal_regime(Re, Pr, p["u_L"], p["u_D"], Nu_fd=p["u_floor"], check=False)
-        else:  # the paper's fitted Colburn form with the laminar floor
-            Nu = np.maximum(ctx.C_int * Re ** ctx.m_int * Pr ** (1 / 3), p["u_floor"])
-        return ctx.scale["internal"] * Nu * k / p["u_D"]
+        return self.h_columns("internal", ctx)
 
     def class_h(self, cls, ctx, Nu_free=None) -> np.ndarray:
         """h [W/m² K] of the paths of one class (in the order of its ``path`` array), shape (K, n_class); ``Nu_free``:
         its free-convection Nu_L from :meth:`free_nu` (computed here if not given)."""
-        K = ctx.K
+        if Nu_free is not None:
+            if getattr(ctx, "free", None) is None:
+                ctx.free = {}
+            ctx.free[cls] = Nu_free
         p = self.arr[cls]
-        n = len(p["path"])
-        hs = ctx.scale
-        if cls == "internal":
-            return self.internal_unique(ctx)[:, p["u_inv"]]
-        if Nu_free is None and (cls in self.PLATES or cls in self.CYLINDERS):
-            Nu_free = self.free_nu(ctx, (cls,))[cls]
-        if cls == "disc":
-            ci = p["chamber"]
-            nu, k, Pr = ctx.oil_nu[ci], ctx.oil_k[ci], ctx.oil_Pr[ci]
-            D = p["D"]
-            Re = p["vfac"] * np.abs(ctx.v) * D / nu
-            if ctx.correlations == "regime":  # a laminar stagnation-flow branch below Sparrow-Geiger's range
-                Nu_f = cr.nusselt_disc_regime(Re, Pr, check=False)
-            else:
-                Nu_f = cr.nusselt_disc_in_uniform_stream(Re, Pr, check=False)
-            return _rows(hs["disc"] * np.maximum(Nu_f * k / D, Nu_free * k / (D / 4)), K, n)
-        if cls == "free_air":
-            k = self._air(ctx, cls)[3]
-            return _rows(hs["free"] * (Nu_free * k / p["L"]), K, n)
-        if cls == "free_gas":
-            return _rows(hs["free"] * Nu_free * ctx.gas_k / p["L"], K, n)
-        if cls == "tube_ext":
-            Tw, Tf, nu, k, Pr, _ = self._air(ctx, cls)
-            L, D = p["L"], p["D"]
-            Re_L = np.abs(ctx.v) * L / nu
-            h = ctx.C_ext * Re_L ** ctx.m_ext * Pr ** (1 / 3) * k / L
-            if ctx.fan > 0:
-                h = np.maximum(h, cr.nusselt_cylinder_churchill_bernstein(ctx.fan * D / nu, Pr, check=False) * k / D)
-            return _rows(hs["external"] * np.maximum(h, Nu_free * k / L), K, n)
-        if cls == "rod_ext":
-            Tw, Tf, nu, k, Pr, _ = self._air(ctx, cls)
-            L, D = p["L"], p["D"]
-            h = Nu_free * k / L
-            if ctx.fan > 0:
-                h = np.maximum(h, cr.nusselt_cylinder_churchill_bernstein(ctx.fan * D / nu, Pr, check=False) * k / D)
-            return _rows(hs["free"] * h, K, n)
-        if cls == "gap":
-            Tw = ctx.T[p["wall"]]
-            Tg = ctx.T_gas
-            k = ctx.gas_k
-            Lc = p["Lc"]
-            if ctx.gap_model == "raithby_hollands":
-                Ra_L = G_EARTH / Tg * np.abs(Tw - Tg) * 2 * Lc**3 / ctx.gas_nu**2 * ctx.gas_Pr
-                ratio = cr.conductivity_ratio_concentric_annulus_raithby_hollands(
-                    np.maximum(Ra_L, 1e-9), ctx.gas_Pr, p["D_i"], p["D_o"], check=False)
-            else:  # pure conduction across the narrow gap (docs/data.md §1.7: Ra_c* ~ 35-174, Nu ~ 1)
-                ratio = 1.0
-            return _rows(hs["gas_gap"] * 2 * k * ratio / (p["D"] * p["lnr"]), K, n)
-        raise ValueError(cls)  # pragma: no cover - guarded by add()
+        return _rows(np.asarray(self.method[cls].h(ctx, p, self)), ctx.K, len(p["path"]))
 
-
-def _plate_nu(Ra, unstable):
-    """Horizontal plates (McAdams; docs/model.md §7): the unstable form where ``unstable``, else the stable one."""
-    return cr.nusselt_horizontal_plate(Ra, "up", unstable, check=False)
-
-
-def _cylinder_nu(Ra, Pr, L, D):
-    """Vertical cylinders, Popiel–Churchill (docs/model.md §7)."""
-    return cr.nusselt_vertical_cylinder_popiel_churchill(Ra, Pr, L, D, check=False)
+    def outside_range(self, cls, ctx):
+        """Per path of class ``cls``: the fraction of the context's samples outside its law's range (or None)."""
+        return self.method[cls].outside_range(ctx, self.arr[cls], self)

@@ -11,7 +11,7 @@ the streams have moved are a second, small group (:meth:`DamperSignal.masses`).
   at new temperatures over the same period samples computes it once; at one time it is kept for the next call
   (the explicit step asks for the masses at t_n+1, then for the coefficients at t_n+1), and over an announced
   step grid it is evaluated a block of steps at a time (:class:`_StepBlocks`, the same values to the bit);
-* h from :class:`fvthermal.damper.heat.ConvectionClasses` at the current
+* h from :class:`fvthermal.damper.heat.ConvectionClasses` (the registered convection methods) at the current
   temperatures (oil properties at each chamber's bulk temperature, the gas at
   its temperature and mean-volume pressure);
 * the streams ``mdot = rho · rate · ẋ`` (docs/model.md §4: mean or upstream density) and, in the second group, the
@@ -40,13 +40,14 @@ P_ATM = 101325.0  # [Pa]
 
 
 class DamperSignal:
-    """Callable ``(t, T) -> (size,)`` or ``(K, size)``: the coefficients of a compiled layout."""
+    """Callable ``(t, T) -> (size,)`` or ``(K, size)``: the coefficients of a compiled layout, built from its frozen
+    record (:class:`fvthermal.damper.record.LayoutRecord`; ``rec``)."""
 
-    def __init__(self, c):
+    def __init__(self, rec):
         from geometry.components import overlap_extrema
 
-        self.c = c
-        nc, ns, nr = len(c.conv), len(c.slide), len(c.rad)
+        self.rec = c = rec
+        nc, ns, nr = c.n_conv, c.n_slide, c.n_rad
         nl = len(c.liquids)
         self.off_h, self.off_A = 0, nc
         self.off_G = 2 * nc
@@ -55,10 +56,9 @@ class DamperSignal:
         self.off_src = self.off_mdot + len(c.streams)
         self.off_gas = self.off_src + nl + len(c.friction_targets)
         self.size = max(1, self.off_gas + (2 if c.gas is not None else 0))
-        order = [r[-1] for r in c.conv] + [r[-1] for r in c.slide] + [r[-1] for r in c.rad]
         (self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, self.mult,
-         self.sh_lo, self.sh_hi, self.sh_s) = c.rows.arrays(order)
-        omin, omax = overlap_extrema(self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, *c.R.stroke)
+         self.sh_lo, self.sh_hi, self.sh_s) = c.rows
+        omin, omax = overlap_extrema(self.s_lo, self.s_hi, self.s1, self.a0, self.a1, self.b0, self.b1, *c.stroke)
         const = (omax - omin) <= 1e-15 * np.maximum(1.0, omax)
         shifted = ((self.sh_lo != 0) | (self.sh_hi != 0) | (self.sh_s != 0)) if c.expansion else np.zeros(len(self.mult), dtype=bool)
         self.const_val = omax * self.mult
@@ -67,75 +67,25 @@ class DamperSignal:
         if c.expansion:
             self.rho0 = float(c.oil.density(c.T_ini, check=False))
         # temperature indices and constants
-        net = c.net
-        self.idx_ch = np.array([net.index_of(f.name) for f in c.liquids], dtype=int)
-        self.idx_gas = net.index_of(c.gas.name) if c.gas is not None else None
+        self.idx_ch = c.idx_ch
+        self.idx_gas = c.idx_gas
         self.V_gas0 = float(c.gas.volume(0.0)) if c.gas is not None else None
         self.rates = np.array([s[3] for s in c.streams])
         self.up = np.array([s[1] for s in c.streams], dtype=int)
         self.down = np.array([s[2] for s in c.streams], dtype=int)
-        cfg = c.cfg
-        ht = cfg.get("heat_transfer")
-        self.consts = dict(C_int=float(ht["internal_C"]), m_int=float(ht["internal_m"]), C_ext=float(ht["external_C"]),
-                           m_ext=float(ht["external_m"]), fan=float(ht["fan_air_speed_m_s"]), gap_model=ht["gas_gap"],
-                           correlations=ht["correlations"])
-        scale = {"internal": 1.0, "disc": 1.0, "external": 1.0, "free": 1.0, "gas_gap": 1.0}
-        for k, v in (ht.get("scale") or {}).items():
-            if k not in scale:
-                raise ConfigError(f"heat_transfer.scale.{k}: unknown group; allowed: {', '.join(scale)}")
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 <= v <= 100):
-                raise ConfigError(f"heat_transfer.scale.{k} = {v!r}: allowed 0..100")
-            scale[k] = float(v)
-        self.scale = scale
-        self.stream_density = cfg.get("dissipation")["stream_density"]
-        self._power_rule(cfg)
+        self.consts = dict(c.consts)
+        self.scale = dict(c.scale)
+        self.stream_density = c.stream_density
+        pw = c.power
+        self.has_power, self.coef, self.kin = pw.has_power, pw.coef, pw.kin
+        self.p_up, self.p_down = pw.p_up, pw.p_down
+        self.includes_gas, self.gas_force_area = pw.includes_gas, pw.gas_force_area
         self._averager = None
         self._tp_t, self._tp = None, None  # the time part at the last scalar time
         # an excitation filled while it is being solved (SampledMotion.fill) may change at times already evaluated:
         # its time parts are never kept
         self._keep = not callable(getattr(c.ex, "fill", None))
         self.blocks = _StepBlocks(self._time_part)
-
-    def _power_rule(self, cfg):
-        c = self.c
-        pw = c.R.rules.get("power", {})
-        names = [s[0] for s in c.streams]
-        d = cfg.get("dissipation")
-        beta = float(d["beta"])
-        nl = len(c.liquids)
-        self.has_power = bool(pw.get("stream")) and nl > 0
-        self.coef = np.zeros((2, nl))  # rows: rebound, bump; deposition of P per chamber
-        self.kin = None
-        if not self.has_power:
-            return
-        if pw["stream"] not in names:
-            raise ConfigError(f"layout {c.R.name!r}: power.stream = {pw['stream']!r}: no such stream; streams: {', '.join(names)}")
-        ip = names.index(pw["stream"])
-        self.p_up, self.p_down = int(self.up[ip]), int(self.down[ip])
-        alpha_bv = d.get("alpha_bv")  # dissipation.alpha_bv, else the layout's alpha_bv_default
-        if alpha_bv is None:
-            alpha_bv = float(c.R.ns["alpha_bv_default"]) if "alpha_bv_default" in c.R.ns else 0.0
-        shares_raw = pw.get("shares", {})
-        for row, sgn in ((0, 1), (1, -1)):
-            u = self.p_up if sgn > 0 else self.p_down
-            self.coef[row, u] += 1.0 - beta
-            leaving = [i for i in range(len(names)) if (self.up[i] if sgn > 0 else self.down[i]) == u]
-            rest = 1.0
-            for i in leaving:
-                if names[i] in shares_raw and i != ip:
-                    sh = c.ev(shares_raw[names[i]], f"power.shares.{names[i]}", alpha_bv=alpha_bv)
-                    dest = self.down[i] if sgn > 0 else self.up[i]
-                    self.coef[row, dest] += beta * sh
-                    rest -= sh
-            self.coef[row, self.p_down if sgn > 0 else self.p_up] += beta * rest
-        if pw.get("kinetic"):
-            ik = names.index(pw["kinetic"])
-            self.kin = (ik, float(d["kinetic_K"]), float(d["orifice_velocity_ratio"]))
-        f = cfg.get("force")
-        self.includes_gas = bool(f["includes_gas_force"])
-        self.gas_force_area = c.ev(pw["gas_force_area"], "power.gas_force_area") if self.includes_gas else 0.0
-        if self.includes_gas and c.gas is None:
-            raise ConfigError(f"force.includes_gas_force = true: layout {c.R.name!r} has no gas space")
 
     # ------------------------------------------------------------ time-only part
     def overlaps_rows(self, x, rows, delta=0.0):
@@ -148,9 +98,9 @@ class DamperSignal:
     def expansion_shift(self, x, Tch):
         """Rise [m] of the free surface: dV_th / A, dV_th = sum_i V_i(x) (rho_0/rho(T_i) - 1) (docs/model.md §3);
         the oil's mass is fixed, its volume follows rho(T). Shape of ``x``."""
-        rho = self.c.oil.density(Tch, check=False)
-        dV = sum(f.volume(x) * (self.rho0 / rho[i] - 1.0) for i, f in enumerate(self.c.liquids))
-        return dV / self.c.expansion["area"]
+        rho = self.rec.oil.density(Tch, check=False)
+        dV = sum(f.volume(x) * (self.rho0 / rho[i] - 1.0) for i, f in enumerate(self.rec.liquids))
+        return dV / self.rec.expansion["area"]
 
     def time_part(self, t):
         """The time-only part (x, v, the moving overlaps, a prescribed force) at times ``t``: computed once per sample
@@ -178,7 +128,7 @@ class DamperSignal:
     def kinematics(self, t):
         """Extension x, speed v (K, 1) and the prescribed force (or None) at times ``t``."""
         ta = np.atleast_1d(np.asarray(t, dtype=float))
-        ex = self.c.ex
+        ex = self.rec.ex
         x = np.asarray(ex.x(ta), dtype=float).reshape(-1, 1)
         v = np.asarray(ex.v(ta), dtype=float).reshape(-1, 1)
         F_given = np.asarray(ex.force(ta), dtype=float).reshape(v.shape) if getattr(ex, "has_force", False) else None
@@ -186,7 +136,7 @@ class DamperSignal:
 
     def context(self, K, v, T):
         """What the convection classes read at temperatures ``T`` and speeds ``v`` (K, 1): properties, constants."""
-        c, oil = self.c, self.c.oil
+        c, oil = self.rec, self.rec.oil
         Tch = T[self.idx_ch]
         nu, k = oil.kinematic_viscosity(Tch, check=False), oil.conductivity(Tch, check=False)
         # Pr = mu c_p / k, mu = rho nu: the operations of OilProperties.prandtl with nu and k computed once
@@ -204,8 +154,8 @@ class DamperSignal:
     def stream_rho(self, v, Tch):
         """The streams' oil density [kg/m³] (docs/model.md §4): at the chambers' mean temperature, or upstream's."""
         if self.stream_density == "mean":
-            return float(self.c.oil.density(float(Tch.sum() / len(Tch)), check=False))  # np.mean's operations
-        return self.c.oil.density(np.where(v >= 0, Tch[self.up], Tch[self.down]), check=False)
+            return float(self.rec.oil.density(float(Tch.sum() / len(Tch)), check=False))  # np.mean's operations
+        return self.rec.oil.density(np.where(v >= 0, Tch[self.up], Tch[self.down]), check=False)
 
     def masses(self, t, T):
         """The mass [kg] each stream has moved since t = 0, ``rho · rate · (x(t) - x(0))`` (docs/model.md §4): the
@@ -214,7 +164,7 @@ class DamperSignal:
         scalar = np.ndim(t) == 0
         _, x, v = self.time_part(t)[:3] if scalar else (False, *self.kinematics(t)[:2])
         T = np.asarray(T, dtype=float)
-        m = self.stream_rho(v, T[self.idx_ch]) * self.rates * (x - self.c.x0)
+        m = self.stream_rho(v, T[self.idx_ch]) * self.rates * (x - self.rec.x0)
         return m[0] if scalar else m
 
     def __call__(self, t, T):
@@ -222,7 +172,7 @@ class DamperSignal:
 
     def combine(self, tp, T):
         """The signal from its time-only part ``tp`` and the temperatures ``T``."""
-        c = self.c
+        c = self.rec
         scalar, x, v, ov, F_given = tp
         K = x.shape[0]
         out = np.empty((K, self.size))
@@ -233,7 +183,7 @@ class DamperSignal:
         delta = self.delta(x, T)
         if len(self.var_T):
             out[:, self.off_A + self.var_T] = self.overlaps_rows(x, self.var_T, delta)
-        nc = len(c.conv)
+        nc = c.n_conv
         if nc:
             out[:, self.off_h:self.off_h + nc] = c.classes.h(self.context(K, v, T))
         out[:, self.off_mdot:] = self.tail(x, v, F_given, T, delta)
@@ -241,12 +191,12 @@ class DamperSignal:
 
     def delta(self, x, T):
         """The free-surface excursion of the expanding oil at extensions ``x`` (0 without thermal expansion)."""
-        return self.expansion_shift(x, T[self.idx_ch]) if self.c.expansion is not None else 0.0
+        return self.expansion_shift(x, T[self.idx_ch]) if self.rec.expansion is not None else 0.0
 
     def tail(self, x, v, F_given, T, delta):
         """The entries after the areas, ``[mdot | sources | gas V, dV/dt]``, at extensions ``x`` and speeds
         ``v`` (K, 1): what does not grow with the subdivision, (K, size - off_mdot)."""
-        c = self.c
+        c = self.rec
         K = x.shape[0]
         out = np.empty((K, self.size - self.off_mdot))
         o_src, o_gas = self.off_src - self.off_mdot, self.off_gas - self.off_mdot
@@ -356,13 +306,13 @@ class _StepBlocks:
 
 
 class _Ctx:
-    """What :meth:`ConvectionClasses.h` reads: speeds, temperatures, fluid properties, constants."""
+    """What :meth:`ConvectionClasses.h` reads: speeds, temperatures, fluid properties, constants (``consts``: one
+    attribute each, the registered methods' ``constants``)."""
 
-    def __init__(self, K, v, T, oil_nu, oil_k, oil_Pr, oil_beta, T_amb, *, scale, C_int, m_int, C_ext, m_ext, fan, gap_model,
-                 correlations="paper"):
+    def __init__(self, K, v, T, oil_nu, oil_k, oil_Pr, oil_beta, T_amb, *, scale, **consts):
         self.K, self.v, self.T = K, v, T
         self.oil_nu, self.oil_k, self.oil_Pr, self.oil_beta = oil_nu, oil_k, oil_Pr, oil_beta
-        self.T_amb, self.scale, self.correlations = T_amb, scale, correlations
-        self.C_int, self.m_int, self.C_ext, self.m_ext, self.fan, self.gap_model = C_int, m_int, C_ext, m_ext, fan, gap_model
+        self.T_amb, self.scale = T_amb, scale
+        self.__dict__.update(consts)
         self.T_gas = self.gas_nu = self.gas_k = self.gas_Pr = None
-        self.air = None
+        self.air = self.free = None

@@ -7,6 +7,7 @@ import pytest
 from fvthermal import solvers as sv
 from fvthermal.damper.config import load_config
 from fvthermal.damper.model import build_model
+from fvthermal.damper.signal import DamperSignal
 from fvthermal.periodic import mean_masses, period_samples
 
 CASES = [{}, {"dissipation.stream_density": "upstream"}, {"layout": "monotube", "physics": "recommended"}]
@@ -102,18 +103,15 @@ def test_the_shared_property_evaluations_equal_the_property_functions():
 
     model = _model({})
     sig = model.compiler.signal
-    own = sig.c.oil
+    own = sig.rec.oil
     Tv = np.full(model.compile().n, 300.0)
     Tv[sig.idx_ch] = np.linspace(265.0, 401.0, len(sig.idx_ch))
     Tch = Tv[sig.idx_ch]
-    try:
-        for oil in (own, dataclasses.replace(cr.REFERENCE_OIL, viscosity_model="vogel")):
-            sig.c.oil = oil
-            ctx = sig.context(1, np.zeros((1, 1)), Tv)
-            np.testing.assert_array_equal(ctx.oil_Pr, oil.prandtl(Tch, check=False))
-            np.testing.assert_array_equal(ctx.oil_nu, oil.kinematic_viscosity(Tch, check=False))
-    finally:
-        sig.c.oil = own
+    for oil in (own, dataclasses.replace(cr.REFERENCE_OIL, viscosity_model="vogel")):
+        s = DamperSignal(dataclasses.replace(sig.rec, oil=oil))  # the signal of the same frozen record with this oil
+        ctx = s.context(1, np.zeros((1, 1)), Tv)
+        np.testing.assert_array_equal(ctx.oil_Pr, oil.prandtl(Tch, check=False))
+        np.testing.assert_array_equal(ctx.oil_nu, oil.kinematic_viscosity(Tch, check=False))
 
 
 @pytest.mark.parametrize("over", CASES + [{"heat_transfer.fan_air_speed_m_s": 3.0, "heat_transfer.gas_gap": "raithby_hollands"}],
@@ -121,7 +119,7 @@ def test_the_shared_property_evaluations_equal_the_property_functions():
 def test_all_classes_at_once_equal_each_class_on_its_own(over):
     model = _model(over)
     sig, s = model.compiler.signal, model.compile()
-    cl = sig.c.classes
+    cl = sig.rec.classes
     rng = np.random.default_rng(11)
     for K in (1, 7):
         T = 290.0 + 80.0 * rng.random(s.n)  # walls hotter and colder than their fluids: both plate forms
