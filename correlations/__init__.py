@@ -58,7 +58,7 @@ from .free import (
     nusselt_vertical_plate_churchill_chu,
     nusselt_vertical_plate_churchill_chu_laminar,
 )
-from .generic import nusselt_fitted_power_law, nusselt_with_floor
+from .generic import nusselt_combined_churchill_usagi, nusselt_fitted_power_law, nusselt_with_floor
 from .internal import (
     ANNULUS_TABLE_DIAMETER_RATIO,
     ANNULUS_TABLE_NU_INNER,
@@ -176,6 +176,7 @@ __all__ = [
     # generic
     "nusselt_fitted_power_law",
     "nusselt_with_floor",
+    "nusselt_combined_churchill_usagi",
     # internal flow
     "ANNULUS_TABLE_DIAMETER_RATIO",
     "ANNULUS_TABLE_NU_INNER",

@@ -16,13 +16,14 @@ from numpy.typing import ArrayLike
 
 from ._checks import as_array, require_finite, require_nonnegative, require_positive, result
 
-__all__ = ["VALIDITY", "nusselt_fitted_power_law", "nusselt_with_floor"]
+__all__ = ["VALIDITY", "nusselt_combined_churchill_usagi", "nusselt_fitted_power_law", "nusselt_with_floor"]
 
 #: Validity ranges {function: {variable: (lo, hi)}}. The fitted law has no
 #: intrinsic range: its range is that of the data C and m were fitted to.
 VALIDITY: dict[str, dict[str, tuple[float, float]]] = {
     "nusselt_fitted_power_law": {},
     "nusselt_with_floor": {},
+    "nusselt_combined_churchill_usagi": {},
 }
 
 
@@ -132,3 +133,70 @@ def nusselt_with_floor(nu_forced: ArrayLike, nu_free: ArrayLike, *, check: bool 
         require_nonnegative("nusselt_with_floor", "nu_forced", nu_forced)
         require_nonnegative("nusselt_with_floor", "nu_free", nu_free)
     return result(np.maximum(nu_forced, nu_free))
+
+
+def nusselt_combined_churchill_usagi(
+    nu_forced: ArrayLike, nu_free: ArrayLike, n: ArrayLike = 3.0, *, check: bool = True
+) -> Any:
+    r"""Mixed forced and free convection, Churchill–Usagi: :math:`Nu^n = Nu_F^n + Nu_N^n`.
+
+    The smooth combination of a forced- and a free-convection Nusselt number
+    for *assisting* or *transverse* flows (Churchill 1977; Incropera et al.,
+    6th ed., eq. 9.64 with the + sign), n = 3 the usual choice for vertical
+    surfaces. Unlike :func:`nusselt_with_floor` (its n -> infinity limit) it
+    has a non-zero derivative with respect to both terms everywhere, so a fit
+    of the forced law's constants can start where free convection dominates.
+
+    Parameters
+    ----------
+    nu_forced : float or array_like
+        Forced-convection Nusselt number [-], >= 0.
+    nu_free : float or array_like
+        Free-convection Nusselt number [-], >= 0, based on the same length
+        (rescale by L_forced / L_free first if the two are based on
+        different lengths).
+    n : float or array_like
+        Blending exponent [-], >= 1 (3: assisting and transverse flows).
+    check : bool
+        Raise ValueError for negative inputs or n < 1.
+
+    Returns
+    -------
+    float or ndarray
+        Nu [-], based on the length of the inputs.
+
+    Notes
+    -----
+    Validity: that of the two correlations combined. With equal terms the
+    combination exceeds each by the factor 2^(1/n): 26 % for n = 3, the
+    largest mixed-convection enhancement the rule allows (Churchill 1977).
+    For *opposing* flows the rule has a minus sign, not provided here.
+
+    References
+    ----------
+    S. W. Churchill, "A comprehensive correlating equation for laminar,
+    assisting, forced and free convection", AIChE J. 23 (1977) 10–16,
+    doi:10.1002/aic.690230103. S. W. Churchill, R. Usagi, AIChE J. 18 (1972)
+    1121–1128. Incropera, DeWitt, Bergman, Lavine, Fundamentals of Heat and
+    Mass Transfer, 6th ed. (2007), §9.9, eq. 9.64.
+
+    Examples
+    --------
+    Equal forced and free terms: 2^(1/3) = 1.26 times each (Churchill 1977):
+
+    >>> round(float(nusselt_combined_churchill_usagi(10.0, 10.0)), 3)
+    12.599
+    >>> nusselt_combined_churchill_usagi([0.0, 30.0], 10.0, n=3).round(3).tolist()
+    [10.0, 30.366]
+    """
+    nu_forced, nu_free, n = as_array(nu_forced), as_array(nu_free), as_array(n)
+    if check:
+        require_nonnegative("nusselt_combined_churchill_usagi", "nu_forced", nu_forced)
+        require_nonnegative("nusselt_combined_churchill_usagi", "nu_free", nu_free)
+        require_finite("nusselt_combined_churchill_usagi", "n", n)
+        if np.any(n < 1):
+            raise ValueError(f"nusselt_combined_churchill_usagi: n = {float(np.min(n))!r} is not allowed; allowed: n >= 1")
+    hi, lo = np.maximum(nu_forced, nu_free), np.minimum(nu_forced, nu_free)
+    # hi (1 + (lo/hi)^n)^(1/n): the same sum, with no overflow of the powers for a large n
+    ratio = np.divide(lo, hi, out=np.zeros(np.broadcast(lo, hi).shape), where=hi > 0)
+    return result(hi * (1.0 + ratio**n) ** (1.0 / n))

@@ -145,6 +145,7 @@ def get_correlation(name: str) -> CorrelationEntry:
 _BUILTIN: tuple[tuple[Callable[..., Any], str], ...] = (
     (generic.nusselt_fitted_power_law, "generic"),
     (generic.nusselt_with_floor, "generic"),
+    (generic.nusselt_combined_churchill_usagi, "generic"),
     (internal.nusselt_laminar_tube_constant_wall_temperature, "internal"),
     (internal.nusselt_laminar_tube_constant_heat_flux, "internal"),
     (internal.nusselt_laminar_entry_hausen, "internal"),

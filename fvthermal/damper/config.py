@@ -79,6 +79,8 @@ SCHEMA: dict = {
         "external_C": (_NUM, 0.664, (0, 100), "Nu = C Re^m Pr^(1/3), moving reserve tube in air (fitted)"),
         "external_m": (_NUM, 0.5, (0, 2), ""),
         "fan_air_speed_m_s": (_NUM, 0.0, (0, 50), "cooling fan cross-flow on the damper (0: none)"),
+        "external_length": (str, "tube", ("tube", "stroke"), "method tube_mixed: forced law's length, the tube (paper) or the stroke's restart length"),
+        "external_mixed_n": (_NUM, 3.0, (1, 10), "method tube_mixed: Churchill-Usagi exponent, Nu^n = Nu_F^n + Nu_N^n"),
         "radiation": (bool, False, None, "radiation to the surroundings and across the gas gap (paper: off)"),
         "emissivity_reserve_tube": (_NUM, 0.9, (0, 1), "painted"),
         "emissivity_rod": (_NUM, 0.08, (0, 1), "hard chrome"),

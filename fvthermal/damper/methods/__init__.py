@@ -26,6 +26,7 @@ from .gap import Gap
 from .internal import Internal
 from .rod_ext import RodExt
 from .tube_ext import TubeExt
+from .tube_mixed import TubeMixed
 
 __all__ = ["ConvectionMethod", "ENTRY_POINT_GROUP", "get_method", "method_constants", "method_names", "method_params",
            "methods", "register_method", "scale_groups", "unregister_method"]
@@ -34,7 +35,7 @@ __all__ = ["ConvectionMethod", "ENTRY_POINT_GROUP", "get_method", "method_consta
 ENTRY_POINT_GROUP = "fvthermal.convection_methods"
 
 #: The built-in methods, in registration order (the order their paths are batched in: elementwise, same values).
-_BUILTIN = (Internal, Disc, FreeAir, FreeGas, TubeExt, RodExt, Gap)
+_BUILTIN = (Internal, Disc, FreeAir, FreeGas, TubeExt, RodExt, Gap, TubeMixed)
 
 _REGISTRY: dict[str, ConvectionMethod] = {}
 _entry_points_loaded = False

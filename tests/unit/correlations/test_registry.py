@@ -31,6 +31,7 @@ from correlations.registry import (
 VALID_INPUTS: dict[str, dict] = {
     "nusselt_fitted_power_law": dict(Re=500.0, Pr=100.0, C=0.5, m=0.6),
     "nusselt_with_floor": dict(nu_forced=3.0, nu_free=5.0),
+    "nusselt_combined_churchill_usagi": dict(nu_forced=3.0, nu_free=5.0),
     "nusselt_laminar_tube_constant_wall_temperature": dict(),
     "nusselt_laminar_tube_constant_heat_flux": dict(),
     "nusselt_laminar_entry_hausen": dict(Re=1000.0, Pr=100.0, L=0.33, D=0.032),
@@ -242,3 +243,17 @@ def test_builtin_kinds_follow_model_section_7():
     assert kinds["conductivity_ratio_concentric_annulus_raithby_hollands"] == "enclosure"
     assert kinds["radiation_coefficient_linearized"] == "radiation"
     assert registry.KINDS == KINDS
+
+
+def test_churchill_usagi_lies_between_the_larger_term_and_its_max_and_tends_to_the_floor():
+    """Nu^n = Nu_F^n + Nu_N^n: max(F, N) <= Nu <= 2^(1/n) max(F, N), -> max() as n -> infinity, smooth in Nu_F."""
+    from correlations import nusselt_combined_churchill_usagi as cu, nusselt_with_floor
+
+    F = np.linspace(0.0, 40.0, 81)
+    Nu = cu(F, 10.0)
+    assert np.all(Nu >= np.maximum(F, 10.0) * (1 - 1e-15)) and np.all(Nu <= 2 ** (1 / 3) * np.maximum(F, 10.0) + 1e-12)
+    np.testing.assert_allclose(cu(F, 10.0, n=200.0), nusselt_with_floor(F, 10.0), rtol=4e-3)
+    dF = 1e-6
+    assert np.all((cu(F[1:] + dF, 10.0) - cu(F[1:], 10.0)) / dF > 0)  # the floor's derivative is 0 below 10
+    with pytest.raises(ValueError, match="n = 0.5"):
+        cu(1.0, 1.0, n=0.5)
