@@ -30,7 +30,6 @@ the streams have moved (``Advection.transferred``) of a second, small group
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from operator import attrgetter
 
 import numpy as np
@@ -44,7 +43,7 @@ from ..network import (Advection, Boundary, Conduction, Convection, Gas, Liquid,
 from .clamps import add_clamps
 from .expansion import expansion_setup, part_shift, widen, zone_shift
 from .heat import ConvectionClasses
-from .methods import get_method, method_names, method_params
+from .methods import MethodParams, get_method, method_names, method_params
 from .methods.base import RULE_KEYS
 from .record import layout_record
 from .rows import Rows
@@ -60,24 +59,9 @@ LAYOUT_FUNCTIONS = {
 }
 
 
-class _MethodParams(Mapping):
-    """{method: {layout key: default}} of every registered convection method, read from the registry when asked
-    (:func:`fvthermal.damper.methods.method_params`; a method registered later is in it)."""
-
-    def __getitem__(self, name):
-        if name not in method_names():
-            raise KeyError(name)
-        return dict(get_method(name).params)
-
-    def __iter__(self):
-        return iter(method_names())
-
-    def __len__(self):
-        return len(method_names())
-
-
-#: Parameters of each convection method written in a layout (the rest are filled in by the compiler).
-METHOD_PARAMS = _MethodParams()
+#: Parameters of each convection method written in a layout (the rest are filled in by the compiler): a live view
+#: of the registry (:mod:`fvthermal.damper.methods`).
+METHOD_PARAMS = MethodParams()
 _EPS = 1e-15
 
 

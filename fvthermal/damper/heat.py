@@ -20,6 +20,8 @@ free_gas       horizontal plate in the gas (air–g2 faces down, air–reco up) 
 tube_ext       max(C Re_L^m Pr^1/3 along the moving tube (fitted), fan        ``|v|``, tube length; fan
                cross-flow Churchill–Bernstein, Popiel–Churchill vertical      speed, D_rt,o
                cylinder) — rt lateral – amb
+tube_mixed     (option) tube_ext's forced law and free convection combined by     ``|v|``, tube length or the
+               Churchill–Usagi, n = 3 (docs/model.md §7.1)                    stroke's restart length
 rod_ext        max(Popiel–Churchill vertical cylinder, fan cross-flow)        exposed length, d_r
 gap            gas gap: pure conduction (default: Ra_c* ~ 35–174 in a damper,  half gap, log-mean
                docs/data.md §1.7) or ``raithby_hollands`` k_eff/k (>= 1)
@@ -115,8 +117,6 @@ class ConvectionClasses:
         sl = self.air_slot[cls]
         return tuple(a[sl] for a in ctx.air)
 
-    _air = air
-
     def free(self, ctx, cls):
         """Nu_L of the free convection of class ``cls`` at the context (computed with :meth:`free_nu` once per
         context: every class of its shape at once when :meth:`h` asks first)."""
@@ -161,10 +161,6 @@ class ConvectionClasses:
     def h_columns(self, cls, ctx) -> np.ndarray:
         """h of each distinct column of class ``cls``, (K, n_columns)."""
         return self.method[cls].h_columns(ctx, self.arr[cls], self)
-
-    def internal_unique(self, ctx) -> np.ndarray:
-        """h of each distinct internal-flow parameter set, (K, U); path j of the class has column ``u_inv[j]``."""
-        return self.h_columns("internal", ctx)
 
     def class_h(self, cls, ctx, Nu_free=None) -> np.ndarray:
         """h [W/m² K] of the paths of one class (in the order of its ``path`` array), shape (K, n_class); ``Nu_free``:

@@ -18,6 +18,8 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 from .base import RULE_KEYS, ConvectionMethod
 from .disc import Disc
 from .free_air import FreeAir
@@ -28,7 +30,7 @@ from .rod_ext import RodExt
 from .tube_ext import TubeExt
 from .tube_mixed import TubeMixed
 
-__all__ = ["ConvectionMethod", "ENTRY_POINT_GROUP", "get_method", "method_constants", "method_names", "method_params",
+__all__ = ["ConvectionMethod", "ENTRY_POINT_GROUP", "MethodParams", "get_method", "method_constants", "method_names", "method_params",
            "methods", "register_method", "scale_groups", "unregister_method"]
 
 #: The importlib.metadata entry-point group read (once) for methods other packages ship.
@@ -116,6 +118,22 @@ def methods() -> tuple[ConvectionMethod, ...]:
 def method_params() -> dict[str, dict]:
     """{method: {layout key: default (None: required)}} of every registered method."""
     return {n: dict(m.params) for n, m in zip(method_names(), methods())}
+
+
+class MethodParams(Mapping):
+    """{method: {layout key: default}} of every registered method, read from the registry when asked (a method
+    registered later is in it)."""
+
+    def __getitem__(self, name):
+        if name not in method_names():
+            raise KeyError(name)
+        return dict(get_method(name).params)
+
+    def __iter__(self):
+        return iter(method_names())
+
+    def __len__(self):
+        return len(method_names())
 
 
 def scale_groups() -> tuple[str, ...]:

@@ -22,7 +22,7 @@ import numpy as np
 import correlations as cr
 
 from ...errors import ConfigError
-from .base import ConvectionMethod, fraction_where
+from .base import fraction_where
 from .tube_ext import TubeExt
 
 __all__ = ["TubeMixed", "half_cycle_travel"]
