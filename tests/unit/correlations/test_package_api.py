@@ -19,7 +19,8 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[3] / "correlations"
 ROOT = PACKAGE.parent
-MODULES = sorted(PACKAGE.glob("*.py"))
+MODULES = sorted(PACKAGE.rglob("*.py"))  # the subpackages (properties/, internal/) too
+IDS = [p.relative_to(PACKAGE).as_posix() for p in MODULES]
 ALLOWED_IMPORTS = {
     "__future__", "collections", "dataclasses", "math", "typing", "warnings", "numpy",
 }
@@ -30,7 +31,7 @@ def test_package_directory_found():
     assert len(MODULES) >= 10
 
 
-@pytest.mark.parametrize("path", MODULES, ids=[p.name for p in MODULES])
+@pytest.mark.parametrize("path", MODULES, ids=IDS)
 def test_module_imports_only_numpy_and_the_standard_library(path):
     tree = ast.parse(path.read_text(encoding="utf-8"))
     for node in ast.walk(tree):
@@ -43,7 +44,7 @@ def test_module_imports_only_numpy_and_the_standard_library(path):
                 assert node.module.split(".")[0] in ALLOWED_IMPORTS, (path.name, node.module)
 
 
-@pytest.mark.parametrize("path", MODULES, ids=[p.name for p in MODULES])
+@pytest.mark.parametrize("path", MODULES, ids=IDS)
 def test_module_has_all_listing_defined_names(path):
     tree = ast.parse(path.read_text(encoding="utf-8"))
     all_nodes = [
