@@ -31,8 +31,8 @@ from .clamp import (
     FixturePath,
     MachineBoundary,
     MachineMass,
-    _positive,
 )
+from .clamp.common import _positive
 
 __all__ = [
     "BASE_BRACKET",
