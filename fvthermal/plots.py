@@ -40,7 +40,11 @@ import numpy as np
 from .results import LoadedResult, load_result
 
 __all__ = [
+    "CORNER_NAMES",
     "PlotDependencyError",
+    "VOLUME_NAMES",
+    "bands_figure",
+    "corner_label",
     "ledger_figure",
     "ledger_groups",
     "plot_ledger",
@@ -51,8 +55,11 @@ __all__ = [
     "check_measured_csv",
     "read_measured_csv",
     "refine_profiles_figure",
+    "road_figures",
     "save_figure",
     "source_label",
+    "boundary_label",
+    "volume_label",
     "write_plots",
 ]
 
@@ -306,14 +313,33 @@ def _probe_marks(loaded: LoadedResult) -> list:
 
 
 def _draw_part(ax, centres_mm, extents_mm, T_C, colour, ls):
-    """A part's finite-volume profile: each volume's temperature drawn over its extent (a thick bar), and a thin line
-    through the volume centres (the data line, so that a single-volume part is a bar, not a marker)."""
+    """A part's finite-volume profile: each volume's temperature drawn over its extent (an opaque bar: bars of
+    different times never blend into a third colour), and a thin line through the volume centres (the data line,
+    so that a single-volume part is a bar, not a marker)."""
     line, = ax.plot(centres_mm, T_C, color=colour, ls=ls, lw=1.0)
     if extents_mm is not None:
-        ax.hlines(T_C, extents_mm[:, 0], extents_mm[:, 1], colors=colour, linestyles="solid", lw=2.6, alpha=0.55)
+        ax.hlines(T_C, extents_mm[:, 0], extents_mm[:, 1], colors=colour, linestyles="solid", lw=2.0)
     elif len(centres_mm) < 60:
         line.set_marker(".")
     return line
+
+
+def _probe_labels(ax, marks) -> None:
+    """Dotted lines at the probe positions and their names inside the frame: near the top, right-aligned when the
+    line is in the right fifth, and stepped down when two names would touch."""
+    if not marks:
+        return
+    lo, hi = ax.get_xlim()
+    span = hi - lo or 1.0
+    last_x, level = None, 0
+    for name, x_mm in sorted(marks, key=lambda m: m[1]):
+        ax.axvline(x_mm, color="0.35", ls=":", lw=1.0, gid="probe")
+        level = level + 1 if last_x is not None and (x_mm - last_x) / span < 0.08 else 0
+        last_x = x_mm
+        right = (x_mm - lo) / span > 0.8
+        ax.annotate(name, (x_mm, 1.0), xycoords=("data", "axes fraction"), xytext=(-3 if right else 3, -10 - 10 * (level % 3)),
+                    textcoords="offset points", fontsize="x-small", color="0.25", ha="right" if right else "left",
+                    va="top", annotation_clip=True)
 
 
 def profiles_figure(result, times=None):
@@ -356,11 +382,8 @@ def profiles_figure(result, times=None):
                 ext = None if ext is None else 1e3 * np.asarray(ext, dtype=float).reshape(-1, 2)
                 T_C = np.array([T_row[idx[n]] for n in entry["names"]]) - _ZERO_C
                 _draw_part(ax, 1e3 * x, ext, T_C, c, ls)
-        for name, part, pos in _probe_marks(loaded):
-            if (part == "rod") == (kind == "rod"):  # the other probes are on fixed parts: body frame
-                ax.axvline(1e3 * pos, color="0.35", ls=":", lw=1.0, gid="probe")
-                ax.annotate(name, (1e3 * pos, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
-                            textcoords="offset points", fontsize="x-small", color="0.35")
+        # the other probes are on fixed parts: body frame
+        _probe_labels(ax, [(name, 1e3 * pos) for name, part, pos in _probe_marks(loaded) if (part == "rod") == (kind == "rod")])
         ax.set_xlabel(xlabel)
         ax.set_ylabel("temperature [°C]")
         ax.grid(True, alpha=0.3)
@@ -425,16 +448,72 @@ def _species(loaded: LoadedResult) -> str | None:
     return str(sp) if sp else None
 
 
+#: Readable names of the volumes the ledger names (the built-in layouts'; any other volume keeps its name).
+VOLUME_NAMES = {"rco": "rebound-chamber oil", "bco": "compression-chamber oil", "cco": "compression-chamber oil",
+                "reco": "reservoir oil", "air": "gas", "gas": "gas", "p": "piston", "ptfe": "piston band",
+                "bv": "base valve", "pt": "pressure tube"}
+
+
+def volume_label(name: str) -> str:
+    """A volume's name for people: ``rco`` -> "rebound-chamber oil", ``g1`` -> "rod guide 1", ``r2`` -> "rod 2".
+
+    >>> volume_label("rco"), volume_label("g2"), volume_label("rt3"), volume_label("x9")
+    ('rebound-chamber oil', 'rod guide 2', 'reserve tube 3', 'x9')
+    """
+    if name in VOLUME_NAMES:
+        return VOLUME_NAMES[name]
+    for rx, what in ((r"g(\d+)", "rod guide"), (r"rt(\d+)", "reserve tube"), (r"pt(\d+)", "pressure tube"),
+                     (r"r(\d+)", "rod")):
+        m = re.fullmatch(rx, name)
+        if m:
+            return f"{what} {m.group(1)}"
+    return name
+
+
 def source_label(name: str, species: str | None, n_gas_work: int = 1) -> str:
-    """A source's label in the ledger: a gas volume's compression work by the gas's species.
+    """A heat source's label in the ledger, in words: the damping power into a chamber's oil, the seal friction
+    into a volume, the gas's compression work by the gas's species.
 
     >>> source_label("air.work", "N2"), source_label("air.work", "N2", 2), source_label("power:rco", "N2")
-    ('N2.work', 'N2.work (air)', 'power:rco')
+    ('gas compression work (N2)', 'gas compression work (N2 in gas)', 'damping work into the rebound-chamber oil')
+    >>> source_label("friction:g1", None)
+    'seal friction into rod guide 1'
     """
-    if species and name.endswith(".work"):
+    if name.endswith(".work"):
         volume = name[: -len(".work")]
-        return f"{species}.work" if n_gas_work == 1 else f"{species}.work ({volume})"
+        what = species or volume_label(volume)
+        return f"gas compression work ({what})" if n_gas_work == 1 else f"gas compression work ({what} in {volume_label(volume)})"
+    kind, sep, vol = name.partition(":")
+    if sep and kind == "power":
+        return f"damping work into the {volume_label(vol)}"
+    if sep and kind == "friction":
+        return f"seal friction into {volume_label(vol)}"
     return name
+
+
+def boundary_label(name: str) -> str:
+    """A boundary's label: ``amb`` -> "to the ambient air", ``clamp.top`` -> "to clamp top (test machine)".
+
+    >>> boundary_label("amb"), boundary_label("clamp.top")
+    ('to the ambient air', 'to clamp top (test machine)')
+    """
+    if name == "amb":
+        return "to the ambient air"
+    if name.startswith("clamp."):
+        return f"to clamp {name[len('clamp.'):]} (test machine)"
+    return f"to {name}"
+
+
+def _palette(n: int, family: str) -> list:
+    """``n`` distinct colours of one family (inputs warm, stores cool, losses grey-violet)."""
+    from matplotlib import colormaps
+
+    cmap = colormaps[{"in": "autumn", "stored": "viridis", "lost": "Greys"}[family]]
+    if family == "lost":
+        return [cmap(0.8 - 0.4 * i / max(n - 1, 1)) for i in range(n)]
+    if family == "in":  # red to orange (the yellow end is unreadable on white)
+        return [cmap(0.6 * i / max(n - 1, 1)) for i in range(n)]
+    return [cmap(0.15 + 0.8 * i / max(n - 1, 1)) for i in range(n)]
 
 
 def _stack(ax, x, items, width=0.6):
@@ -456,23 +535,15 @@ def ledger_figure(result):
     led = loaded.solution.ledger
     fig = _figure(8.0, 5.0)
     ax = fig.add_subplot()
-    k = 0
-
-    def colour():
-        nonlocal k
-        k += 1
-        return f"C{(k - 1) % 10}"
-
     species = _species(loaded)
     n_work = sum(1 for n in led.sources_J if n.endswith(".work"))
     scale, unit = (1e3, "kJ") if max(abs(led.input_J), abs(led.stored_J), 1.0) > 1e4 else (1.0, "J")
-    bars = [
-        ("input", [(f"in: {source_label(n, species, n_work)}", v / scale, colour()) for n, v in led.sources_J.items()
-                   if v != 0.0]),
-        ("stored", [(f"stored: {g if g != 'gas' or not species else f'gas ({species})'}", v / scale, colour())
-                    for g, v in ledger_groups(led.stored_by_volume_J).items() if v != 0.0]),
-        ("lost", [(f"lost: {n}", v / scale, colour()) for n, v in led.boundaries_J.items() if v != 0.0]),
-    ]
+    src = [(f"in: {source_label(n, species, n_work)}", v / scale) for n, v in led.sources_J.items() if v != 0.0]
+    sto = [(f"stored: {g if g != 'gas' or not species else f'gas ({species})'}", v / scale)
+           for g, v in ledger_groups(led.stored_by_volume_J).items() if v != 0.0]
+    los = [(f"lost: {boundary_label(n)}", v / scale) for n, v in led.boundaries_J.items() if v != 0.0]
+    bars = [(name, [(lab, v, c) for (lab, v), c in zip(items, _palette(len(items), fam))])
+            for name, fam, items in (("input", "in", src), ("stored", "stored", sto), ("lost", "lost", los))]
     for x, (name, items) in enumerate(bars):
         total = _stack(ax, x, items)
         ax.annotate(f"{total:.4g} {unit}", (x, max(total, 0.0)), ha="center", va="bottom", fontsize="small",
@@ -480,7 +551,7 @@ def ledger_figure(result):
     ax.set_xticks(range(len(bars)), [b[0] for b in bars])
     ax.set_ylabel(f"energy [{unit}]")
     ax.axhline(0.0, color="0.2", lw=0.8)
-    ax.set_title(_title(loaded, f"energy ledger (residual {led.residual:.2g})"))
+    ax.set_title(_title(loaded, f"energy ledger (residual {led.residual:.2g})").replace(": ", ":\n", 1), fontsize="medium")
     ax.grid(True, axis="y", alpha=0.3)
     if any(items for _, items in bars):
         ax.legend(fontsize="small", loc="center left", bbox_to_anchor=(1.01, 0.5))
@@ -499,6 +570,131 @@ def plot_ledger(loaded, out_png) -> Path:
         ``out_png``.
     """
     return _save(ledger_figure(loaded), out_png)
+
+
+# ------------------------------------------------------------------------------ road
+#: The corners of a car, spelled out.
+CORNER_NAMES = {"fl": "front left", "fr": "front right", "rl": "rear left", "rr": "rear right"}
+
+
+def corner_label(name: str) -> str:
+    """``fl`` -> "front left (fl)"; another name as it is.
+
+    >>> corner_label("rr"), corner_label("x")
+    ('rear right (rr)', 'x')
+    """
+    return f"{CORNER_NAMES[name]} ({name})" if name in CORNER_NAMES else name
+
+
+def road_figures(result, road_window_s: float = 10.0) -> dict:
+    """The figures of a drive (:class:`fvthermal.road.drive.DriveResult`): ``{"road.png": ..., "power.png": ...,
+    "probes.png": ...}``.
+
+    ``road.png``: the road at the four wheels over the first ``road_window_s`` (the title says which window of
+    the whole drive it shows) above the whole drive's 1-s RMS elevation per wheel; ``power.png``: each damper's
+    1-s mean power over the drive; ``probes.png``: one panel per corner, the probes in the same colours in each.
+    """
+    CORNERS = [c.name for c in result.corners]  # the rows of road_sample, in the same order
+
+    dur = float(result.info["duration_s"])
+    figs = {}
+    fig = _figure(8.0, 6.0)
+    top, bottom = fig.subplots(2, 1)
+    t = np.asarray(result.road_t, float)
+    w = min(road_window_s, float(t[-1]))
+    sel = t <= w
+    for i, name in enumerate(CORNERS):
+        top.plot(t[sel], 1e3 * result.road_sample[i, sel], lw=0.8, color=f"C{i}", label=corner_label(name))
+    top.set_xlabel("time [s]")
+    top.set_ylabel("road elevation [mm]")
+    top.set_title(f"Road at the wheels, first {w:g} s of the {dur:g} s drive: {result.road_spec.describe()}",
+                  fontsize="small", wrap=True)
+    top.legend(fontsize="small", ncol=2)
+    top.grid(True, alpha=0.3)
+    dt = float(t[1] - t[0]) if len(t) > 1 else 1.0
+    nb = max(1, int(round(1.0 / dt)))
+    m = (len(t) // nb) * nb
+    if m >= nb:
+        tb = t[:m].reshape(-1, nb).mean(axis=1)
+        scale, xlabel = _time_scale(tb)
+        for i, name in enumerate(CORNERS):
+            rms = np.sqrt(np.mean(np.asarray(result.road_sample[i, :m]).reshape(-1, nb) ** 2, axis=1))
+            bottom.plot(tb / scale, 1e3 * rms, lw=0.8, color=f"C{i}", label=corner_label(name))
+        bottom.set_xlabel(xlabel)
+    bottom.set_ylabel("RMS elevation, 1-s [mm]")
+    bottom.set_title("The whole drive: road roughness at each wheel", fontsize="small")
+    bottom.grid(True, alpha=0.3)
+    figs["road.png"] = fig
+    fig = _figure(8.0, 4.6)
+    ax = fig.add_subplot()
+    pt = np.asarray(result.power_t, float)
+    scale, xlabel = _time_scale(pt)
+    for i, c in enumerate(result.corners):
+        ax.plot(pt / scale, c.power_bins, lw=0.8, color=f"C{i}",
+                label=f"{corner_label(c.name)}: mean {c.work / dur:.1f} W")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("damper power, 1-s means [W]")
+    ax.set_title(f"Power dissipated by each damper over the {dur:g} s drive")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    figs["power.png"] = fig
+    fig = _figure(9.0, 6.4)
+    axes = fig.subplots(2, 2, sharex=True, sharey=True).ravel()
+    for ax, c in zip(axes, result.corners):
+        hist = result.probe_history(c)
+        th = np.asarray(c.t_hist, float)
+        scale, xlabel = _time_scale(th)
+        for j, (p, v) in enumerate(hist.items()):
+            ax.plot(th / scale, np.asarray(v) - _ZERO_C, color=f"C{j}", lw=1.2, label=p)
+        ax.set_title(corner_label(c.name), fontsize="medium")
+        ax.grid(True, alpha=0.3)
+    for ax in axes[2:]:
+        ax.set_xlabel(xlabel)
+    for ax in axes[::2]:
+        ax.set_ylabel("temperature [°C]")
+    axes[0].legend(fontsize="small", title="probe")
+    fig.suptitle(f"Probe temperatures of the four dampers over the {dur:g} s drive")
+    figs["probes.png"] = fig
+    return figs
+
+
+# ------------------------------------------------------------------------------ uncertainty
+def bands_figure(result: dict, title: str | None = None):
+    """Every probe's mean (line) and 5–95 % band of an uncertainty study (``fvthermal uncertainty``), against time
+    [min]. Legible when the bands overlap: each band is a light fill *and* its two edges drawn as dashed lines in
+    the probe's colour, so that where four bands overlap each one's limits can still be followed."""
+    import textwrap
+
+    fig = _figure(8.0, 5.0)
+    ax = fig.add_subplot()
+    t = np.asarray(result["t_s"], float)
+    fin = np.isfinite(t)
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    handles = []
+    for k, (p, d) in enumerate(result["probes"].items()):
+        c = f"C{k % 10}"
+        mean = np.asarray(d["mean_K"])[fin] - _ZERO_C
+        lo = np.asarray(d["p05_K"])[fin] - _ZERO_C
+        hi = np.asarray(d["p95_K"])[fin] - _ZERO_C
+        ax.fill_between(t[fin] / 60.0, lo, hi, color=c, alpha=0.12, lw=0)
+        ax.plot(t[fin] / 60.0, lo, color=c, ls="--", lw=0.9)
+        ax.plot(t[fin] / 60.0, hi, color=c, ls="--", lw=0.9)
+        ax.plot(t[fin] / 60.0, mean, color=c, lw=1.8)
+        handles.append(Line2D([], [], color=c, lw=1.8, label=p))
+    handles += [Line2D([], [], color="0.3", lw=1.8, label="mean"), Line2D([], [], color="0.3", ls="--", lw=0.9,
+                                                                           label="5 % and 95 %"),
+                Patch(color="0.3", alpha=0.12, label="5–95 % band")]
+    ax.set_xlabel("time [min]")
+    ax.set_ylabel("temperature [°C]")
+    what = "Latin hypercube, N = %d" % result["samples"] if result.get("method") == "lhs" else "linearised"
+    top = ", ".join(f"{r['key']} {100 * r['share']:.0f} %" for r in (result.get("ranking_overall") or [])[:3])
+    note = textwrap.fill(f"{what}; the band at the end is driven by {top}" if top else what, 95)
+    ax.set_title((title or "Probe temperatures: mean and 5–95 % band") + "\n" + note, fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(handles=handles, loc="lower right", fontsize=9)
+    return fig
 
 
 # ------------------------------------------------------------------------------ refinement

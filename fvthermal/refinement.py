@@ -24,9 +24,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["Convergence", "convergence", "SAFETY_FACTOR"]
+__all__ = ["Convergence", "convergence", "SAFETY_FACTOR", "FORMAL_ORDER", "ORDER_BAND"]
 
 SAFETY_FACTOR = 1.25
+#: The spatial order of the finite-volume conduction between volume centres (docs/model.md): 2 on smooth fields.
+FORMAL_ORDER = 2.0
+#: An observed order outside ``[p_f / ORDER_BAND, p_f * ORDER_BAND]`` is "far from the scheme's": the levels are
+#: not in the asymptotic range and Richardson's value and the GCI do not hold (Celik et al. 2008, §2.5; Roache 1998).
+ORDER_BAND = 2.0
 
 
 @dataclass(frozen=True)
@@ -39,15 +44,22 @@ class Convergence:
     gci_abs: float | None  # the same as an absolute band (units of f)
     monotone: bool
     note: str = ""
+    reliable: bool = True  # False: the observed order is far from the formal one (or oscillatory convergence)
 
 
 def convergence(values, sizes, *, reference: float = 0.0, safety_factor: float = SAFETY_FACTOR,
-                max_iter: int = 100) -> Convergence:
+                max_iter: int = 100, formal_order: float | None = None) -> Convergence:
     """Convergence of the three finest ``values`` (any order, matched to ``sizes`` h).
 
     ``reference`` is subtracted before forming relative errors (e.g. the
     initial temperature, so that the GCI is relative to the temperature rise
-    rather than to the kelvin scale).
+    rather than to the kelvin scale). With ``formal_order`` an observed order
+    outside ``[formal / ORDER_BAND, formal * ORDER_BAND]`` marks the result
+    ``reliable = False`` with a note saying so.
+
+    >>> c = convergence([1.30, 1.31, 1.3199], [0.1, 0.2, 0.4], formal_order=2.0)
+    >>> round(c.observed_order, 2), c.reliable
+    (0.01, False)
     """
     pairs = sorted(zip(sizes, values))
     if len(pairs) < 3:
@@ -78,4 +90,11 @@ def convergence(values, sizes, *, reference: float = 0.0, safety_factor: float =
     rel = abs((f1 - f2) / base) if base != 0 else math.inf
     gci = safety_factor * rel / (r21**p - 1)
     note = "" if monotone else "oscillatory convergence: the order and GCI are indicative only"
-    return Convergence(p, f_ext, gci, gci * abs(base), monotone, note)
+    reliable = monotone
+    if formal_order is not None and not (formal_order / ORDER_BAND <= p <= formal_order * ORDER_BAND):
+        reliable = False
+        far = (f"observed order p = {p:.2g} is far from the scheme's {formal_order:g}: the levels are not in the "
+               "asymptotic range, so the extrapolated value and the GCI are NOT reliable (use the finest level's "
+               "change from the next as the error indication, or refine further)")
+        note = far if not note else f"{note}; {far}"
+    return Convergence(p, f_ext, gci, gci * abs(base), monotone, note, reliable)

@@ -13,7 +13,8 @@ HELP = "redraw the plots of a saved result"
 DESCRIPTION = """\
 Redraw probes.png, profiles.png and ledger.png of a saved result folder (made by
 'fvthermal run') without re-running it; needs matplotlib. --measured overlays
-measured probe temperatures.
+measured probe temperatures. PNG files already in the folder are replaced (the
+command says which); the result's data files are never touched.
 
 Measured data: a CSV file with a header line time_s,<probe>,... where a column
 named <probe> or <probe>_C is in °C and <probe>_K in kelvin; an empty cell
@@ -41,6 +42,11 @@ def run(args) -> int:
     loaded = load_result(d)
     if args.measured:
         plots.check_measured_csv(args.measured, probes=list(loaded.probes or {}))
-    for p in plots.write_plots(d, measured_csv=args.measured):
-        print(p)
+    before = {p.name for p in d.glob("*.png")}
+    written = plots.write_plots(d, measured_csv=args.measured)
+    replaced = [p for p in written if p.name in before]
+    for p in written:
+        print(f"{p}  (replaced the existing {p.name})" if p in replaced else str(p))
+    if replaced:
+        print(f"{len(replaced)} PNG file(s) replaced in {d}; the result's data files are unchanged")
     return 0

@@ -160,7 +160,7 @@ def refinement_study(cfg, rods=None, tubes=None, solver=None, jobs=None, *, leve
     """Run the levels of a refinement study in parallel; returns the JSON-ready report (README schema)."""
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    from ..refinement import convergence
+    from ..refinement import FORMAL_ORDER, convergence
 
     rods = list(rods or [])
     tubes = list(tubes or [])
@@ -192,11 +192,13 @@ def refinement_study(cfg, rods=None, tubes=None, solver=None, jobs=None, *, leve
     T0 = float(cfg.get("test.initial_K") or cfg.get("test.ambient_K"))
     counts_ = [(rods[i] if rods else tubes[i]) for i in range(n)]
     sizes = [1.0 / c for c in counts_]
-    report = {"levels": levels, "observed_order": {}, "extrapolated_K": {}, "gci": {}, "gci_K": {}, "notes": {}}
+    report = {"levels": levels, "observed_order": {}, "extrapolated_K": {}, "gci": {}, "gci_K": {}, "notes": {},
+              "reliable": {}, "formal_order": FORMAL_ORDER}
     probes = list(levels[0]["probes_K"])
     for p in probes:
         vals = [lv["probes_K"][p] for lv in levels]
-        conv = convergence(vals, sizes, reference=T0)
+        conv = convergence(vals, sizes, reference=T0, formal_order=FORMAL_ORDER)
+        report["reliable"][p] = conv.reliable
         report["observed_order"][p] = conv.observed_order
         report["extrapolated_K"][p] = conv.extrapolated
         report["gci"][p] = conv.gci
@@ -285,6 +287,10 @@ def _table(report: dict, key: str) -> str:
     lines.append(f"{'GCI band K':>23}  " + "  ".join(f"{fmt(report['gci_K'][p], '{:.4f}'):>12}" for p in probes))
     for p, n in report["notes"].items():
         lines.append(f"  note {p}: {n}")
+    bad = [p for p, ok in (report.get("reliable") or {}).items() if not ok]
+    if bad:
+        lines.append(f"\nWARNING: the extrapolated values and GCI of {', '.join(bad)} are not reliable (observed order far "
+                     f"from the scheme's {report.get('formal_order', 2):g}); read the level-to-level changes instead.")
     if "tolerance_K" in report:
         w = report["within_tolerance"]
         tol = report["tolerance_K"]
@@ -292,7 +298,8 @@ def _table(report: dict, key: str) -> str:
             lines.append(f"\nNo level is within {tol:g} K of the extrapolated values on every probe: refine further.")
         else:
             lines.append(f"\nCoarsest level within {tol:g} K of the extrapolated values on every probe: "
-                         f"{key} = {w['subdivision'][key]} ({w['n_volumes']} volumes).")
+                         f"{key} = {w['subdivision'][key]} ({w['n_volumes']} volumes)"
+                         + (" -- judged against extrapolated values that are not reliable (above)." if bad else "."))
     return "\n".join(lines)
 
 

@@ -131,10 +131,13 @@ def run(args) -> int:
     if args.plot or args.vtk or args.out:
         out = write_drive_folder(res, args.out or default_out("road"), plot=args.plot, vtk=args.vtk, force=args.force)
         summary["out"] = str(out)
+        summary["files"] = sorted(f.name + ("/" if f.is_dir() else "") for f in out.iterdir())
     if args.json:
         print(json.dumps(jsonable(summary), indent=2, allow_nan=False))
     else:
         print(summary_text(summary))
         if out:
             print(f"result folder: {out}")
+            for name in summary["files"]:
+                print(f"  {name}")
     return 0

@@ -118,10 +118,11 @@ def summary_text(result) -> str:
         lines.append(f"Limit {name} ({r['part']}): peak {r['T_K'] - 273.15:.1f} °C, limit {r['max_K'] - 273.15:.1f} °C, "
                      f"margin {r['margin_K']:.2f} K"
                      + (f", first crossed at {r['first_crossed_s']:.0f} s" if r.get("first_crossed_s") is not None else ""))
-    out = sorted(((k, v) for k, v in (s.get("validity_outside_fraction") or {}).items() if v > 0), key=lambda kv: -kv[1])
-    if out:
-        lines.append(f"Correlations outside their validity range ({len(out)} paths; worst): "
-                     + ", ".join(f"{k} {100 * v:.0f} %" for k, v in out[:4]))
+    from ..damper.report import validity_message
+
+    msg = validity_message(s.get("validity_outside_fraction"), result.model.config.get("physics"))
+    if msg:
+        lines.append(msg)
     return "\n".join(lines)
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from ..network import Gas, Liquid, Solid
 
-__all__ = ["latex_document", "path_rules", "METHOD_LATEX"]
+__all__ = ["latex_document", "path_rules", "METHOD_LATEX", "validity_message"]
 
 #: The h of each convection method (fvthermal/damper/heat.py), as LaTeX.
 METHOD_LATEX = {
@@ -28,6 +28,33 @@ METHOD_LATEX = {
     "rod_ext": r"h = \max(h_{free}, h_{fan})\quad\text{(vertical cylinder, Popiel--Churchill; fan cross-flow)}",
     "gap": r"h = \frac{2 k\,(k_{eff}/k)}{D \ln(r_2/r_1)}\quad\text{(gas gap: conduction, or Raithby--Hollands)}",
 }
+
+
+def validity_message(fractions: dict, physics: str | None = None, worst: int = 4) -> str:
+    """The lines a run prints about its correlations' validity ranges: what the numbers mean and what to do.
+
+    ``fractions``: {path: fraction of the run outside the range of the correlation that sets its h}
+    (:func:`fvthermal.damper.validity.validity_fractions`); ``physics``: the configuration's preset. Empty when
+    no path left its range.
+    """
+    out = sorted(((k, v) for k, v in (fractions or {}).items() if v > 0), key=lambda kv: -kv[1])
+    if not out:
+        return ""
+    always = sum(1 for _, v in out if v >= 0.995)
+    head = (f"Correlations outside their validity range: {len(out)} of {len(fractions)} convection paths "
+            f"({always} of them all the time); worst: " + ", ".join(f"{k} {100 * v:.0f} %" for k, v in out[:worst]))
+    lines = [head,
+             "  Meaning: the Nusselt correlation that sets h on these paths is used beyond the Reynolds/Rayleigh "
+             "range it was published for (docs/model.md §7), so their h, and the temperatures, carry an "
+             "uncertainty the run cannot bound; the energy balance is unaffected."]
+    if (physics or "paper") == "paper":
+        lines.append("  What to do: nothing, to reproduce the paper (its choice); for a design number run with "
+                     "--physics recommended (regime-aware correlations) and compare, or calibrate against a "
+                     "measurement (fvthermal calibrate). Every path's fraction: --json, validity_outside_fraction.")
+    else:
+        lines.append("  What to do: compare with a measurement (fvthermal calibrate) or bound the effect with "
+                     "fvthermal uncertainty; every path's fraction: --json, validity_outside_fraction.")
+    return "\n".join(lines)
 
 
 def _tt(name: str) -> str:

@@ -67,53 +67,12 @@ def _csv(path: Path, header: list, rows) -> None:
 
 
 def _plots(result, tmp: Path) -> list:
-    from ..plots import _mpl
+    from ..plots import road_figures
 
-    Figure, Canvas = _mpl()
     out = []
-    # the road at the four wheels over the first 10 s
-    fig = Figure(figsize=(7.5, 4.2))
-    Canvas(fig)
-    ax = fig.add_subplot(111)
-    sel = result.road_t <= min(10.0, result.road_t[-1])
-    from .profile import CORNERS
-
-    for i, name in enumerate(CORNERS):
-        ax.plot(result.road_t[sel], 1e3 * result.road_sample[i, sel], lw=0.8, label=name)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("road elevation [mm]")
-    ax.set_title(result.road_spec.describe(), fontsize=9)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(tmp / "road.png", dpi=120)
-    out.append("road.png")
-    # each corner's power
-    fig = Figure(figsize=(7.5, 4.2))
-    Canvas(fig)
-    ax = fig.add_subplot(111)
-    for c in result.corners:
-        ax.plot(result.power_t, c.power_bins, lw=0.8, label=f"{c.name} (mean {c.work / result.info['duration_s']:.1f} W)")
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("damper power, 1-s means [W]")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(tmp / "power.png", dpi=120)
-    out.append("power.png")
-    # probe temperatures
-    fig = Figure(figsize=(7.5, 4.8))
-    Canvas(fig)
-    ax = fig.add_subplot(111)
-    styles = ["-", "--", ":", "-."]
-    for k, c in enumerate(result.corners):
-        hist = result.probe_history(c)
-        for j, (p, v) in enumerate(hist.items()):
-            ax.plot(c.t_hist, v - 273.15, ls=styles[k % 4], color=f"C{j}", lw=1.0, label=f"{c.name} {p}")
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("probe temperature [°C]")
-    ax.legend(fontsize=7, ncol=4)
-    fig.tight_layout()
-    fig.savefig(tmp / "probes.png", dpi=120)
-    out.append("probes.png")
+    for name, fig in road_figures(result).items():  # the figures live with the other plots (fvthermal.plots)
+        fig.savefig(tmp / name, dpi=120)
+        out.append(name)
     return out
 
 

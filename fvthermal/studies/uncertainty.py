@@ -212,32 +212,9 @@ def write_bands_csv(result: dict, path) -> None:
 
 
 def plot_bands(result: dict, path, title: str | None = None):
-    """Draw every probe's mean (line) and 5–95 % band (shaded) in °C against time [min]; needs matplotlib."""
-    import matplotlib
+    """Draw every probe's mean (line) and 5–95 % band in °C against time [min] (:func:`fvthermal.plots.bands_figure`);
+    needs matplotlib."""
+    from ..plots import bands_figure, save_figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    t = np.asarray(result["t_s"], float)
-    fin = np.isfinite(t)
-    fig, ax = plt.subplots(figsize=(8, 4.8))
-    for p, d in result["probes"].items():
-        mean = np.asarray(d["mean_K"])[fin] - 273.15
-        line, = ax.plot(t[fin] / 60.0, mean, label=p, lw=1.6)
-        ax.fill_between(t[fin] / 60.0, np.asarray(d["p05_K"])[fin] - 273.15, np.asarray(d["p95_K"])[fin] - 273.15,
-                        color=line.get_color(), alpha=0.22, lw=0)
-    ax.set_xlabel("time [min]")
-    ax.set_ylabel("temperature [°C]")
-    import textwrap
-
-    what = "Latin hypercube, N = %d" % result["samples"] if result["method"] == "lhs" else "linearised"
-    top = ", ".join(f"{r['key']} {100 * r['share']:.0f} %" for r in result["ranking_overall"][:3])
-    note = textwrap.fill(f"{what}; the band at the end is driven by {top}", 95)
-    ax.set_title((title or "Probe temperatures: mean and 5–95 % band") + "\n" + note, fontsize=10)
-    ax.grid(alpha=0.3)
-    ax.legend(loc="lower right", title="mean (line), 5–95 % (band)", title_fontsize=8, fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(bands_figure(result, title), path)
     return path

@@ -134,7 +134,7 @@ def test_profiles_have_one_combined_legend_and_the_probes(saved_result):
 def test_ledger_labels_the_gas_work_by_its_species_and_names_every_store(saved_result):
     fig = P.ledger_figure(saved_result)
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
-    assert "in: N2.work" in labels and not any("air.work" in t for t in labels)
+    assert "in: gas compression work (N2)" in labels and not any("air.work" in t for t in labels)
     assert "stored: gas (N2)" in labels
     assert not any("other" in t for t in labels)
     assert {"stored: piston and band", "stored: rod guide", "stored: base valve"} <= set(labels)
