@@ -373,7 +373,7 @@ class DamperCoSim:
         c = self.corner
         view = SimpleNamespace(model=c.model, stored=c.stored, boundaries=c.boundaries, sources=c.sources,
                                work=self._work, unrepresented=0.0)
-        return float(DriveResult.energy(None, view)["residual"]) if self._work else 0.0
+        return float(DriveResult.energy(None, view)["residual"])
 
 
 # ---------------------------------------------------------------------- the configuration in the FMU's resources

@@ -25,3 +25,14 @@ def test_refine_marks_an_order_far_from_the_schemes_as_unreliable():
     assert abs(bad.observed_order - 0.04) < 1e-6
     assert not bad.reliable and "NOT reliable" in bad.note and "0.04" in bad.note
     assert convergence([1.0 + x**0.04 for x in h], h).reliable  # without a formal order: no judgement
+
+
+def test_road_lists_the_files_it_wrote(tmp_path, capsys):
+    from fvthermal.cli import main
+
+    out = tmp_path / "drive"
+    assert main(["road", "--duration", "2", "--quiet", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    listed = text.split(f"result folder: {out}", 1)[1].split()
+    assert listed == sorted(p.name for p in out.iterdir())
+    assert "summary.json" in listed and "probes_fl.csv" in listed
