@@ -17,7 +17,9 @@ Reported per way: the wall time of the simulated span after the first averaging 
 builds and compiles the thermal network once, ~2 s, reported apart as ``first_window_s``), the real-time factor
 (simulated seconds per wall second), the microseconds per communication step, and the share of it that is
 the thermal model (the windowed solves) and the FMI calls' floor (``getReal`` + ``setReal`` alone, measured
-here). The machine's load is recorded with the numbers: on a shared 2-core machine they drop by the load.
+here). The machine's load is recorded with the numbers: on a shared machine the wall-clock factor drops with the
+load, so the factor per CPU second of this process (``real_time_factor_cpu``: what an idle core gives) is
+reported with it.
 
 Hooking it into ``benchmarks/run.py``: ``import`` this file (``importlib`` by path, like the CI test does) and
 call :func:`section` with ``quick=True`` for ``--quick`` (15 s simulated); its dict is the ``fmu`` section of
@@ -91,11 +93,13 @@ def _fmpy_loop(fmu_path, duration, h, warm_s):
         for k in range(n):
             if k == k_warm:
                 w1 = time.perf_counter()
+                c1 = time.process_time()
                 thermal[0] = 0.0
             fmu.setReal(ins, [X[k], V[k]])
             fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
             fmu.getReal(outs)
         wall = time.perf_counter() - w1
+        cpu = time.process_time() - c1
         first = w1 - w0
         m = 5000
         w = time.perf_counter()
@@ -113,6 +117,7 @@ def _fmpy_loop(fmu_path, duration, h, warm_s):
         shutil.rmtree(d, ignore_errors=True)
     sim = (n - k_warm) * h
     return {"simulated_s": sim, "wall_s": wall, "real_time_factor": sim / wall, "us_per_step": wall / (n - k_warm) * 1e6,
+            "cpu_s": cpu, "real_time_factor_cpu": sim / cpu,
             "thermal_share": thermal[0] / wall, "get_set_floor_us": get_us + set_us, "first_window_s": first,
             "outputs_read": len(outs)}
 
@@ -129,9 +134,12 @@ def _simulate_fmu(fmu_path, duration, h):
                                  ("T_amb_K", float), ("air_speed_m_s", float)])
     sig["time"], sig["x_m"], sig["v_m_s"], sig["T_amb_K"] = t, X, V, 298.15
     w = time.perf_counter()
+    c = time.process_time()
     fmpy.simulate_fmu(fmu_path, start_time=0.0, stop_time=duration, output_interval=h, input=sig)
     wall = time.perf_counter() - w
+    cpu = time.process_time() - c
     return {"simulated_s": duration, "wall_s": wall, "real_time_factor": duration / wall,
+            "real_time_factor_cpu": duration / cpu,
             "us_per_step": wall / n * 1e6, "note": "includes the first window's build (~2 s)"}
 
 
@@ -164,8 +172,10 @@ def targets(sec: dict) -> dict:
     if "fmpy_loop" not in sec:
         return {}
     rtf = sec["fmpy_loop"]["real_time_factor"]
+    cpu = sec["fmpy_loop"]["real_time_factor_cpu"]
     return {"fmu_real_time_factor": {"target": f">= {TARGET_RTF:g}x real time at {sec['step_s'] * 1e3:g} ms (FMPy)",
-                                     "measured": rtf, "met": rtf >= TARGET_RTF}}
+                                     "measured": rtf, "measured_per_cpu_second": cpu, "met": rtf >= TARGET_RTF,
+                                     "met_per_cpu_second": cpu >= TARGET_RTF}}
 
 
 def _print(sec):
@@ -175,14 +185,17 @@ def _print(sec):
     print(f"fmu: reference damper, {sec['step_s'] * 1e3:g} ms communication steps, load {sec['load_average'][0]:.1f} "
           f"on {sec['cpus']} cpus")
     lp = sec["fmpy_loop"]
-    print(f"  FMPy FMU2Slave loop: {lp['real_time_factor']:.1f}x real time ({lp['us_per_step']:.1f} us/step; thermal "
+    print(f"  FMPy FMU2Slave loop: {lp['real_time_factor']:.1f}x real time, {lp['real_time_factor_cpu']:.1f}x per CPU "
+          f"second of this process ({lp['us_per_step']:.1f} us/step; thermal "
           f"{100 * lp['thermal_share']:.0f} %; FMI get+set floor {lp['get_set_floor_us']:.1f} us); first window "
           f"{lp['first_window_s']:.2f} s")
     if "simulate_fmu" in sec:
         s = sec["simulate_fmu"]
-        print(f"  fmpy.simulate_fmu:   {s['real_time_factor']:.1f}x real time ({s['us_per_step']:.1f} us/step, {s['note']})")
+        print(f"  fmpy.simulate_fmu:   {s['real_time_factor']:.1f}x real time, {s['real_time_factor_cpu']:.1f}x per CPU "
+              f"second ({s['us_per_step']:.1f} us/step, {s['note']})")
     for name, t in sec["target"].items():
-        print(f"  target {name}: {t['target']}: measured {t['measured']:.1f}x: {'met' if t['met'] else 'MISSED'}")
+        print(f"  target {name}: {t['target']}: measured {t['measured']:.1f}x ({'met' if t['met'] else 'MISSED'}); "
+              f"per CPU second {t['measured_per_cpu_second']:.1f}x ({'met' if t['met_per_cpu_second'] else 'missed'})")
 
 
 def main(argv=None) -> dict:

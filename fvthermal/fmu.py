@@ -227,6 +227,9 @@ class DamperCoSim:
         self._reb = [float(f) for f in law.rebound]
         self._com = [float(f) for f in law.compression]
         self._fr = float(law.friction)
+        sp = self._sp
+        self._slope_reb = (self._reb[-1] - self._reb[-2]) / (sp[-1] - sp[-2])
+        self._slope_com = (self._com[-1] - self._com[-2]) / (sp[-1] - sp[-2])
 
     def force(self, v: float) -> float:
         """The damper's own force [N] at velocity ``v`` at the current oil temperatures (the road's force law)."""
@@ -253,7 +256,18 @@ class DamperCoSim:
             self._x.append(x)
         else:
             self._x[0] = self.motion._x[0] = float(x)
-        Fv = (F if self.force_input else self.force(v)) * v
+        if self.force_input:
+            Fv = F * v
+        else:  # the damper's own force at the current oil temperatures (inline: this runs every 1 ms)
+            s = v if v >= 0 else -v
+            sp = self._sp
+            f = self._reb if v >= 0 else self._com
+            if s >= sp[-1]:
+                Fh = f[-1] + self._slope_reb * (s - sp[-1]) if v >= 0 else f[-1] + self._slope_com * (s - sp[-1])
+            else:
+                j = bisect.bisect_right(sp, s) - 1
+                Fh = f[j] + (f[j + 1] - f[j]) * (s - sp[j]) / (sp[j + 1] - sp[j])
+            Fv = (Fh + self._fr) * s if v else 0.0  # F v = (|F_h| + friction) |v|: F has the sign of v
         self.power = Fv
         self._w.append(Fv * self.h)  # a host force against the motion (Fv < 0) is booked as not received
         if T_amb is not None:

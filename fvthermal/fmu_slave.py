@@ -82,16 +82,28 @@ class FvthermalDamper(Fmi2Slave):
                                                    "false: the damper's own force tables at its oil temperatures"))
         self._real_getters = {vr: v.getter for vr, v in self.vars.items() if isinstance(v, Real)}
         self._real_setters = {vr: v.setter for vr, v in self.vars.items() if isinstance(v, Real) and v.setter}
+        self._real_names = {vr: self.vars[vr].name for vr in self._real_setters}
+        self._vr = {v.name: vr for vr, v in self.vars.items()}
+        self._now = None  # {vr: value} of the outputs after the last step
+        self._out_seen = None
 
     def get_real(self, vrs):
-        """Fast path of :meth:`Fmi2Slave.get_real` (the host calls it every communication step)."""
-        g = self._real_getters
-        return [g[vr]() for vr in vrs]
+        """Fast path of :meth:`Fmi2Slave.get_real` (the host calls it every communication step): the outputs from
+        the values the last step left (``_now``), anything else from its getter."""
+        now = self._now
+        if now is None:
+            g = self._real_getters
+            return [g[vr]() for vr in vrs]
+        try:
+            return [now[vr] for vr in vrs]
+        except KeyError:
+            g = self._real_getters
+            return [now[vr] if vr in now else g[vr]() for vr in vrs]
 
     def set_real(self, vrs, values):
-        s = self._real_setters
+        names = self._real_names
         for vr, value in zip(vrs, values):
-            s[vr](value)
+            setattr(self, names[vr], value)
 
     def _add(self, var):
         self._units.add(var.unit)
@@ -145,5 +157,14 @@ class FvthermalDamper(Fmi2Slave):
             self.log(f"communication step {step_size!r} s after {self._h!r} s: this FMU needs a fixed step",
                      Fmi2Status.error)
             return False
-        self.sim.step(self.x_m, self.v_m_s, self.F_N, self.T_amb_K, self.air_speed_m_s)
+        sim = self.sim
+        sim.step(self.x_m, self.v_m_s, self.F_N, self.T_amb_K, self.air_speed_m_s)
+        now = self._now
+        if sim.out is not self._out_seen:  # a window finished: its outputs, once
+            self._out_seen = sim.out
+            vr = self._vr
+            now = self._now = {vr[k]: v for k, v in sim.out.items()}
+            self._vr_power, self._vr_gas = vr["power_W"], vr["gas_pressure_Pa"]
+        now[self._vr_power] = sim.power
+        now[self._vr_gas] = sim.gas_pressure()
         return True
