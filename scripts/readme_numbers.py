@@ -14,7 +14,8 @@ the fast sections (the sweep: six full tests, a few seconds), so an edit of the 
 until the README is regenerated with this script.
 
 Sections: ``sweep`` (the design-study table), ``uncertainty`` (the band and its drivers in the figure's
-caption; 40 Latin-hypercube samples, slow: not in the tests).
+caption; 40 Latin-hypercube samples, slow: not in the tests), ``fmu`` (the FMU's real-time factor from
+benchmarks/fmu.py; needs the ``fmu`` extra; a machine-dependent number: ``--check`` compares its wording only).
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ UNCERTAINTY_ARGS = ["uncertainty", "--param", "heat_transfer.external_C=normal(8
                     "heat_transfer.contact_resistance_m2K_W=uniform(0,2e-4)", "--param", "oil.nu40_cSt=normal(15,1.0)",
                     "--param", "force.scale=normal(1,0.05)", "--samples", "40", "--seed", "1"]
 _TIME = re.compile(r"measured: [0-9.]+ s on \d+ cores, load [0-9.]+")
+_NUMBER = re.compile(r"\d+(\.\d+)?")  # the fmu section's speeds and shares depend on the machine as times do
 
 
 def _cli_json(argv: list) -> tuple:
@@ -100,7 +102,26 @@ def uncertainty_block() -> str:
             + " and ".join(f"{r['key']} {100 * r['share']:.0f} %" for r in top) + " of it.*")
 
 
-SECTIONS = {"sweep": sweep_block, "uncertainty": uncertainty_block}
+def fmu_block() -> str:
+    """The FMU's real-time factor at 1 ms communication steps (benchmarks/fmu.py, 40 simulated seconds)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("bench_fmu", ROOT / "benchmarks" / "fmu.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    w = time.perf_counter()
+    sec = mod.section(duration=40.0)
+    wall = time.perf_counter() - w
+    if "skipped" in sec:
+        raise SystemExit(f"readme_numbers: fmu: {sec['skipped']}")
+    lp = sec["fmpy_loop"]
+    return (f"`python benchmarks/fmu.py --duration 40` ({_measured(wall)}): driven by FMPy's FMU2Slave at 1 ms steps "
+            f"the reference damper's FMU runs {lp['real_time_factor_cpu']:.0f}x real time per CPU second of its process "
+            f"({lp['real_time_factor']:.0f}x by the wall clock at that load; target >= 50x); "
+            f"{100 * lp['thermal_share']:.0f} % of a step is the thermal model, the rest the FMI calls into Python.")
+
+
+SECTIONS = {"sweep": sweep_block, "uncertainty": uncertainty_block, "fmu": fmu_block}
 FAST = ("sweep",)
 
 
@@ -137,7 +158,8 @@ def check(names, text: str | None = None) -> list:
         if old is None:
             problems.append(f"README.md has no block for section {n!r}")
             continue
-        a, b = (_TIME.sub("measured: <time>", s).splitlines() for s in (old, new))
+        mask = (lambda s: _NUMBER.sub("<n>", s)) if n == "fmu" else (lambda s: _TIME.sub("measured: <time>", s))
+        a, b = (mask(s).splitlines() for s in (old, new))
         if a != b:
             import difflib
 
