@@ -49,6 +49,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ConfigError, FvthermalError
+from .excitation import SampledMotion
 
 __all__ = ["INPUTS", "OUTPUTS", "PARAMETERS", "AIR_SPEED_STEP", "DamperCoSim", "build_fmu", "config_to_resources",
            "config_from_resources", "variable_table", "MODEL_NAME"]
@@ -93,26 +94,20 @@ def variable_table(probe_names) -> list:
     return rows
 
 
-class _GrowingMotion:
+class _GrowingMotion(SampledMotion):
     """A :class:`~fvthermal.excitation.SampledMotion` that grows as the host steps (the stop time may be unknown)."""
 
-    @staticmethod
-    def make(dt: float, n: int, x0: float):
-        from .excitation import SampledMotion
-
-        class GrowingMotion(SampledMotion):
-            def reserve(self, n_steps: int) -> None:
-                if n_steps <= self.n:
-                    return
-                n_new = max(int(n_steps), 2 * self.n)
-                x = np.full(n_new + 1, self._x[self.filled])
-                x[: self.n + 1] = self._x
-                self._x = x
-                self._v = np.concatenate([self._v, np.zeros(n_new - self.n)])
-                self._F = np.concatenate([self._F, np.zeros(n_new - self.n)])
-                self.n = n_new
-
-        return GrowingMotion(0.0, dt, n, x0=x0)
+    def reserve(self, n_steps: int) -> None:
+        """Room for ``n_steps`` thermal steps (doubling: amortised O(1) per step)."""
+        if n_steps <= self.n:
+            return
+        n_new = max(int(n_steps), 2 * self.n)
+        x = np.full(n_new + 1, self._x[self.filled])
+        x[: self.n + 1] = self._x
+        self._x = x
+        self._v = np.concatenate([self._v, np.zeros(n_new - self.n)])
+        self._F = np.concatenate([self._F, np.zeros(n_new - self.n)])
+        self.n = n_new
 
 
 class DamperCoSim:
@@ -126,7 +121,6 @@ class DamperCoSim:
     def __init__(self, cfg, h: float, *, T_initial_K: float | None = None, window_s: float | None = None,
                  x0: float = 0.0, force_input: bool = False, thermal_step_s: float | None = None,
                  closure_search_s: float | None = None, T_amb_K: float | None = None, air_speed_m_s: float | None = None):
-        from .damper.model import build_model
         from .road import drive
         from .road.vehicle import load_vehicle_tree
 
@@ -147,7 +141,7 @@ class DamperCoSim:
                                                   else drive_d.get("closure_search_s", 1.0)) / dtt)))
         self.window_s = W
         self.force_input = bool(force_input)
-        self.motion = _GrowingMotion.make(dtt, max(1024, 2 * (self.s_in + self.s_search)), float(x0))
+        self.motion = _GrowingMotion(0.0, dtt, max(1024, 2 * (self.s_in + self.s_search)), x0=float(x0))
         base_air = float(cfg.get("heat_transfer.fan_air_speed_m_s") or 0.0)
         self._air_q = self._quantise(base_air if air_speed_m_s is None else air_speed_m_s)
         self._models = {}
@@ -162,7 +156,6 @@ class DamperCoSim:
         self.corner.t_hist.append(0.0)
         self.corner.T_hist.append(self.corner.T.copy())
         self._set_ambient(self.T_amb)
-        self._build_model = build_model
         # buffers of the communication steps not yet on the thermal grid
         self._x = [float(x0)]
         self._w = []
