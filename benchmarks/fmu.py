@@ -10,6 +10,9 @@ The reference damper is exported (``fvthermal fmu``) and driven with the thermal
     FMPy's :class:`fmpy.fmi2.FMU2Slave`, the way a host steps a co-simulation FMU: per communication step one
     ``setReal`` (x, v), one ``doStep``, one ``getReal`` (every output). This is the number the target
     (>= 50x real time for the reference damper at 1 ms) is about.
+``raw_fmi_calls``
+    the same three calls made on FMPy's loaded ``fmi2SetReal``/``fmi2DoStep``/``fmi2GetReal`` through ctypes with
+    arrays allocated once: FMPy's own list-to-array conversions left out, closer to what a compiled host pays.
 ``simulate_fmu``
     :func:`fmpy.simulate_fmu` end to end (its input interpolation and recorder add their own Python per step).
 
@@ -57,7 +60,7 @@ def _wave(cfg, n, h):
     return t, ex.x(t), ex.v(t)
 
 
-def _fmpy_loop(fmu_path, duration, h, warm_s):
+def _fmpy_loop(fmu_path, duration, h, warm_s, raw: bool = False):
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
@@ -90,11 +93,24 @@ def _fmpy_loop(fmu_path, duration, h, warm_s):
         fmu.enterInitializationMode()
         fmu.exitInitializationMode()
         w0 = time.perf_counter()
+        if raw:  # the library's fmi2 functions through ctypes with arrays allocated once (a compiled host's calls)
+            from ctypes import c_double, c_uint32
+
+            f = fmu._functions
+            set_r, do_step, get_r, comp = f["fmi2SetReal"], f["fmi2DoStep"], f["fmi2GetReal"], fmu.component
+            vr_in, val_in = (c_uint32 * 2)(*ins), (c_double * 2)()
+            vr_out, val_out = (c_uint32 * len(outs))(*outs), (c_double * len(outs))()
+            n_out = len(outs)
         for k in range(n):
             if k == k_warm:
                 w1 = time.perf_counter()
                 c1 = time.process_time()
                 thermal[0] = 0.0
+            if raw:
+                val_in[0], val_in[1] = X[k], V[k]
+                if set_r(comp, vr_in, 2, val_in) or do_step(comp, k * h, h, 1) or get_r(comp, vr_out, n_out, val_out):
+                    raise RuntimeError(f"FMI call failed at step {k}")
+                continue
             fmu.setReal(ins, [X[k], V[k]])
             fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
             fmu.getReal(outs)
@@ -160,6 +176,7 @@ def section(quick: bool = False, smoke: bool = False, duration: float | None = N
         p = str(build_fmu(load_config(None), td / "damper.fmu", step_s=step))
         out = {"step_s": step, "duration_s": dur, "load_average": list(os.getloadavg()), "cpus": os.cpu_count(),
                "fmpy_loop": _fmpy_loop(p, dur, step, warm)}
+        out["raw_fmi_calls"] = _fmpy_loop(p, dur, step, warm, raw=True)
         if not smoke:
             out["simulate_fmu"] = _simulate_fmu(p, min(dur, 15.0), step)
     finally:
@@ -189,6 +206,10 @@ def _print(sec):
           f"second of this process ({lp['us_per_step']:.1f} us/step; thermal "
           f"{100 * lp['thermal_share']:.0f} %; FMI get+set floor {lp['get_set_floor_us']:.1f} us); first window "
           f"{lp['first_window_s']:.2f} s")
+    if "raw_fmi_calls" in sec:
+        r = sec["raw_fmi_calls"]
+        print(f"  raw fmi2 calls:      {r['real_time_factor']:.1f}x real time, {r['real_time_factor_cpu']:.1f}x per CPU "
+              f"second ({r['us_per_step']:.1f} us/step; thermal {100 * r['thermal_share']:.0f} %)")
     if "simulate_fmu" in sec:
         s = sec["simulate_fmu"]
         print(f"  fmpy.simulate_fmu:   {s['real_time_factor']:.1f}x real time, {s['real_time_factor_cpu']:.1f}x per CPU "

@@ -117,8 +117,10 @@ def fmu_block() -> str:
     lp = sec["fmpy_loop"]
     return (f"`python benchmarks/fmu.py --duration 40` ({_measured(wall)}): driven by FMPy's FMU2Slave at 1 ms steps "
             f"the reference damper's FMU runs {lp['real_time_factor_cpu']:.0f}x real time per CPU second of its process "
-            f"({lp['real_time_factor']:.0f}x by the wall clock at that load; target >= 50x); "
-            f"{100 * lp['thermal_share']:.0f} % of a step is the thermal model, the rest the FMI calls into Python.")
+            f"({lp['real_time_factor']:.0f}x by the wall clock at that load; target >= 50x), "
+            f"{sec['raw_fmi_calls']['real_time_factor_cpu']:.0f}x with the fmi2 calls made directly (ctypes, no FMPy "
+            f"list conversions); {100 * lp['thermal_share']:.0f} % of a step is the thermal model, the rest the FMI "
+            "calls into Python (pythonfmu).")
 
 
 SECTIONS = {"sweep": sweep_block, "uncertainty": uncertainty_block, "fmu": fmu_block}
