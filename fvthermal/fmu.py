@@ -16,7 +16,8 @@ temperatures move over minutes. The FMU therefore does what ``fvthermal road`` d
    (:func:`fvthermal.road.drive._advance_windowed`: one backward-Euler step per averaging window of at least
    ``window_s`` that ends where the damper is back at the extension it started from), so a 1 ms communication
    step never means a 1 ms thermal step. The outputs are those of the last completed window: they lag the
-   host by at most ``window_s`` plus the closure search (1 s); ``thermal_time_s`` says which time they belong to.
+   host by at most ``window_s`` plus twice the closure search (2 s: the search, then up to 1 s of buffered steps);
+   ``thermal_time_s`` says which time they belong to.
 
 ``T_amb_K`` sets the ambient boundary's temperature (the mean of the previous window's inputs, applied to the
 next window; the air properties of the external convection stay at the configuration's ambient).
@@ -162,7 +163,9 @@ class DamperCoSim:
         self._amb_sum = self._air_sum = 0.0
         self._n_in = 0
         self.steps = 0
-        self._chunk = self.m * self.s_in + 1  # communication steps buffered before the thermal model is advanced
+        # communication steps buffered before the thermal model is offered them: the closure search's length (1 s),
+        # so that a window is solved within that much of its end
+        self._chunk = self.m * self.s_search + 1
         self.power = 0.0
         self._law_T = None
         self._update_force_law()

@@ -59,3 +59,13 @@ def test_a_monotube_runs_through_the_same_coupling(wave):
     assert s.out["oil_mean_K"] > 298.15 and abs(s.out["ledger_residual"]) < 1e-12
     assert 0.5 < s.out["force_factor"] < 1.0  # warmer oil: less force (the fade)
     assert s.gas_pressure() > 1e5
+
+
+def test_the_outputs_lag_the_host_by_at_most_a_window_and_two_seconds(wave):
+    x, v = wave
+    s = DamperCoSim(load_config(None), 0.01)  # the default 5-s window
+    lags = []
+    for k, (xk, vk) in enumerate(zip(x, v)):
+        s.step(xk, vk)
+        lags.append((k + 1) * 0.01 - s.thermal_time)
+    assert s.thermal_time > 0 and max(lags) <= s.window_s + 2.0 + 1e-9
