@@ -457,7 +457,8 @@ def build_fmu(cfg, out, *, force: bool = False, step_s: float = 1e-3) -> Path:
         tmp_out = td / out.name
         os.environ["FVTHERMAL_FMU_STEP_S"] = repr(float(step_s))
         try:
-            FmuBuilder.build_FMU(script, dest=tmp_out, project_files=files)
+            # a fixed communication step (the thermal grid is built on the first one): declared, not only enforced
+            FmuBuilder.build_FMU(script, dest=tmp_out, project_files=files, canHandleVariableCommunicationStepSize=False)
         finally:
             os.environ.pop("FVTHERMAL_FMU_STEP_S", None)
             sys.modules.pop("fvthermal_damper", None)
