@@ -86,6 +86,7 @@ class FvthermalDamper(Fmi2Slave):
         self._vr = {v.name: vr for vr, v in self.vars.items()}
         self._now = None  # {vr: value} of the outputs after the last step
         self._out_seen = None
+        self._t_start = 0.0
 
     def get_real(self, vrs):
         """Fast path of :meth:`Fmi2Slave.get_real` (the host calls it every communication step): the outputs from
@@ -140,6 +141,9 @@ class FvthermalDamper(Fmi2Slave):
                 SubElement(initial, "Unknown", index=u.get("index"))
         return root
 
+    def setup_experiment(self, start_time: float, stop_time=None, tolerance=None):
+        self._t_start = float(start_time or 0.0)  # the model's own clock starts at 0; thermal_time_s is the host's
+
     def exit_initialization_mode(self):
         from . import __version__
 
@@ -164,6 +168,7 @@ class FvthermalDamper(Fmi2Slave):
             self._out_seen = sim.out
             vr = self._vr
             now = self._now = {vr[k]: v for k, v in sim.out.items()}
+            now[vr["thermal_time_s"]] += self._t_start
             self._vr_power, self._vr_gas = vr["power_W"], vr["gas_pressure_Pa"]
         now[self._vr_power] = sim.power
         now[self._vr_gas] = sim.gas_pressure()

@@ -144,3 +144,20 @@ def test_two_instances_in_one_process_run_independently(fmu_file):
     assert 300.0 < b[2] < 310.0 and 300.0 < b[1] < 310.0
     assert b[2] < 310.0 and b[0] != a[0]
     assert all(math.isfinite(q) for q in a + b)
+
+
+def test_thermal_time_follows_the_hosts_clock(fmu_file):
+    """An experiment that starts at t = 100 s: thermal_time_s is on the host's clock (the model's own starts at 0)."""
+    import fmpy
+
+    from fvthermal.damper.config import load_config
+
+    t = np.arange(100.0, 108.0 + 1e-9, 0.01)
+    x, v = _wave(load_config(None), t - 100.0)
+    sig = np.zeros(len(t), dtype=[("time", float), ("x_m", float), ("v_m_s", float), ("F_N", float),
+                                  ("T_amb_K", float), ("air_speed_m_s", float)])
+    sig["time"], sig["x_m"], sig["v_m_s"], sig["T_amb_K"] = t, x, v, 298.15
+    r = fmpy.simulate_fmu(fmu_file, start_time=100.0, stop_time=108.0, output_interval=0.01, input=sig,
+                          start_values={"window_s": 2.0}, output=["thermal_time_s"])
+    tt = r["thermal_time_s"]
+    assert 104.0 < tt[-1] <= 108.0 and np.all(np.diff(tt[tt > 0]) >= 0)
