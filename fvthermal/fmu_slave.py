@@ -115,7 +115,7 @@ class FvthermalDamper(Fmi2Slave):
             s = self.sim
             if s is None:  # before the first step: the initial state
                 return {"ledger_residual": 0.0, "power_W": 0.0, "force_factor": 1.0, "gas_pressure_Pa": 0.0,
-                        "thermal_time_s": 0.0}.get(name, self.T_initial_K)
+                        "thermal_time_s": self._t_start}.get(name, self.T_initial_K)
             if name == "power_W":
                 return s.power
             if name == "gas_pressure_Pa":
