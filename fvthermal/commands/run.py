@@ -118,11 +118,11 @@ def summary_text(result) -> str:
         lines.append(f"Limit {name} ({r['part']}): peak {r['T_K'] - 273.15:.1f} °C, limit {r['max_K'] - 273.15:.1f} °C, "
                      f"margin {r['margin_K']:.2f} K"
                      + (f", first crossed at {r['first_crossed_s']:.0f} s" if r.get("first_crossed_s") is not None else ""))
-    from ..damper.validity import describe
+    from ..damper.report import validity_message
 
-    line = describe(s.get("validity_outside_fraction") or {})
-    if line:
-        lines.append(line)
+    msg = validity_message(s.get("validity_outside_fraction"), result.model.config.get("physics"))
+    if msg:
+        lines.append(msg)
     return "\n".join(lines)
 
 
