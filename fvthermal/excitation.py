@@ -40,14 +40,15 @@ def read_signal_csv(path, with_force: bool = False):
     NaN or infinite values, fewer than 4 samples, times that do not increase strictly.
     """
     import csv
+    import io
     from pathlib import Path
+
+    from .inputfiles import MAX_CSV_BYTES, read_input_text
 
     p = Path(path)
     where = f"test.signal_csv = {str(p)!r}"
-    if not p.is_file():
-        raise ConfigError(f"{where}: no such file")
-    with p.open(newline="") as fh:
-        rows = [(i + 1, r) for i, r in enumerate(csv.reader(fh)) if r and not r[0].lstrip().startswith("#")]
+    text = read_input_text(p, "test.signal_csv =", MAX_CSV_BYTES, missing=": no such file")
+    rows = [(i + 1, r) for i, r in enumerate(csv.reader(io.StringIO(text, newline=""))) if r and not r[0].lstrip().startswith("#")]
     header = [c.strip() for c in rows[0][1]] if rows else []
     if header not in (["time_s", "x_m"], ["time_s", "x_m", "F_N"]):
         raise ConfigError(f"{where}: the header must be time_s,x_m or time_s,x_m,F_N (found {','.join(header)!r})")
@@ -165,61 +166,115 @@ class MultiSineCycle:
 
 
 class RecordedSignal:
-    """A sampled displacement ``x(t_i)`` [m], linearly interpolated; v from the cubic spline's derivative.
+    """A sampled displacement ``x(t_i)`` [m], interpolated by a monotone cubic (PCHIP, Fritsch & Carlson 1980).
 
-    Not periodic (``period = None``): use a resolved solver. With ``force`` (samples [N], rebound
+    The interpolant is shape-preserving: between two samples x stays within them (no overshoot, so ``x_range``
+    is the samples' range and the stroke check is exact), and the velocity ``v = dx/dt`` is the derivative of
+    the same interpolant (continuous, so the dissipated power has no spikes), consistent with the displacement.
+
+    The recording covers ``[t_0, t_N]``; a test must lie inside it (:meth:`check_covers`, called before a run).
+    With ``repeat = True`` (``test.signal_repeat``) the recording is repeated with the period ``t_N - t_0``;
+    the last sample must then close the loop (equal the first within 1e-3 of the range, or 1 µm). Evaluated
+    beyond its coverage (a solver's window reaching past the test's end), a non-repeated recording holds its
+    last position with ``v = 0`` (the derivative of that constant), never a frozen position with a moving rod.
+
+    Not periodic (``period = None``): use a resolved or windowed solver. With ``force`` (samples [N], rebound
     positive, linearly interpolated) the damper dissipates ``force(t) v(t)`` (``has_force``).
     """
 
     period = None
 
-    def __init__(self, t, x, force=None):
-        from scipy.interpolate import CubicSpline
+    def __init__(self, t, x, force=None, repeat: bool = False, name: str = "recorded signal"):
+        from scipy.interpolate import PchipInterpolator
 
         t = np.asarray(t, dtype=float)
         x = np.asarray(x, dtype=float)
         if t.ndim != 1 or t.shape != x.shape or len(t) < 4:
-            raise ConfigError("recorded signal: t and x must be 1-D arrays of equal length >= 4")
+            raise ConfigError(f"{name}: t and x must be 1-D arrays of equal length >= 4")
         if not (np.all(np.isfinite(t)) and np.all(np.isfinite(x))):
-            raise ConfigError("recorded signal: non-finite samples")
+            raise ConfigError(f"{name}: non-finite samples")
         if np.any(np.diff(t) <= 0):
-            raise ConfigError("recorded signal: times must be strictly increasing")
+            raise ConfigError(f"{name}: times must be strictly increasing")
         self.t, self._x = t, x
-        self._spline = CubicSpline(t, x)
-        self._dspline = self._spline.derivative()
+        self.name = name
+        self.repeat = bool(repeat)
+        self.span = float(t[-1] - t[0])
+        if self.repeat:
+            gap = abs(float(x[-1] - x[0]))
+            tol = max(1e-6, 1e-3 * float(x.max() - x.min()))
+            if gap > tol:
+                raise ConfigError(f"{name}: test.signal_repeat = true but the last sample x = {float(x[-1])!r} m does not "
+                                  f"return to the first x = {float(x[0])!r} m (gap {gap:.3g} m); allowed: a gap <= {tol:.3g} m "
+                                  "(a recording that closes its loop), or test.signal_repeat = false")
+        self._pchip = PchipInterpolator(t, x, extrapolate=False)
+        self._dpchip = self._pchip.derivative()
         self._F = None
         if force is not None:
             F = np.asarray(force, dtype=float)
             if F.shape != t.shape or not np.all(np.isfinite(F)):
-                raise ConfigError("recorded signal: the force must be finite samples, one per time")
+                raise ConfigError(f"{name}: the force must be finite samples, one per time")
             self._F = F
 
     @property
     def has_force(self) -> bool:
         return self._F is not None
 
+    def covers(self, t0: float, t1: float) -> bool:
+        """Whether the recording covers the test's times ``[t0, t1]`` [s] (always, when repeated from before t0)."""
+        eps = 1e-9 * max(1.0, abs(t1), self.span)
+        if self.repeat:
+            return self.t[0] <= t0 + eps
+        return self.t[0] <= t0 + eps and self.t[-1] >= t1 - eps
+
+    def check_covers(self, t0: float, t1: float, what: str = "the test") -> None:
+        """Refuse a test ``[t0, t1]`` the recording does not cover (ConfigError naming both ranges)."""
+        if not self.covers(t0, t1):
+            raise ConfigError(f"{self.name}: the recording covers {self.t[0]:g} .. {self.t[-1]:g} s, {what} runs "
+                              f"{t0:g} .. {t1:g} s; allowed: a recording that covers the whole test (from t <= {t0:g} s "
+                              f"to t >= {t1:g} s), or test.signal_repeat = true to repeat it")
+
+    def _tau(self, t):
+        t = np.asarray(t, dtype=float)
+        if self.repeat:
+            return self.t[0] + np.mod(t - self.t[0], self.span)
+        return np.clip(t, self.t[0], self.t[-1])
+
     def force(self, t):
         """The recorded force [N] at ``t`` (linear between samples); only with ``has_force``."""
         if self._F is None:
-            raise ConfigError("recorded signal: no force column (F_N) was given")
-        return np.interp(t, self.t, self._F)
+            raise ConfigError(f"{self.name}: no force column (F_N) was given")
+        return np.interp(self._tau(t), self.t, self._F)
 
     def x(self, t):
-        return self._spline(np.clip(t, self.t[0], self.t[-1]))
+        return self._pchip(self._tau(t))
 
     def v(self, t):
-        return self._dspline(np.clip(t, self.t[0], self.t[-1]))
+        t = np.asarray(t, dtype=float)
+        v = self._dpchip(self._tau(t))
+        if not self.repeat:  # held beyond the recording: x constant, so v = 0
+            v = np.where((t < self.t[0]) | (t > self.t[-1]), 0.0, v)
+        return v
 
     def x_range(self):
-        xs = self._spline(np.linspace(self.t[0], self.t[-1], 20 * len(self.t)))
-        return float(xs.min()), float(xs.max())
+        """(min, max) of x [m]: the samples' range (the monotone interpolant never leaves it)."""
+        return float(self._x.min()), float(self._x.max())
 
     def max_speed(self):
-        return float(np.max(np.abs(self._dspline(np.linspace(self.t[0], self.t[-1], 20 * len(self.t))))))
+        """The largest |v| [m/s]: the derivative is quadratic on each interval, so its ends and vertex bound it."""
+        c = self._pchip.c  # (4, n-1) power-basis coefficients on each interval, v = 3a s^2 + 2b s + c1
+        h = np.diff(self.t)
+        a, b, c1 = 3 * c[0], 2 * c[1], c[2]
+        ends = np.maximum(np.abs(c1), np.abs(a * h * h + b * h + c1))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = np.where(a != 0, -b / (2 * a), -1.0)
+        inside = (s > 0) & (s < h)
+        vert = np.where(inside, np.abs(a * s * s + b * s + c1), 0.0)
+        return float(np.max(np.maximum(ends, vert)))
 
     def describe(self) -> str:
         extra = " with force" if self.has_force else ""
-        return f"recorded signal{extra}, {len(self.t)} samples over {self.t[-1] - self.t[0]:g} s"
+        rep = ", repeated" if self.repeat else ""
+        return f"recorded signal{extra}, {len(self.t)} samples over {self.span:g} s{rep}"
 
 
 class SampledMotion:

@@ -29,6 +29,7 @@ A column whose name is a probe's is drawn as markers in that probe's colour.
 from __future__ import annotations
 
 import csv
+import io
 import math
 import os
 import re
@@ -133,11 +134,11 @@ def read_measured_csv(path) -> tuple:
         Temperature [°C] of each column, NaN where a cell is empty; the name
         without its ``_C`` / ``_K`` suffix.
     """
+    from .inputfiles import MAX_CSV_BYTES, read_input_text
+
     p = Path(path)
-    if not p.is_file():
-        raise FileNotFoundError(f"measured data file {str(p)!r} does not exist")
-    with open(p, encoding="utf-8", newline="") as f:
-        rows = [(i + 1, r) for i, r in enumerate(csv.reader(f)) if r and not r[0].lstrip().startswith("#")]
+    text = read_input_text(p, "measured data file", MAX_CSV_BYTES)  # a folder, a FIFO, too large, not UTF-8: one line
+    rows = [(i + 1, r) for i, r in enumerate(csv.reader(io.StringIO(text, newline=""))) if r and not r[0].lstrip().startswith("#")]
     if not rows:
         raise ValueError(f"{p}: empty measured data file (expected a header line time_s,<probe>,...)")
     _, header = rows[0]
@@ -183,8 +184,8 @@ def check_measured_csv(path, probes=None) -> tuple:
     """
     p = Path(path)
     t, temps = read_measured_csv(p)
-    with open(p, encoding="utf-8", newline="") as f:
-        rows = [(i + 1, [c.strip() for c in r]) for i, r in enumerate(csv.reader(f)) if r and not r[0].lstrip().startswith("#")]
+    text = p.read_text(encoding="utf-8")  # read_measured_csv checked it
+    rows = [(i + 1, [c.strip() for c in r]) for i, r in enumerate(csv.reader(io.StringIO(text, newline=""))) if r and not r[0].lstrip().startswith("#")]
     header, data = rows[0][1], rows[1:]
     if not data:
         raise ValueError(f"measured data {p}: no data line after the header; allowed: one line per time, time_s first")

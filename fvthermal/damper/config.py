@@ -95,6 +95,8 @@ SCHEMA: dict = {
         "offset_m": (_NUM, 0.0, (-1, 1), "mean position of the wave from mid-stroke"),
         "segment": (list, REQ, None, "[[test.segment]] duration_s, amplitudes_m, frequencies_Hz"),
         "signal_csv": (str, None, None, "a recorded displacement (CSV time_s,x_m) instead of the wave; path relative to the file"),
+        "signal_repeat": (bool, False, None, "repeat the recorded signal when the test is longer (its last sample must "
+                                             "close the loop); default: a recording shorter than the test is refused"),
     },
     "solver": {
         "name": (str, "periodic", ("periodic", "periodic-steady", "windowed", "explicit", "implicit", "bdf"),
@@ -352,11 +354,12 @@ def load_config(path: str | Path | None = None, *, on_reference: bool = True) ->
     ref = tomllib.loads(reference_config_text())
     if path is None:
         return from_tree(ref, "reference damper")
+    from ..inputfiles import read_input_text
+
     p = Path(path)
-    if not p.is_file():
-        raise ConfigError(f"configuration file {str(p)!r} does not exist")
+    text = read_input_text(p, "configuration file")
     try:
-        user = tomllib.loads(p.read_text(encoding="utf-8"))
+        user = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{p}: not valid TOML: {exc}") from None
     _validate(user, SCHEMA)  # report the user's own unknown keys before merging

@@ -53,12 +53,15 @@ def load_layout(ref: str | None = None):
             _CACHE[key] = _read(text, repr(ref))
         return _CACHE[key]
     p = Path(ref)
-    if p.suffix != ".toml" or not p.is_file():
+    if p.suffix != ".toml" or not p.exists():
         raise ConfigError(f"layout = {ref!r}: no built-in layout of that name and no such .toml file; "
                           f"built-in: {', '.join(builtin_layouts())}")
+    from ..inputfiles import check_input_file, read_input_text
+
+    check_input_file(p, "layout =")
     key = ("file", str(p.resolve()), p.stat().st_mtime_ns)
     if key not in _CACHE:
-        _CACHE[key] = _read(p.read_text(encoding="utf-8"), repr(str(p)))
+        _CACHE[key] = _read(read_input_text(p, "layout ="), repr(str(p)))
     return _CACHE[key]
 
 

@@ -212,7 +212,8 @@ def make_excitation(cfg: DamperConfig):
         from ..excitation import RecordedSignal, read_signal_csv
 
         t, x, F = read_signal_csv(csv_path, with_force=True)  # an optional F_N column prescribes the force
-        return RecordedSignal(t, x, force=F)
+        return RecordedSignal(t, x, force=F, repeat=bool(cfg.get("test.signal_repeat")),
+                              name=f"test.signal_csv = {str(csv_path)!r}")
     segs = [SineSegment(float(s["duration_s"]), tuple(map(float, s["amplitudes_m"])), tuple(map(float, s["frequencies_Hz"])))
             for s in cfg.get("test.segment")]
     return MultiSineCycle(segs, offset=float(cfg.get("test.offset_m")))
@@ -247,6 +248,8 @@ def _build_model(cfg: DamperConfig, excitation=None) -> DamperModel:
     except geo.GeometryError as exc:
         raise ConfigError(str(exc)) from None
     ex = excitation if excitation is not None else make_excitation(cfg)
+    if excitation is not None and cfg.get("test.signal_csv"):  # replaced (a car's motion), yet a bad file is refused
+        make_excitation(cfg)
     xmin, xmax = ex.x_range()
     try:
         R.check_wave(xmin, xmax, "test.segment (x(t))")

@@ -156,6 +156,9 @@ def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None
     dur = float(duration if duration is not None else model.duration)
     if not dur > 0:
         raise ConfigError(f"duration = {dur!r} s, allowed: > 0")
+    covers = getattr(model.excitation, "check_covers", None)
+    if covers is not None:  # a recorded signal must cover the test (or be repeated), never frozen past its end
+        covers(0.0, dur, "the test (test.duration_s or --duration)")
     if error_estimate and solver not in ("periodic", "windowed"):
         raise ConfigError(f"error_estimate with solver {solver!r}: allowed only with solver 'periodic' or 'windowed' "
                           f"(it measures the averaging, which {solver!r} does not do)")

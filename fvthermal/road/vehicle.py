@@ -137,6 +137,17 @@ _SECTIONS = {
 }
 
 
+def _check_tables(user: dict, where: str) -> None:
+    """Refuse a top-level table (or key) of a vehicle file that is none of :data:`_SECTIONS` (a typo would be ignored)."""
+    import difflib
+
+    for sec in user:
+        if sec not in _SECTIONS:
+            close = difflib.get_close_matches(sec, list(_SECTIONS), n=1)
+            hint = f" (did you mean [{close[0]}]?)" if close else ""
+            raise ConfigError(f"{where}: unknown table [{sec}]{hint}; allowed: {', '.join(f'[{k}]' for k in _SECTIONS)}")
+
+
 def _merge(base: dict, over: dict) -> dict:
     out = dict(base)
     for k, v in over.items():
@@ -148,13 +159,16 @@ def load_vehicle_tree(path=None, tree: dict | None = None) -> dict:
     """The default car's TOML tree, with ``path`` (a TOML file with a ``[vehicle]``... subset) read on top."""
     data = tomllib.loads(resources.files("fvthermal.data").joinpath(DEFAULT_VEHICLE).read_text())
     if path is not None:
+        from ..inputfiles import read_input_text
+
         p = Path(path)
-        if not p.is_file():
-            raise ConfigError(f"vehicle file {str(p)!r}: no such file")
+        text = read_input_text(p, "vehicle file", missing=": no such file")
         try:
-            data = _merge(data, tomllib.loads(p.read_text()))
+            user = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise ConfigError(f"vehicle file {str(p)!r}: {exc}") from None
+        _check_tables(user, f"vehicle file {str(p)!r}")
+        data = _merge(data, user)
     if tree:
         data = _merge(data, tree)
     for sec, keys in _SECTIONS.items():
