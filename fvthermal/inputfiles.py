@@ -17,10 +17,14 @@ from pathlib import Path
 
 from .errors import ConfigError
 
-__all__ = ["MAX_TEXT_BYTES", "MAX_CSV_BYTES", "check_input_file", "read_input_text"]
+__all__ = ["MAX_TEXT_BYTES", "MAX_CSV_BYTES", "MissingInputError", "check_input_file", "read_input_text"]
 
 MAX_TEXT_BYTES = 16 * 2**20  # a configuration, layout or vehicle TOML file
 MAX_CSV_BYTES = 512 * 2**20  # a recorded signal or measured-data CSV file
+
+
+class MissingInputError(ConfigError, FileNotFoundError):
+    """An input file that does not exist (a :class:`ConfigError` and a :class:`FileNotFoundError`)."""
 
 
 def _kind(mode: int) -> str:
@@ -47,7 +51,7 @@ def check_input_file(path, what: str, max_bytes: int = MAX_TEXT_BYTES, missing: 
     try:
         st = os.stat(p)
     except FileNotFoundError:
-        raise ConfigError(f"{where}{'' if missing.startswith(':') else ' '}{missing}") from None
+        raise MissingInputError(f"{where}{'' if missing.startswith(':') else ' '}{missing}") from None
     except OSError as exc:
         raise ConfigError(f"{where}: cannot be read ({exc.strerror or exc})") from None
     if not stat.S_ISREG(st.st_mode):

@@ -559,8 +559,8 @@ def write_plots(result_dir, measured_csv=None) -> list:
         The files written.
     """
     _mpl()  # fail early and clearly without matplotlib
-    loaded = load_result(result_dir)
-    d = Path(result_dir)
+    loaded = _as_loaded(result_dir)  # a folder, or a LoadedResult (a run's folder before its COMPLETE marker)
+    d = Path(loaded.path)
     out = []
     if loaded.probes:
         out.append(plot_probes(loaded, d / "probes.png", measured_csv))

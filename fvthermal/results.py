@@ -11,8 +11,14 @@ A result folder holds
 ``profiles.json``         axial profiles: ``{part: {"z_m": [...], "names": [...], "extent_m": ...}}`` (if given)
 ``ledger.json``           the energy ledger [J]
 ``solver.json``           the solver statistics
-``COMPLETE``              written last: the folder is complete (JSON: format, version, files)
+``FAILED``                only in a failed run's folder: why (one line), e.g. an energy ledger that does not close
+``COMPLETE``              written last: the folder is complete (JSON: format, version, files, ``failed``)
 ========================  ================================================================
+
+A failed run (:func:`ledger_failure`: a relative energy residual above :data:`LEDGER_TOLERANCE`) still
+writes its folder for inspection, marked: the ``FAILED`` file, ``"failed": "<reason>"`` in ``summary.json``
+and ``COMPLETE``. It never replaces an earlier result: if the folder exists, it goes to a sibling
+``<name>.failed`` (replacing only an earlier failed folder of that name).
 
 Temperatures are kelvin everywhere except the ``_C`` columns of ``probes.csv``.
 Numbers in the CSV files are written with the shortest representation that
@@ -63,10 +69,14 @@ __all__ = [
     "FORMAT",
     "IncompleteResultError",
     "LoadedResult",
+    "CorruptResultError",
+    "OutputNotWritableError",
     "ResultExistsError",
     "check_output_dir",
     "damper_profiles",
     "jsonable",
+    "LEDGER_TOLERANCE",
+    "ledger_failure",
     "load_result",
     "toml_dumps",
     "write_damper_result",
@@ -76,6 +86,21 @@ __all__ = [
 #: Version of the result folder's layout (recorded in ``COMPLETE``).
 FORMAT = 1
 _MARKER = "COMPLETE"
+_FAILED = "FAILED"
+#: The largest relative energy residual of a run that is not failed (issue 20; the solvers close it to ~1e-12).
+LEDGER_TOLERANCE = 1e-6
+
+
+def ledger_failure(solution, tolerance: float = LEDGER_TOLERANCE) -> str | None:
+    """Why ``solution`` is failed (its energy ledger does not close: ``|residual| > tolerance``, or not finite), or None."""
+    led = getattr(solution, "ledger", None)
+    if led is None or (solution.meta or {}).get("steady"):
+        return None
+    r = float(led.residual)
+    if math.isfinite(r) and abs(r) <= tolerance:
+        return None
+    return (f"the energy ledger does not close: relative residual {r:.3g}; allowed: |residual| <= {tolerance:g} "
+            "(the numbers of this run are not trustworthy: refine the model or the step, or report it)")
 
 
 class ResultExistsError(FileExistsError):
@@ -267,6 +292,10 @@ def check_output_dir(out_dir, force: bool = False) -> Path:
     Returns the path.
     """
     out = Path(out_dir)
+    if str(out_dir) == "" or out.name in ("", ".", ".."):
+        raise ResultExistsError(f"result folder {str(out_dir)!r}: allowed: a folder name (e.g. --out results/run1), "
+                                "not empty, '.' or '..'")
+    _check_writable(out)
     if out.exists() or out.is_symlink():
         if not force:
             raise ResultExistsError(f"result folder {str(out)!r} already exists; choose another folder or use --force to replace it")
@@ -276,6 +305,55 @@ def check_output_dir(out_dir, force: bool = False) -> Path:
             raise ResultExistsError(f"{str(out)!r} exists and is not an fvthermal result folder (no {_MARKER} marker); "
                                     f"--force replaces only an earlier result: remove it yourself or choose another folder")
     return out
+
+
+class OutputNotWritableError(PermissionError):
+    """The result folder cannot be created where asked (a read-only or missing-permission parent)."""
+
+
+def _check_writable(out: Path) -> None:
+    """Refuse (before a long run) an ``out`` whose first existing ancestor is not a folder we can create in."""
+    a = out.parent
+    while not (a.exists() or a.is_symlink()) and a != a.parent:
+        a = a.parent
+    if not a.is_dir():
+        raise OutputNotWritableError(f"result folder {str(out)!r}: {str(a)!r} is not a folder; allowed: a path under a folder")
+    probe = a / f".fvthermal-write-test-{os.getpid()}-{uuid.uuid4().hex[:8]}"
+    try:
+        os.mkdir(probe)
+        os.rmdir(probe)
+    except OSError as exc:
+        raise OutputNotWritableError(f"result folder {str(out)!r}: cannot create it in {str(a)!r} "
+                                     f"({exc.strerror or exc}); allowed: a folder you can write to") from None
+
+
+_TMP_RE = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)-[0-9a-f]{12}\.tmp$")
+
+
+def _remove_stale_temporaries(out: Path) -> list:
+    """Delete the hidden temporary folders a killed run left next to ``out`` (their process is gone)."""
+    removed = []
+    try:
+        entries = list(out.parent.iterdir())
+    except OSError:
+        return removed
+    for e in entries:
+        m = _TMP_RE.match(e.name)
+        if not m or m["name"] != out.name or not e.is_dir() or e.is_symlink():
+            continue
+        pid = int(m["pid"])
+        if pid == os.getpid():
+            continue
+        try:
+            os.kill(pid, 0)
+            continue  # still running (a concurrent writer)
+        except ProcessLookupError:
+            pass
+        except OSError:
+            continue  # alive, another user's
+        shutil.rmtree(e, ignore_errors=True)
+        removed.append(e)
+    return removed
 
 
 # ---------------------------------------------------------------------------------------- writer steps
@@ -372,16 +450,18 @@ def _write_solver(d: Path, solution: Solution) -> str:
     return "solver.json"
 
 
-def _write_marker(d: Path, files: list) -> str:
+def _write_marker(d: Path, files: list, failed: str | None = None) -> str:
     from . import __version__
 
-    _write_text(d / _MARKER, _json_text({"format": FORMAT, "version": __version__, "files": files}))
+    extra = {"failed": failed} if failed else {}
+    _write_text(d / _MARKER, _json_text({"format": FORMAT, "version": __version__, "files": files, **extra}))
     return _MARKER
 
 
 def _temp_sibling(out: Path) -> Path:
     """Create the hidden temporary folder next to ``out`` (mode from the umask, as a plain mkdir)."""
-    tmp = out.parent / f".{out.name}.{uuid.uuid4().hex[:12]}.tmp"
+    _remove_stale_temporaries(out)
+    tmp = out.parent / f".{out.name}.{os.getpid()}-{uuid.uuid4().hex[:12]}.tmp"
     os.mkdir(tmp)
     return tmp
 
@@ -391,7 +471,8 @@ def _rename(src: Path, dst: Path) -> None:
 
 
 def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved: dict, probes: dict | None = None,
-                 profiles: dict | None = None, force: bool = False) -> Path:
+                 profiles: dict | None = None, force: bool = False, failed: str | None = None,
+                 before_marker=None) -> Path:
     """Write a result folder atomically (see the module's docstring for its files).
 
     Parameters
@@ -410,11 +491,18 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
         ``{part: {"z_m": [...], "names": [...], ...}}`` (see :func:`damper_profiles`).
     force : bool, optional
         Replace an existing result folder (only once the new one is complete).
+    failed : str, optional
+        Why the run failed: the folder is marked (``FAILED``, ``"failed"`` in ``summary.json`` and ``COMPLETE``)
+        and never replaces an existing folder (it goes to ``<name>.failed`` then).
+    before_marker : callable, optional
+        ``before_marker(loaded)`` with the :class:`LoadedResult` of the temporary folder, once its data files are
+        written and before ``COMPLETE``: it writes more files there (the plots of ``--plot``) and returns their
+        names; they are part of the result (listed in ``COMPLETE``, and lost with it if the run is killed).
 
     Returns
     -------
     Path
-        ``out_dir``.
+        ``out_dir`` (or ``<out_dir>.failed``).
 
     Raises
     ------
@@ -425,11 +513,23 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
     """
     out = check_output_dir(out_dir, force)
     _check_solution(solution, probes)
+    if failed:
+        summary = {**summary, "failed": failed}
+        if out.exists() or out.is_symlink():  # an earlier result is never replaced by a failed one
+            out = out.with_name(out.name + ".failed")
+            if out.exists() and not (out / _FAILED).is_file():
+                raise ResultExistsError(f"{str(out)!r} exists and is not a failed fvthermal result; the failed run's "
+                                        "folder was not written")
+            force = True
     parent = out.parent
     parent.mkdir(parents=True, exist_ok=True)
     tmp = _temp_sibling(out)
     try:
-        files = [
+        files = []
+        if failed:
+            _write_text(tmp / _FAILED, failed + "\n")
+            files.append(_FAILED)
+        files += [
             _write_config(tmp, config_resolved),
             _write_summary(tmp, summary),
             _write_npz(tmp, solution),
@@ -441,7 +541,10 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
             files.append(_write_profiles(tmp, profiles))
         files.append(_write_ledger(tmp, solution))
         files.append(_write_solver(tmp, solution))
-        _write_marker(tmp, files)
+        if before_marker is not None:
+            files += [str(Path(f).relative_to(tmp)) if Path(f).is_absolute() else str(f)
+                      for f in before_marker(_load_files(tmp))]
+        _write_marker(tmp, files, failed)
         _install(tmp, out, force)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -497,31 +600,108 @@ class LoadedResult:
         """Probe histories [°C]."""
         return {k: v - 273.15 for k, v in self.probes.items()}
 
+    @property
+    def failed(self) -> str | None:
+        """Why the run failed (``"failed"`` of ``summary.json``), or None for a sound result."""
+        return self.summary.get("failed") if isinstance(self.summary, dict) else None
+
 
 def _names(arr) -> list:
     return [str(x) for x in arr.tolist()]
 
 
+class CorruptResultError(IncompleteResultError):
+    """A file of a result folder cannot be read back (truncated, empty, bit-flipped, not what it should be)."""
+
+
+def _corrupt(path: Path, what: str) -> CorruptResultError:
+    return CorruptResultError(f"result file {str(path)!r} is corrupt ({what}); allowed: the file as 'fvthermal run' "
+                              "wrote it: run the case again")
+
+
+def _read_bytes(path: Path) -> bytes:
+    try:
+        return path.read_bytes()
+    except OSError as exc:
+        raise _corrupt(path, f"cannot be read: {exc.strerror or exc}") from None
+
+
+def _read_text(path: Path) -> str:
+    data = _read_bytes(path)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise _corrupt(path, f"byte {data[exc.start]:#04x} at offset {exc.start} is not UTF-8") from None
+
+
+def _read_json(path: Path):
+    try:
+        return json.loads(_read_text(path))
+    except json.JSONDecodeError as exc:
+        raise _corrupt(path, f"not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
+
+
 def _read_solution(path: Path) -> Solution:
-    with np.load(path, allow_pickle=False) as z:
-        led = json.loads(str(z["ledger"][()]))
-        st = json.loads(str(z["stats"][()]))
-        meta = json.loads(str(z["meta"][()]))
-        return Solution(
-            t=z["t"], T=z["T"], names=_names(z["names"]), M=z["M"], path_names=_names(z["path_names"]),
-            Q=z["Q"] if "Q" in z.files else None, source_names=_names(z["source_names"]),
-            source_Q=z["source_Q"] if "source_Q" in z.files else None,
-            ledger=EnergyLedger(**led), stats=SolverStats(**st), boundary_names=_names(z["boundary_names"]), meta=meta,
-        )
+    import io
+    import zipfile
+
+    data = _read_bytes(path)
+    if not data:
+        raise _corrupt(path, "empty")
+    if not zipfile.is_zipfile(io.BytesIO(data)):
+        raise _corrupt(path, f"{len(data)} bytes that are not a numpy .npz archive (truncated or overwritten)")
+    try:
+        with np.load(io.BytesIO(data), allow_pickle=False) as z:
+            led = json.loads(str(z["ledger"][()]))
+            st = json.loads(str(z["stats"][()]))
+            meta = json.loads(str(z["meta"][()]))
+            sol = Solution(
+                t=z["t"], T=z["T"], names=_names(z["names"]), M=z["M"], path_names=_names(z["path_names"]),
+                Q=z["Q"] if "Q" in z.files else None, source_names=_names(z["source_names"]),
+                source_Q=z["source_Q"] if "source_Q" in z.files else None,
+                ledger=EnergyLedger(**led), stats=SolverStats(**st), boundary_names=_names(z["boundary_names"]), meta=meta,
+            )
+    except (zipfile.BadZipFile, EOFError, KeyError, ValueError, TypeError, OSError, AttributeError) as exc:
+        msg = str(exc).split("\n")[0]
+        if "pickle" in msg:
+            msg = "an array stored as a Python object"
+        raise _corrupt(path, f"{type(exc).__name__}: {msg}") from None
+    except Exception as exc:  # zlib.error and the like: a damaged archive, never a traceback
+        raise _corrupt(path, f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}") from None
+    T = np.asarray(sol.T)
+    if T.ndim != 2 or T.shape != (len(sol.t), len(sol.names)):
+        raise _corrupt(path, f"temperatures of shape {T.shape} for {len(sol.t)} times and {len(sol.names)} volumes")
+    return sol
 
 
 def _read_probes(path: Path) -> dict:
-    with open(path, encoding="utf-8", newline="") as f:
-        rows = list(csv.reader(f))
+    rows = list(csv.reader(_read_text(path).splitlines()))
+    if not rows or len(rows[0]) < 1 or rows[0][0] != "time_s":
+        raise _corrupt(path, "no header time_s,<probe>_K,...")
     header, data = rows[0], rows[1:]
     n = (len(header) - 1) // 2
-    cols = np.array([[float(v) for v in r] for r in data], dtype=float).reshape(len(data), len(header))
+    try:
+        cols = np.array([[float(v) for v in r] for r in data], dtype=float).reshape(len(data), len(header))
+    except ValueError as exc:
+        raise _corrupt(path, str(exc).splitlines()[0]) from None
     return {header[1 + j][:-2]: cols[:, 1 + j].copy() for j in range(n)}
+
+
+def _load_files(p: Path) -> LoadedResult:
+    """The folder's files read (each failure one :class:`CorruptResultError` naming the file), without the marker."""
+    solution = _read_solution(p / "solution.npz")
+    summary = _read_json(p / "summary.json")
+    if not isinstance(summary, dict):
+        raise _corrupt(p / "summary.json", f"a JSON {type(summary).__name__}, not an object")
+    try:
+        config = tomllib.loads(_read_text(p / "config.toml"))
+    except tomllib.TOMLDecodeError as exc:
+        raise _corrupt(p / "config.toml", f"not valid TOML: {exc}") from None
+    probes = _read_probes(p / "probes.csv") if (p / "probes.csv").is_file() else {}
+    profiles = _read_json(p / "profiles.json") if (p / "profiles.json").is_file() else {}
+    if not isinstance(profiles, dict):
+        raise _corrupt(p / "profiles.json", f"a JSON {type(profiles).__name__}, not an object")
+    return LoadedResult(p, solution, summary, config, probes, profiles)
 
 
 def load_result(path) -> LoadedResult:
@@ -533,7 +713,8 @@ def load_result(path) -> LoadedResult:
         ``path`` does not exist.
     IncompleteResultError
         ``path`` has no ``COMPLETE`` marker (a run that did not finish, or not a
-        result folder) or misses a file the marker lists.
+        result folder) or misses a file the marker lists; :class:`CorruptResultError` (a subclass) when a
+        file cannot be read back (truncated, empty, damaged), naming the file.
     """
     p = Path(path)
     if not p.exists():
@@ -544,19 +725,14 @@ def load_result(path) -> LoadedResult:
         raise IncompleteResultError(f"{str(p)!r} is not a complete fvthermal result: it has no {_MARKER} marker "
                                     f"(the run that wrote it did not finish, or it is not a result folder); run it again")
     try:
-        marker = json.loads((p / _MARKER).read_text(encoding="utf-8"))
+        marker = _read_json(p / _MARKER)
         listed = list(marker["files"])
-    except (ValueError, KeyError, TypeError) as exc:
+    except (KeyError, TypeError) as exc:
         raise IncompleteResultError(f"{str(p)!r}: unreadable {_MARKER} marker ({exc})") from None
     missing = [f for f in listed if not (p / f).is_file()]
     if missing:
         raise IncompleteResultError(f"{str(p)!r}: file(s) {', '.join(missing)} listed in {_MARKER} are missing")
-    solution = _read_solution(p / "solution.npz")
-    summary = json.loads((p / "summary.json").read_text(encoding="utf-8"))
-    config = tomllib.loads((p / "config.toml").read_text(encoding="utf-8"))
-    probes = _read_probes(p / "probes.csv") if (p / "probes.csv").is_file() else {}
-    profiles = json.loads((p / "profiles.json").read_text(encoding="utf-8")) if (p / "profiles.json").is_file() else {}
-    return LoadedResult(p, solution, summary, config, probes, profiles)
+    return _load_files(p)
 
 
 # ---------------------------------------------------------------------------------------- damper convenience
@@ -606,13 +782,14 @@ def damper_profiles(model) -> dict:
     return out
 
 
-def write_damper_result(out_dir, result, *, force: bool = False) -> Path:
+def write_damper_result(out_dir, result, *, force: bool = False, failed: str | None = None, before_marker=None) -> Path:
     """:func:`write_result` for a :class:`~fvthermal.damper.run.DamperResult`.
 
     Writes its solution, ``summary()``, the model's resolved configuration, the
-    probe histories and :func:`damper_profiles`.
+    probe histories and :func:`damper_profiles`; ``failed`` marks a failed run (see :func:`write_result`).
     """
     check_output_dir(out_dir, force)
     model = result.model
     return write_result(out_dir, solution=result.solution, summary=result.summary(), config_resolved=model.config.resolved(),
-                        probes=dict(result.probe_history_K) or None, profiles=damper_profiles(model), force=force)
+                        probes=dict(result.probe_history_K) or None, profiles=damper_profiles(model), force=force,
+                        failed=failed, before_marker=before_marker)

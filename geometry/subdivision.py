@@ -25,7 +25,12 @@ from typing import Union
 
 import numpy as np
 
-__all__ = ["Uniform", "Graded", "Edges", "Subdivision", "parse_subdivision", "GeometryError"]
+__all__ = ["Uniform", "Graded", "Edges", "Subdivision", "parse_subdivision", "GeometryError", "MIN_SEGMENT_M"]
+
+#: The shortest segment a subdivision may make [m] (1 µm: below it a control volume is no longer a piece of a
+#: part, its conductances span ~10^10 orders with the rest of the network and the solvers' energy balance
+#: degrades; ``rod = {n = 50, ratio = 1e30}`` made segments of 1e-31 m and a residual of 0.74, issue 20).
+MIN_SEGMENT_M = 1e-6
 
 
 class GeometryError(ValueError):
@@ -36,6 +41,33 @@ def _check_count(field: str, n) -> int:
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise GeometryError(f"{field}: segment count {n!r}, allowed: an integer >= 1")
     return int(n)
+
+
+def _check_lengths(e: np.ndarray, field: str, what: str, allowed: str = "") -> np.ndarray:
+    """Refuse edges ``e`` [m] that make a segment shorter than :data:`MIN_SEGMENT_M` (or not increasing)."""
+    d = np.diff(e)
+    if len(d) and not (np.all(np.isfinite(d)) and float(d.min()) >= MIN_SEGMENT_M):
+        j = int(np.argmin(np.where(np.isfinite(d), d, -np.inf)))
+        raise GeometryError(f"{field}: {what} makes segment {j + 1} of {len(d)} {float(d[j]):.3g} m long over a part of "
+                            f"{float(e[-1] - e[0]):.4g} m; allowed: segments >= {MIN_SEGMENT_M:g} m{allowed}")
+    return e
+
+
+def _graded_ratio_range(c: int, length: float) -> tuple:
+    """(lo, hi): the ratios for which ``c`` graded segments over ``length`` [m] are all >= MIN_SEGMENT_M."""
+    if c < 2 or length / c < MIN_SEGMENT_M:
+        return (1.0, 1.0)
+
+    def smallest(log_r):  # ratio > 1: the first segment is the smallest
+        q = math.exp(log_r / (c - 1))
+        return length * (q - 1) / (q ** c - 1) if q ** c < 1e300 else 0.0
+
+    lo, hi = 0.0, 700.0
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if smallest(mid) >= MIN_SEGMENT_M else (lo, mid)
+    r = math.exp(lo)
+    return (1.0 / r, r)
 
 
 def _allocate(n: int, lengths: np.ndarray, field: str) -> np.ndarray:
@@ -66,7 +98,8 @@ class Uniform:
     def edges(self, z0: float, z1: float, breakpoints=(), field: str = "subdivision") -> np.ndarray:
         pts = _points(z0, z1, breakpoints, field)
         counts = _allocate(self.n, np.diff(pts), field)
-        return np.concatenate([np.linspace(a, b, c + 1)[:-1] for a, b, c in zip(pts[:-1], pts[1:], counts)] + [[pts[-1]]])
+        e = np.concatenate([np.linspace(a, b, c + 1)[:-1] for a, b, c in zip(pts[:-1], pts[1:], counts)] + [[pts[-1]]])
+        return _check_lengths(e, field, f"n = {self.n}")
 
 
 @dataclass(frozen=True)
@@ -93,10 +126,15 @@ class Graded:
             if c == 1 or self.ratio == 1:
                 out.append(np.linspace(a, b, c + 1)[:-1])
                 continue
-            q = self.ratio ** (1.0 / (c - 1))
-            w = q ** np.arange(c)
-            out.append(a + (b - a) * np.concatenate([[0], np.cumsum(w)[:-1]]) / w.sum())
-        return np.concatenate(out + [[pts[-1]]])
+            with np.errstate(over="ignore", invalid="ignore"):
+                q = self.ratio ** (1.0 / (c - 1))
+                w = q ** np.arange(c)
+                part = a + (b - a) * np.concatenate([[0], np.cumsum(w)[:-1]]) / w.sum()
+            lo, hi = _graded_ratio_range(int(c), float(b - a))
+            _check_lengths(np.concatenate([part, [b]]), field, f"ratio = {self.ratio!r} (n = {self.n})",
+                           f" (here: ratio within [{lo:.3g}, {hi:.3g}])")
+            out.append(part)
+        return _check_lengths(np.concatenate(out + [[pts[-1]]]), field, f"ratio = {self.ratio!r} (n = {self.n})")
 
 
 @dataclass(frozen=True)
@@ -126,7 +164,7 @@ class Edges:
                     f"{field}: explicit edges {list(self.fractions)} miss the part's natural division at fraction "
                     f"{frac:.6g} (position {b:.6g} m); allowed: edges that include every natural division"
                 )
-        return e
+        return _check_lengths(e, field, f"fractions = {list(self.fractions)}")
 
 
 Subdivision = Union[Uniform, Graded, Edges]

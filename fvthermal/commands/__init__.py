@@ -42,6 +42,7 @@ from ..errors import FvthermalError
 
 __all__ = [
     "CORE_ORDER",
+    "out_path",
     "Formatter",
     "PHYSICS",
     "Progress",
@@ -138,6 +139,14 @@ def finite_positive(text: str) -> float:
     if not (math.isfinite(v) and v > 0):
         raise argparse.ArgumentTypeError(f"{text!r}: allowed: a finite number > 0")
     return v
+
+
+def out_path(text: str) -> str:
+    """argparse type of ``--out``: a non-empty path (``--out ''`` would silently mean the default folder)."""
+    if not text.strip() or text.strip() in (".", ".."):
+        raise argparse.ArgumentTypeError(f"{text!r}: allowed: a folder or file name (e.g. results/run1), "
+                                         "not empty, '.' or '..'")
+    return text
 
 
 def counts(text: str, option: str) -> list:

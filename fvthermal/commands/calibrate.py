@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from . import SOLVERS, add_config_arguments, finite_positive, load_config_from_args, positive_int
+from . import out_path, SOLVERS, add_config_arguments, finite_positive, load_config_from_args, positive_int
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run"]
 
@@ -44,7 +44,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--sigma", type=finite_positive, metavar="K",
                         help="measurement noise [K] for the standard errors (default: estimated from the residuals)")
     parser.add_argument("--max-evaluations", type=positive_int, metavar="N", help="model runs allowed (default 60 per parameter)")
-    parser.add_argument("--out", metavar="FILE.toml", help="write the calibrated configuration (a new file; converged fits only)")
+    parser.add_argument("--out", type=out_path, metavar="FILE.toml", help="write the calibrated configuration (a new file; converged fits only)")
     parser.add_argument("--force", action="store_true", help="replace an existing --out file")
     parser.add_argument("--json", action="store_true",
                         help="print one JSON object: fitted, stderr, correlation, residuals_K, converged, ... (kelvin)")

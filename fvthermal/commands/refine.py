@@ -7,7 +7,7 @@ import os
 from pathlib import Path
 
 from ..errors import FvthermalError
-from . import (SOLVERS, _sizing, add_clamp_arguments, add_layout_arguments, counts, default_out, finite_positive,
+from . import (out_path, SOLVERS, _sizing, add_clamp_arguments, add_layout_arguments, counts, default_out, finite_positive,
                load_config_from_args, positive_int)
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run", "refinement_study", "validate_sequences", "check_inputs", "within_tolerance"]
@@ -47,7 +47,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--jobs", type=positive_int, metavar="N", help="worker processes (default: the machine's cores)")
     parser.add_argument("--json", action="store_true", help="print the report as one JSON object")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
-    parser.add_argument("--out", metavar="DIR", help="result folder, created new (default: fvthermal-results/refine-<time>)")
+    parser.add_argument("--out", type=out_path, metavar="DIR", help="result folder, created new (default: fvthermal-results/refine-<time>)")
     parser.add_argument("--force", action="store_true", help="replace an existing refine result folder")
     _sizing.add_size_arguments(parser)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..errors import FvthermalError
-from . import add_config_arguments, default_out, load_config_from_args, progress
+from . import out_path, add_config_arguments, default_out, load_config_from_args, progress
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run", "ROADS", "CORNER_NAMES"]
 
@@ -83,7 +83,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--plot", action="store_true",
                         help="write road.png, power.png and probes.png into the result folder (needs matplotlib)")
     parser.add_argument("--vtk", action="store_true", help="write each damper's ParaView series (paraview/<corner>/)")
-    parser.add_argument("--out", metavar="DIR",
+    parser.add_argument("--out", type=out_path, metavar="DIR",
                         help="result folder, created new (default with --plot/--vtk: fvthermal-results/road-<time>)")
     parser.add_argument("--force", action="store_true", help="replace an existing result folder")
 

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 from ..errors import FvthermalError
-from . import SOLVERS, _sizing, add_config_arguments, default_out, finite_positive, load_config_from_args, progress
+from . import out_path, SOLVERS, _sizing, add_config_arguments, default_out, finite_positive, load_config_from_args, progress
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run", "check_inputs", "summary_text", "probe_table"]
 
@@ -33,7 +34,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--dt", type=finite_positive, metavar="S",
                         help="time step [s] (explicit/implicit: default 0.01 s; periodic: the first step)")
     parser.add_argument("--duration", type=finite_positive, metavar="S", help="test duration [s] (default: the configuration's)")
-    parser.add_argument("--out", metavar="DIR", help="result folder, created new (default: fvthermal-results/run-<time>)")
+    parser.add_argument("--out", type=out_path, metavar="DIR", help="result folder, created new (default: fvthermal-results/run-<time>)")
     parser.add_argument("--force", action="store_true", help="replace an existing result folder")
     parser.add_argument("--json", action="store_true", help="print one JSON object (kelvin, joules) instead of the table")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -143,12 +144,19 @@ def run(args) -> int:
     model = build_model(cfg)
     res = run_model(model, args.solver, dt=args.dt, duration=args.duration, progress=progress(args),
                     error_estimate=args.error_estimate)
-    path = results.write_damper_result(out, res, force=args.force)
-    extra_files = []
-    if args.plot:
+    failed = results.ledger_failure(res.solution)
+    before_marker = None
+    if args.plot:  # the pictures are part of the result: written before its COMPLETE marker
         from .. import plots
 
-        extra_files += [str(p) for p in plots.write_plots(path, measured_csv=args.measured)]
+        def before_marker(loaded):
+            return [p.name for p in plots.write_plots(loaded, measured_csv=args.measured)]
+
+    path = results.write_damper_result(out, res, force=args.force, failed=failed, before_marker=before_marker)
+    extra_files = [str(path / f) for f in ("probes.png", "profiles.png", "ledger.png") if args.plot and (path / f).is_file()]
+    if failed:
+        print(f"fvthermal: error: run failed: {failed}; its folder, marked FAILED: {path}", file=sys.stderr)
+        return 1
     if args.vtk:
         from .. import vtk
 

@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 from ..errors import FvthermalError
-from . import SOLVERS, add_config_arguments, default_out, finite_positive, load_config_from_args, positive_int
+from . import out_path, SOLVERS, add_config_arguments, default_out, finite_positive, load_config_from_args, positive_int
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run", "table_text"]
 
@@ -54,7 +54,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--scheduler", metavar="ADDRESS", help="a Dask distributed scheduler, e.g. tcp://host:8786")
     parser.add_argument("--connect-timeout", type=finite_positive, default=5.0, metavar="S",
                         help="seconds to wait for the scheduler")
-    parser.add_argument("--out", metavar="DIR", help="sweep folder (default: fvthermal-results/sweep-<time>)")
+    parser.add_argument("--out", type=out_path, metavar="DIR", help="sweep folder (default: fvthermal-results/sweep-<time>)")
     parser.add_argument("--resume", action="store_true", help="continue the sweep in --out: run only the points not done")
     parser.add_argument("--force", action="store_true", help="start again in a non-empty --out (its sweep is deleted)")
     parser.add_argument("--stop-after", type=int, metavar="K",

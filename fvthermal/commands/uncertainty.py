@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 from ..errors import FvthermalError
-from . import SOLVERS, add_config_arguments, default_out, finite_positive, load_config_from_args, positive_int
+from . import out_path, SOLVERS, add_config_arguments, default_out, finite_positive, load_config_from_args, positive_int
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run"]
 
@@ -44,7 +44,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--jobs", type=positive_int, metavar="N", help="local worker processes (default: the machine's cores)")
     parser.add_argument("--scheduler", metavar="ADDRESS", help="a Dask distributed scheduler, e.g. tcp://host:8786")
     parser.add_argument("--connect-timeout", type=finite_positive, default=5.0, metavar="S", help="seconds to wait for the scheduler")
-    parser.add_argument("--out", metavar="DIR", help="result folder, created new (default: fvthermal-results/uncertainty-<time>)")
+    parser.add_argument("--out", type=out_path, metavar="DIR", help="result folder, created new (default: fvthermal-results/uncertainty-<time>)")
     parser.add_argument("--force", action="store_true", help="replace the files in an existing --out")
     parser.add_argument("--plot", action="store_true", help="draw the bands into uncertainty.png (needs matplotlib)")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object (kelvin)")

@@ -140,7 +140,9 @@ class DamperModel:
         if len(z) == 1:
             return idx[:1], np.ones(1)
         j = int(np.clip(np.searchsorted(z, probe.position, side="right") - 1, 0, len(z) - 2))
-        lam = (probe.position - z[j]) / (z[j + 1] - z[j])
+        # linear between the two nearest centres; beyond the first or last centre (near a part's end) the
+        # nearest centre's value, never an extrapolation outside the range of the volumes read (issue 20)
+        lam = min(1.0, max(0.0, (probe.position - z[j]) / (z[j + 1] - z[j])))
         return idx[j:j + 2], np.array([1.0 - lam, lam])
 
     def read_probes(self, T_row, mode: str | None = None) -> dict:
@@ -273,7 +275,15 @@ def _build_model(cfg: DamperConfig, excitation=None) -> DamperModel:
         raise ConfigError(str(exc)) from None
     model = DamperModel(cfg, R, {n: p.segments for n, p in R.parts.items()}, net, ex, [], T_amb, T_ini,
                         float(cfg.get("test.duration_s")), oil, force, tuple(comp.clamps), comp.info)
+    seen = {}
     for i, p in enumerate(cfg.get("probe", [])):
+        name = p["name"]
+        if not isinstance(name, str) or not name.strip():
+            raise ConfigError(f"probe[{i}].name = {name!r}; allowed: a non-empty name (it heads a column of probes.csv)")
+        if name in seen:
+            raise ConfigError(f"probe[{i}].name = {name!r} is also probe[{seen[name]}]'s; allowed: unique probe names "
+                              "(one would be lost)")
+        seen[name] = i
         if p["part"] not in model.parts:
             raise ConfigError(f"probe[{i}] {p['name']!r}: part = {p['part']!r} is not a part of layout {R.name!r}; "
                               f"allowed: {', '.join(model.parts)}")

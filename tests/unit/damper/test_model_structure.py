@@ -147,13 +147,20 @@ def test_interpolated_probes_between_centres_are_exact_at_any_subdivision(ref_cf
         assert got[p.name] == pytest.approx(want, abs=1e-9)
 
 
-def test_interpolated_probe_in_an_end_half_segment_reads_a_linear_field_exactly(ref_cfg):
-    m = _probe_model(ref_cfg, [("reserve_tube", 0.360), ("rod", 0.395), ("rod", 0.01)])
+def test_interpolated_probe_in_an_end_half_segment_reads_the_nearest_centre(ref_cfg):
+    """Beyond the first or last segment centre a probe reads that centre's volume (issue 20): never a linear
+    extrapolation outside the range of the volumes it reads (it gave 32.01 °C where no volume was above 30.77)."""
+    m = _probe_model(ref_cfg, [("reserve_tube", 0.360), ("rod", 0.395), ("rod", 0.01), ("rod", 0.2)])
     T = _linear_row(m, 310.0, 150.0, 330.0, -80.0)
     got = m.read_probes(T, "interpolated")
     for p in m.probes:
-        want = (310.0 + 150.0 * p.position) if p.part == "reserve_tube" else (330.0 - 80.0 * p.position)
-        assert got[p.name] == pytest.approx(want, abs=1e-9)
+        z, idx, _ = m._profile_index(p.part)
+        if z[0] <= p.position <= z[-1]:  # between centres: exact for a linear field
+            want = (310.0 + 150.0 * p.position) if p.part == "reserve_tube" else (330.0 - 80.0 * p.position)
+        else:
+            want = T[idx[-1]] if p.position > z[-1] else T[idx[0]]
+        assert got[p.name] == pytest.approx(want, abs=1e-9), p
+        assert T[idx].min() - 1e-9 <= got[p.name] <= T[idx].max() + 1e-9
 
 
 @pytest.mark.parametrize("part,pos,limit", [("rod", 0.45, "0.4"), ("rod", -0.01, "0.0"),
