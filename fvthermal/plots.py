@@ -117,9 +117,14 @@ def _time_label(t: float) -> str:
     return f"t = {t:.4g} s"
 
 
+def _text(s) -> str:
+    """User text (a title, a probe name) drawn as written: a ``$`` is not mathtext (issue 20)."""
+    return str(s).replace("$", r"\$")
+
+
 def _title(loaded: LoadedResult, what: str) -> str:
     title = loaded.summary.get("title") if isinstance(loaded.summary, dict) else None
-    return f"{title}: {what}" if title else what
+    return f"{_text(title)}: {what}" if title else what
 
 
 # ------------------------------------------------------------------------------ measured data
@@ -240,9 +245,9 @@ def probes_figure(result, measured_csv=None):
         c = f"C{k % 10}"
         colours[name] = c
         T_C = np.asarray(T) - _ZERO_C
-        ax.plot(t[fin] / scale, T_C[fin], color=c, label=name, marker="." if fin.sum() < 30 else None)
+        ax.plot(t[fin] / scale, T_C[fin], color=c, label=_text(name), marker="." if fin.sum() < 30 else None)
         if not fin.all():
-            ax.axhline(T_C[~fin][-1], color=c, ls="--", lw=1.0, label=f"{name} (steady state)")
+            ax.axhline(T_C[~fin][-1], color=c, ls="--", lw=1.0, label=f"{_text(name)} (steady state)")
     if measured_csv is not None:
         tm, meas = read_measured_csv(measured_csv)
         k = len(colours)
@@ -252,7 +257,7 @@ def probes_figure(result, measured_csv=None):
                 k += 1
             ok = ~np.isnan(T_C)
             ax.plot(tm[ok] / scale, T_C[ok], ls="none", marker="o", ms=4, mfc="none", color=colours[name],
-                    label=f"{name} measured")
+                    label=f"{_text(name)} measured")
     ax.set_xlabel(xlabel)
     ax.set_ylabel("temperature [°C]")
     ax.set_title(_title(loaded, "probe temperatures"))
@@ -360,7 +365,7 @@ def profiles_figure(result, times=None):
         for name, part, pos in _probe_marks(loaded):
             if (part == "rod") == (kind == "rod"):  # the other probes are on fixed parts: body frame
                 ax.axvline(1e3 * pos, color="0.35", ls=":", lw=1.0, gid="probe")
-                ax.annotate(name, (1e3 * pos, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
+                ax.annotate(_text(name), (1e3 * pos, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
                             textcoords="offset points", fontsize="x-small", color="0.35")
         ax.set_xlabel(xlabel)
         ax.set_ylabel("temperature [°C]")

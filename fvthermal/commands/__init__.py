@@ -242,10 +242,28 @@ def load_config_from_args(args):
 
 
 def reference_clamp_dicts(cfg) -> list:
-    """The reference clamps (rod top, base) for the configuration's rod length, as ``[[clamp]]`` tables."""
+    """The reference clamps (rod top, base) for the configuration's rod length, as ``[[clamp]]`` tables.
+
+    Refused with one line (naming ``--clamps``, the layout and what is missing) on a layout without a part
+    ``rod`` of length ``geometry.rod.length_m`` and a part ``base`` (a through-rod layout, say)."""
     import clamping
 
-    return [clamping.clamp_to_dict(c) for c in clamping.reference_clamps(float(cfg.get("geometry.rod.length_m")))]
+    from ..damper.layouts import load_layout
+
+    spec = load_layout(cfg.get("layout"))
+    L = cfg.get("geometry.rod.length_m")
+    missing = [f"part {p!r}" for p in ("rod", "base") if p not in spec.part_names()]
+    if isinstance(L, bool) or not isinstance(L, (int, float)):
+        missing.append("geometry.rod.length_m")
+    if missing:
+        raise FvthermalError(f"--clamps: the reference clamps (rod top, base) need {', '.join(missing)}, which layout "
+                             f"{spec.name!r} does not have; allowed: a layout with parts 'rod' and 'base' and "
+                             "geometry.rod.length_m, or [[clamp]] tables of your own in the configuration")
+    try:
+        clamps = clamping.reference_clamps(float(L))
+    except ValueError as exc:
+        raise FvthermalError(f"--clamps: {exc}") from None
+    return [clamping.clamp_to_dict(c) for c in clamps]
 
 
 # ------------------------------------------------------------------------------------------ small helpers

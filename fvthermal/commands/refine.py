@@ -184,7 +184,11 @@ def refinement_study(cfg, rods=None, tubes=None, solver=None, jobs=None, *, leve
             say(i + 1, n, levels[-1])
     else:
         levels = [None] * n
-        with ProcessPoolExecutor(max_workers=workers) as ex:
+        import os
+
+        from ..studies.executor import _worker_init  # the workers end with this process (even SIGKILLed)
+
+        with ProcessPoolExecutor(max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),)) as ex:
             futs = {ex.submit(_refine_level, p): i for i, p in enumerate(payloads)}
             for k, fut in enumerate(as_completed(futs)):
                 levels[futs[fut]] = fut.result()

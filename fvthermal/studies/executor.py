@@ -7,7 +7,10 @@ text and the others go on. Closing the generator early (a caller that stops
 after *k* results) cancels what has not started.
 
 * ``jobs = 1`` and no scheduler: in this process, in order (deterministic, for tests);
-* ``jobs > 1`` (default: the machine's cores): :class:`concurrent.futures.ProcessPoolExecutor`;
+* ``jobs > 1`` (default: the machine's cores): :class:`concurrent.futures.ProcessPoolExecutor`, whose workers
+  end when the sweep's process dies (even by SIGKILL, which runs no clean-up): on Linux the kernel kills them
+  (``PR_SET_PDEATHSIG``), and everywhere a watchdog thread in each worker exits it within a second once
+  its parent is gone (:func:`_worker_init`);
 * ``scheduler = "tcp://host:port"`` (or a ``dask.distributed.Client``): the same tasks
   on a Dask distributed cluster. ``dask.distributed`` is imported only then (the
   ``dist`` extra: ``pip install 'fvthermal[dist]'``); the workers need fvthermal
@@ -56,10 +59,53 @@ def _serial(fn, tasks):
             yield key, None, error_text(exc)
 
 
+def _parent_gone(parent_pid: int, ppid0: int) -> bool:
+    if os.getppid() != ppid0:  # re-parented: the process that started this worker is gone
+        return True
+    try:
+        os.kill(parent_pid, 0)
+    except ProcessLookupError:
+        return True
+    except OSError:
+        pass
+    return False
+
+
+def _watch_parent(parent_pid: int, ppid0: int, period: float) -> None:
+    import time
+
+    while not _parent_gone(parent_pid, ppid0):
+        time.sleep(period)
+    os._exit(1)  # the sweep died: this worker's result has nobody to go to
+
+
+def _worker_init(parent_pid: int, period: float = 0.5) -> None:
+    """In each pool worker: end with the sweep's process ``parent_pid`` (issue 20: a SIGKILLed local sweep left its
+    workers running for minutes, one at 10 GB). Linux: ``prctl(PR_SET_PDEATHSIG, SIGKILL)``, so the kernel kills the
+    worker when its parent exits; everywhere: a daemon thread polling the parent every ``period`` s."""
+    import signal
+    import sys
+    import threading
+
+    ppid0 = os.getppid()
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+        except (OSError, AttributeError):
+            pass
+    if _parent_gone(parent_pid, ppid0):  # died before the prctl: nothing would signal us
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent_pid, ppid0, period), name="fvthermal-parent-watch",
+                     daemon=True).start()
+
+
 def _pool(fn, tasks, jobs):
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    ex = ProcessPoolExecutor(max_workers=jobs)
+    ex = ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init, initargs=(os.getpid(),))
     try:
         futs = {ex.submit(fn, payload): key for key, payload in tasks}
         for f in as_completed(futs):
