@@ -6,9 +6,16 @@ the value and what is allowed, no traceback, and nothing written (no result fold
 (Layout-file cases come with the layouts redesign.)
 """
 
+import os
+import random
+import re
+import shutil
 import subprocess
 import sys
+import tempfile
 from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
 
 import pytest
 
@@ -170,36 +177,282 @@ C = [
     Case("opt-layout-unknown", ["connections", "--layout", "nope"], ["layout = 'nope'", "twintube"]),
 ]
 
-SUBPROCESS = {"cfg-negative-dimension", "csv-kelvin-negative", "opt-size-huge", "opt-unknown-command"}
+# ---------------------------------------------------------------------------------------------- issue 20
+TWINTUBE = resources.files("fvthermal").joinpath("data/layouts/twintube.toml").read_text(encoding="utf-8")
+ROD_R_OUT = 'r_out = "rod_d / 2"\nmaterial = "rod.material"'
+
+
+def lay(old=ROD_R_OUT, new=None):
+    """The twin-tube layout with one text replaced (``new`` for ``old``), renamed ``bad``."""
+    assert old in TWINTUBE
+    return TWINTUBE.replace('name = "twintube"', 'name = "bad"', 1).replace(old, new, 1)
+
+
+def rod_expr(expr):
+    return lay(new=f'r_out = "{expr}"\nmaterial = "rod.material"')
+
+
+# a layout whose rod table is named otherwise (as a through-rod layout's would be): no geometry.rod.length_m
+SHAFTED = re.sub(r"\brod\.(length_m|d_m|material|exposed_mid_stroke_m)", r"shaft.\1",
+                 TWINTUBE.replace('name = "twintube"', 'name = "shafted"', 1)).replace(
+    "[defaults.geometry.rod]", "[defaults.geometry.shaft]")
+SIG = "time_s,x_m\n0,0\n0.1,0.01\n0.2,0\n0.3,-0.01\n"
+SIG_CFG = '[test]\nsignal_csv = "bad.csv"\n'
+MEAS = ["run", "--plot", "--measured"]
+CAR = ["road", "--duration", "1", "--vehicle"]
+BAD_UTF8 = b"time_s,x_m\n0,0\n0.1,0.01\xff\n"
+
+C += [
+    # -------------------------------------------------------------- configuration
+    Case("cfg-grading-degenerate", ["run", "{cfg}"],
+         ["subdivision.rod", "ratio = 1e+30 (n = 50)", "m long", "allowed: segments >= 1e-06 m", "ratio within ["],
+         "[subdivision]\nrod = {n = 50, ratio = 1e30}\n"),
+    Case("cfg-grading-1e300", ["run", "{cfg}"], ["subdivision.rod", "ratio = 1e+300", "segments >= 1e-06 m"],
+         "[subdivision]\nrod = {n = 50, ratio = 1e300}\n"),
+    Case("cfg-grading-tiny-ratio", ["run", "{cfg}"], ["subdivision.reserve_tube", "ratio = 1e-40", "segments >= 1e-06 m"],
+         "[subdivision]\nreserve_tube = {n = 30, ratio = 1e-40}\n"),
+    Case("cfg-edges-sliver", ["run", "{cfg}"], ["subdivision.rod", "fractions = [0.0, 1e-09, 0.5, 1.0]", ">= 1e-06 m"],
+         "[subdivision]\nrod = [0.0, 1e-9, 0.5, 1.0]\n"),
+    Case("cfg-subdivision-float", ["run", "{cfg}"], ["subdivision.rod", "2.5"], "[subdivision]\nrod = 2.5\n"),
+    Case("cfg-subdivision-keys", ["run", "{cfg}"], ["subdivision.rod", "'q'", "{n, ratio}"],
+         "[subdivision]\nrod = {n = 3, q = 2}\n"),
+    Case("cfg-probe-duplicate", ["run", "{cfg}"], ["probe[1].name = 'A'", "probe[0]", "unique probe names"],
+         '[[probe]]\nname = "A"\npart = "rod"\nposition_m = 0.1\n[[probe]]\nname = "A"\npart = "rod"\nposition_m = 0.2\n'),
+    Case("cfg-probe-empty-name", ["run", "{cfg}"], ["probe[0].name = ''", "non-empty name"],
+         '[[probe]]\nname = ""\npart = "rod"\nposition_m = 0.1\n'),
+    Case("cfg-probe-blank-name", ["run", "{cfg}"], ["probe[0].name = '  '", "non-empty name"],
+         '[[probe]]\nname = "  "\npart = "rod"\nposition_m = 0.1\n'),
+    Case("cfg-duration-huge", ["run", "{cfg}"], ["test.duration_s", "1000000000000.0", "[0, 10000000.0]"], "[test]\nduration_s = 1e12\n"),
+    Case("cfg-unknown-section", ["run", "{cfg}"], ["unknown key 'solvr'", "allowed here"], "[solvr]\nname = 'explicit'\n"),
+    Case("cfg-segment-cycles", ["run", "{cfg}"], ["frequency 2.5 Hz", "cycles", "whole number"],
+         "[[test.segment]]\nduration_s = 1.1\namplitudes_m = [0.01]\nfrequencies_Hz = [2.5]\n"),
+    Case("cfg-oil-nan", ["run", "{cfg}"], ["oil.nu40_cSt", "nan"], "[oil]\nnu40_cSt = nan\n"),
+    Case("cfg-ambient-inf", ["run", "{cfg}"], ["test.ambient_K", "inf"], "[test]\nambient_K = inf\n"),
+    Case("cfg-file-is-folder", ["run", "{tmp}/d.toml"], ["configuration file", "d.toml", "is a folder, not a file"],
+         pre={"d.toml": None}),
+    Case("cfg-file-is-fifo", ["run", "{tmp}/f.toml"], ["configuration file", "f.toml", "is a FIFO", "not a file"],
+         pre={"f.toml": "FIFO"}),
+    Case("cfg-file-bad-utf8", ["run", "{cfg}"], ["configuration file", "bad.toml", "line 2", "0xff", "not UTF-8"],
+         b"[test]\ntitle = '\xff'\n"),
+    Case("cfg-file-too-large", ["run", "{tmp}/big.toml"], ["configuration file", "big.toml", "17.0 MiB", "at most 16 MiB"],
+         pre={"big.toml": "SPARSE:17825792"}),
+    Case("cfg-signal-repeat-type", ["run", "{cfg}"], ["test.signal_repeat", "'yes'"],
+         SIG_CFG + 'signal_repeat = "yes"\n', SIG),
+    Case("cfg-clamps-without-rod-keys", ["connections", "--clamps", "--layout", "{tmp}/shafted.toml"],
+         ["--clamps", "geometry.rod.length_m", "layout 'shafted'", "allowed", "[[clamp]] tables"],
+         pre={"shafted.toml": SHAFTED}),
+    Case("cfg-clamps-without-rod-keys-run", ["run", "--clamps", "--layout", "{tmp}/shafted.toml"],
+         ["--clamps", "geometry.rod.length_m"], pre={"shafted.toml": SHAFTED}),
+    # -------------------------------------------------------------- recorded signal (test.signal_csv)
+    Case("sig-missing", ["run", "{cfg}"], ["test.signal_csv", "none.csv", "no such file"],
+         '[test]\nsignal_csv = "none.csv"\n'),
+    Case("sig-folder", ["run", "{cfg}"], ["test.signal_csv", "dir.csv", "is a folder"],
+         '[test]\nsignal_csv = "dir.csv"\n', pre={"dir.csv": None}),
+    Case("sig-fifo", ["run", "{cfg}"], ["test.signal_csv", "pipe.csv", "is a FIFO"],
+         '[test]\nsignal_csv = "pipe.csv"\n', pre={"pipe.csv": "FIFO"}),
+    Case("sig-too-large", ["run", "{cfg}"], ["test.signal_csv", "huge.csv", "600.0 MiB", "at most 512 MiB"],
+         '[test]\nsignal_csv = "huge.csv"\n', pre={"huge.csv": "SPARSE:629145600"}),
+    Case("sig-bad-utf8", ["run", "{cfg}"], ["test.signal_csv", "bad.csv", "line 3", "0xff", "not UTF-8"], SIG_CFG, BAD_UTF8),
+    Case("sig-nan", ["run", "{cfg}"], ["test.signal_csv", "line 3", "x_m = 'nan'", "finite number"], SIG_CFG,
+         "time_s,x_m\n0,0\n0.1,nan\n0.2,0\n0.3,0\n"),
+    Case("sig-inf-time", ["run", "{cfg}"], ["test.signal_csv", "time_s = 'inf'", "finite number"], SIG_CFG,
+         "time_s,x_m\n0,0\ninf,0.01\n0.2,0\n0.3,0\n"),
+    Case("sig-header", ["run", "{cfg}"], ["test.signal_csv", "header must be time_s,x_m", "'t,x'"], SIG_CFG, "t,x\n0,0\n"),
+    Case("sig-few-samples", ["run", "{cfg}"], ["test.signal_csv", "2 sample(s)", "at least 4"], SIG_CFG,
+         "time_s,x_m\n0,0\n0.1,0.01\n"),
+    Case("sig-not-increasing", ["run", "{cfg}"], ["test.signal_csv", "line 4", "time_s = 0.1 after 0.2", "strictly increasing"],
+         SIG_CFG, "time_s,x_m\n0,0\n0.2,0.01\n0.1,0.02\n0.3,0\n"),
+    Case("sig-empty-cell", ["run", "{cfg}"], ["test.signal_csv", "line 3", "allowed: 2 numbers"], SIG_CFG,
+         "time_s,x_m\n0,0\n0.1,\n0.2,0\n0.3,0\n"),
+    Case("sig-not-a-number", ["run", "{cfg}"], ["test.signal_csv", "line 3", "not all numbers"], SIG_CFG,
+         "time_s,x_m\n0,0\n0.1,abc\n0.2,0\n0.3,0\n"),
+    Case("sig-shorter-than-test", ["run", "{cfg}"],
+         ["test.signal_csv", "bad.csv", "covers 0 .. 0.3 s", "runs 0 .. 6000 s", "signal_repeat = true"],
+         SIG_CFG + "duration_s = 6000.0\n", SIG),
+    Case("sig-shorter-than-duration-option", ["run", "{cfg}", "--duration", "10"], ["covers 0 .. 0.3 s", "runs 0 .. 10 s"],
+         SIG_CFG, SIG),
+    Case("sig-starts-late", ["run", "{cfg}", "--duration", "0.3"], ["covers 0.1 .. 0.4 s", "from t <= 0 s"], SIG_CFG,
+         "time_s,x_m\n0.1,0\n0.2,0.01\n0.3,0\n0.4,-0.01\n"),
+    Case("sig-repeat-open-loop", ["run", "{cfg}"], ["test.signal_csv", "signal_repeat = true but the last sample",
+                                                    "does not return", "signal_repeat = false"],
+         SIG_CFG + "signal_repeat = true\n", "time_s,x_m\n0,0\n0.1,0.01\n0.2,0.02\n0.3,0.03\n"),
+    Case("sig-beyond-stroke", ["run", "{cfg}"], ["test.segment (x(t))"], SIG_CFG,
+         "time_s,x_m\n0,0\n0.1,5\n0.2,-5\n0.3,0\n"),
+    Case("sig-road-nan", ["road", "{cfg}", "--duration", "1"], ["corner fl", "test.signal_csv", "x_m = 'nan'"], SIG_CFG,
+         "time_s,x_m\n0,0\n0.1,nan\n0.2,0\n0.3,0\n"),
+    # -------------------------------------------------------------- layout files
+    Case("lay-expr-power-tower", ["connections", "--layout", "{tmp}/bad.toml"], ["'9**9**9'", "overflows"],
+         pre={"bad.toml": rod_expr("9**9**9")}),
+    Case("lay-expr-string-times", ["connections", "--layout", "{tmp}/bad.toml"],
+         ["'a' * 10**10", "a string may only be compared or joined"], pre={"bad.toml": rod_expr("'a' * 10**10")}),
+    Case("lay-expr-deep", ["connections", "--layout", "{tmp}/bad.toml"], ["nested too deeply", "at most 100 levels"],
+         pre={"bad.toml": rod_expr("-" * 3000 + "rod_d")}),
+    Case("lay-expr-long", ["connections", "--layout", "{tmp}/bad.toml"], ["200001 characters", "at most 10000 characters"],
+         pre={"bad.toml": rod_expr("-" * 200_000 + "1")}),
+    Case("lay-expr-inf", ["connections", "--layout", "{tmp}/bad.toml"], ["1e308 * 10", "finite number"],
+         pre={"bad.toml": rod_expr("1e308 * 10")}),
+    Case("lay-expr-unknown-name", ["connections", "--layout", "{tmp}/bad.toml"], ["unknown name 'rod_dd'", "known:"],
+         pre={"bad.toml": rod_expr("rod_dd / 2")}),
+    Case("lay-expr-call", ["connections", "--layout", "{tmp}/bad.toml"], ["'__import__'"],
+         pre={"bad.toml": rod_expr("__import__('os')")}),
+    Case("lay-toml-syntax", ["connections", "--layout", "{tmp}/bad.toml"], ["layout", "bad.toml", "not valid TOML"],
+         pre={"bad.toml": "[layout\n"}),
+    Case("lay-folder", ["connections", "--layout", "{tmp}/dir.toml"], ["layout", "dir.toml", "is a folder"],
+         pre={"dir.toml": None}),
+    Case("lay-fifo", ["connections", "--layout", "{tmp}/p.toml"], ["layout", "p.toml", "is a FIFO"], pre={"p.toml": "FIFO"}),
+    Case("lay-bad-utf8", ["connections", "--layout", "{tmp}/u.toml"], ["layout", "u.toml", "not UTF-8"],
+         pre={"u.toml": b"[layout]\nname = '\xfe'\n"}),
+    Case("lay-too-large", ["connections", "--layout", "{tmp}/big.toml"], ["layout", "big.toml", "at most 16 MiB"],
+         pre={"big.toml": "SPARSE:20000000"}),
+    Case("lay-in-config-missing", ["run", "{cfg}"], ["layout = ", "nope.toml", "no such .toml file"], 'layout = "nope.toml"\n'),
+    # -------------------------------------------------------------- measured data (CSV)
+    Case("meas-folder", [*MEAS, "{tmp}/m.csv"], ["measured data file", "m.csv", "is a folder"], pre={"m.csv": None}),
+    Case("meas-fifo", [*MEAS, "{tmp}/m.csv"], ["measured data file", "m.csv", "is a FIFO"], pre={"m.csv": "FIFO"}),
+    Case("meas-bad-utf8", [*MEAS, "{csv}"], ["measured data file", "bad.csv", "line 2", "not UTF-8"],
+         csv=b"time_s,T_top\n0,2\xe95\n"),
+    Case("meas-too-large", [*MEAS, "{tmp}/m.csv"], ["measured data file", "m.csv", "at most 512 MiB"],
+         pre={"m.csv": "SPARSE:600000000"}),
+    Case("meas-nan-temperature", [*MEAS, "{csv}"], ["bad.csv:2", "T_top", "nan"], csv="time_s,T_top\n0,nan\n"),
+    Case("plot-meas-folder", ["plot", "{tmp}/result", "--measured", "{tmp}/m.csv"], ["measured data file", "is a folder"],
+         pre={"result": "RUN", "m.csv": None}),
+    # -------------------------------------------------------------- vehicle files (--vehicle)
+    Case("veh-unknown-table", [*CAR, "{tmp}/car.toml"],
+         ["vehicle file", "car.toml", "unknown table [vehicel]", "did you mean [vehicle]?", "allowed: [vehicle]"],
+         pre={"car.toml": "[vehicel]\nsprung_mass_kg = 1000.0\n"}),
+    Case("veh-unknown-table-no-hint", [*CAR, "{tmp}/car.toml"], ["unknown table [zzz]", "allowed: [vehicle], [tyre]"],
+         pre={"car.toml": "[zzz]\na = 1\n"}),
+    Case("veh-top-level-key", [*CAR, "{tmp}/car.toml"], ["unknown table [sprung_mass_kg]", "allowed: [vehicle]"],
+         pre={"car.toml": "sprung_mass_kg = 1000.0\n"}),
+    Case("veh-unknown-key", [*CAR, "{tmp}/car.toml"], ["[vehicle] unknown key(s) ['mass_kg']", "sprung_mass_kg"],
+         pre={"car.toml": "[vehicle]\nmass_kg = 1000.0\n"}),
+    Case("veh-missing", [*CAR, "{tmp}/none.toml"], ["vehicle file", "none.toml", "no such file"]),
+    Case("veh-folder", [*CAR, "{tmp}/car.toml"], ["vehicle file", "car.toml", "is a folder"], pre={"car.toml": None}),
+    Case("veh-fifo", [*CAR, "{tmp}/car.toml"], ["vehicle file", "car.toml", "is a FIFO"], pre={"car.toml": "FIFO"}),
+    Case("veh-bad-utf8", [*CAR, "{tmp}/car.toml"], ["vehicle file", "car.toml", "not UTF-8"],
+         pre={"car.toml": b"[vehicle]\n# \xff\n"}),
+    Case("veh-toml-syntax", [*CAR, "{tmp}/car.toml"], ["vehicle file", "car.toml"], pre={"car.toml": "[vehicle\n"}),
+    Case("veh-negative-mass", [*CAR, "{tmp}/car.toml"], ["vehicle.sprung_mass_kg = -1.0"],
+         pre={"car.toml": "[vehicle]\nsprung_mass_kg = -1.0\n"}),
+    Case("veh-too-large", [*CAR, "{tmp}/car.toml"], ["vehicle file", "at most 16 MiB"], pre={"car.toml": "SPARSE:17000000"}),
+    # -------------------------------------------------------------- result folders (fvthermal plot)
+    Case("res-npz-truncated", ["plot", "{tmp}/result"], ["result file", "solution.npz", "is corrupt", "run the case again"],
+         pre={"result": "RUN", "result/solution.npz": "TRUNCATE"}),
+    Case("res-npz-empty", ["plot", "{tmp}/result"], ["solution.npz", "is corrupt (empty)"],
+         pre={"result": "RUN", "result/solution.npz": "EMPTY"}),
+    Case("res-npz-random", ["plot", "{tmp}/result"], ["solution.npz", "not a numpy .npz archive"],
+         pre={"result": "RUN", "result/solution.npz": "RANDOM"}),
+    Case("res-npz-bitflip", ["plot", "{tmp}/result"], ["solution.npz", "is corrupt"],
+         pre={"result": "RUN", "result/solution.npz": "FLIP"}),
+    Case("res-summary-broken", ["plot", "{tmp}/result"], ["summary.json", "not valid JSON", "line"],
+         pre={"result": "RUN", "result/summary.json": "TRUNCATE"}),
+    Case("res-summary-empty", ["plot", "{tmp}/result"], ["summary.json", "not valid JSON"],
+         pre={"result": "RUN", "result/summary.json": "EMPTY"}),
+    Case("res-config-broken", ["plot", "{tmp}/result"], ["config.toml", "is corrupt", "not UTF-8"],
+         pre={"result": "RUN", "result/config.toml": "RANDOM"}),
+    Case("res-probes-broken", ["plot", "{tmp}/result"], ["probes.csv", "is corrupt"],
+         pre={"result": "RUN", "result/probes.csv": "TRUNCATE_MID"}),
+    Case("res-marker-broken", ["plot", "{tmp}/result"], ["COMPLETE", "not valid JSON"],
+         pre={"result": "RUN", "result/COMPLETE": "TRUNCATE"}),
+    Case("res-file-missing", ["plot", "{tmp}/result"], ["history.csv", "listed in COMPLETE are missing"],
+         pre={"result": "RUN", "result/history.csv": "DELETE"}),
+    Case("res-is-a-file", ["plot", "{tmp}/r.txt"], ["RESULT_DIR", "r.txt", "is not a folder"], pre={"r.txt": "x"}),
+    # -------------------------------------------------------------- options of the commands
+    Case("opt-out-empty", ["run", "--out", ""], ["argument --out", "''", "not empty"]),
+    Case("opt-out-blank", ["run", "--out", "  "], ["argument --out", "'  '", "not empty"]),
+    Case("opt-out-dot", ["run", "--out", "."], ["argument --out", "'.'", "'..'"]),
+    Case("opt-out-unwritable", ["run", "--out", "/sys/fvthermal-results"],
+         ["result folder", "/sys/fvthermal-results", "cannot create it in '/sys'", "a folder you can write to"]),
+    Case("opt-out-under-a-file", ["run", "--out", "{tmp}/f.txt/run"], ["result folder", "f.txt", "is not a folder"],
+         pre={"f.txt": "x"}),
+    Case("opt-sweep-out-empty", ["sweep", "--param", "oil.nu40_cSt=10,20", "--out", ""], ["argument --out", "not empty"]),
+    Case("opt-road-out-empty", ["road", "--out", ""], ["argument --out", "not empty"]),
+    Case("opt-refine-out-empty", ["refine", "--rod", "3,6", "--out", ""], ["argument --out", "not empty"]),
+    Case("opt-uncertainty-out-empty", ["uncertainty", "--out", ""], ["argument --out", "not empty"]),
+    Case("opt-calibrate-out-empty", ["calibrate", "--out", ""], ["argument --out", "not empty"]),
+    Case("opt-sweep-jobs-zero", ["sweep", "--param", "oil.nu40_cSt=10,20", "--jobs", "0"], ["argument --jobs", "'0'"]),
+    Case("opt-uncertainty-samples-zero", ["uncertainty", "--samples", "0"], ["argument --samples", "'0'"]),
+    Case("opt-sensitivity-rel-step", ["sensitivity", "--rel-step", "-1"], ["argument --rel-step", "'-1'"]),
+    Case("opt-road-speed-text", ["road", "--speed", "fast"], ["--speed", "'fast'"]),
+    Case("opt-road-solver", ["road", "--solver", "explicit"], ["argument --solver", "'explicit'", "'windowed', 'resolved'"]),
+    Case("opt-limit-scale", ["limit", "--scale", "volume"], ["argument --scale", "'volume'", "'amplitude'"]),
+    Case("opt-run-dt-inf", ["run", "--dt", "inf"], ["argument --dt", "'inf'", "finite number > 0"]),
+    Case("opt-run-layout-folder", ["run", "--layout", "{tmp}/l.toml"], ["layout", "l.toml", "is a folder"],
+         pre={"l.toml": None}),
+    Case("opt-equations-config-fifo", ["equations", "{tmp}/c.toml"], ["configuration file", "is a FIFO"],
+         pre={"c.toml": "FIFO"}),
+]
+
+SUBPROCESS = {"cfg-negative-dimension", "csv-kelvin-negative", "opt-size-huge", "opt-unknown-command", "lay-expr-power-tower",
+              "sig-fifo"}
+
+
+_RESULT = {}  # one real result folder, made once and copied
+
+
+def _damage(p, how):
+    b = p.read_bytes()
+    if how == "TRUNCATE":
+        p.write_bytes(b[: len(b) // 2])
+    elif how == "TRUNCATE_MID":
+        p.write_bytes(b[: len(b) // 2 + 1] + b"x,y\n")
+    elif how == "EMPTY":
+        p.write_bytes(b"")
+    elif how == "RANDOM":
+        p.write_bytes(random.Random(20).randbytes(4096))
+    elif how == "FLIP":
+        arr = bytearray(b)
+        for i in range(len(arr) // 3, len(arr) // 3 + 64):
+            arr[i] ^= 0xFF
+        p.write_bytes(bytes(arr))
+    elif how == "DELETE":
+        p.unlink()
+
+
+def _write(p, content):
+    if isinstance(content, bytes):
+        p.write_bytes(content)
+    else:
+        p.write_text(content)
 
 
 def _setup(case, tmp_path, capsys):
     for rel, text in case.pre.items():
         p = tmp_path / rel
         if text == "RUN":  # a real result folder
-            assert cli.main(["run", "--duration", "60", "--quiet", "--out", str(p)]) == 0
-            capsys.readouterr()
+            if "dir" not in _RESULT:
+                src = Path(tempfile.mkdtemp(prefix="fvt-catalogue-")) / "result"
+                assert cli.main(["run", "--duration", "60", "--quiet", "--out", str(src)]) == 0
+                capsys.readouterr()
+                _RESULT["dir"] = src
+            shutil.copytree(_RESULT["dir"], p)
+        elif text in ("TRUNCATE", "TRUNCATE_MID", "EMPTY", "RANDOM", "FLIP", "DELETE"):
+            _damage(p, text)
+        elif text == "FIFO":
+            os.mkfifo(p)
+        elif isinstance(text, str) and text.startswith("SPARSE:"):  # a large file without writing its bytes
+            with open(p, "wb") as fh:
+                fh.truncate(int(text.split(":")[1]))
         elif text is None:
             p.mkdir(parents=True, exist_ok=True)
         else:
             p.parent.mkdir(parents=True, exist_ok=True)
-            p.write_text(text)
+            _write(p, text)
     cfg = tmp_path / "bad.toml"
     csv = tmp_path / "bad.csv"
     if case.config is not None:
-        cfg.write_text(case.config)
+        _write(cfg, case.config)
     if case.csv is not None:
-        csv.write_text(case.csv)
+        _write(csv, case.csv)
     return [a.replace("{cfg}", str(cfg)).replace("{csv}", str(csv)).replace("{tmp}", str(tmp_path)) for a in case.argv]
 
 
 def _snapshot(tmp_path):
-    return sorted((str(p.relative_to(tmp_path)), p.stat().st_mtime_ns if p.is_file() else None)
+    return sorted((str(p.relative_to(tmp_path)), p.lstat().st_mtime_ns if p.is_file() else None)
                   for p in tmp_path.rglob("*"))
 
 
 def test_the_catalogue_is_large_enough():
-    assert len(C) >= 40 and len({c.id for c in C}) == len(C)
+    assert len(C) >= 40 + 60 and len({c.id for c in C}) == len(C)
 
 
 @pytest.mark.parametrize("case", C, ids=[c.id for c in C])
