@@ -29,8 +29,8 @@ executor ran the points.
 
 Values from lists and ranges are checked before anything starts (one bad value
 is bad input); a point that fails later (a geometry that does not fit, a
-sampled value outside a key's range, a solver failure) is a failed row with its
-error, and the other points complete.
+sampled value outside a key's range, a solver failure, an energy ledger that does
+not close to 1e-6) is a failed row with its error, and the other points complete.
 """
 
 from __future__ import annotations
@@ -64,6 +64,11 @@ def run_point(payload: dict) -> dict:
     model = build_model(cfg)
     res = run_model(model, payload.get("solver"), duration=payload.get("duration"))
     sol = res.solution
+    from ..results import ledger_failure
+
+    why = ledger_failure(sol)
+    if why:  # a point whose energy does not balance is a failed row, never a number in the table
+        raise FvthermalError(why)
     t_end = float(sol.t[-1])
     finite = [i for i, t in enumerate(sol.t) if math.isfinite(t)]
     peak = {p: float(max(h[i] for i in finite) if math.isfinite(t_end) else max(h)) for p, h in res.probe_history_K.items()}

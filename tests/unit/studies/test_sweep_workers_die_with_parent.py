@@ -69,3 +69,25 @@ def test_killed_sweep_leaves_no_worker(tmp_path):
             except OSError:
                 pass
         proc.stderr.close()
+
+
+def test_a_point_whose_ledger_does_not_close_is_a_failed_row(short_cfg, tmp_path, monkeypatch):
+    import dataclasses
+
+    from fvthermal.damper import run as run_mod
+    from fvthermal.studies.params import parse_params
+    from fvthermal.studies.sweep import run_sweep
+
+    real = run_mod.run_model
+
+    def leaky(model, *a, **k):
+        res = real(model, *a, **k)
+        if model.config.get("oil.nu40_cSt") == 20:
+            led = dataclasses.replace(res.solution.ledger, residual=1e-3)
+            res = dataclasses.replace(res, solution=dataclasses.replace(res.solution, ledger=led))
+        return res
+
+    monkeypatch.setattr(run_mod, "run_model", leaky)
+    s = run_sweep(short_cfg, parse_params(["oil.nu40_cSt=10,20"]), out=tmp_path / "s", jobs=1)
+    assert s["ok"] == 1 and s["failed"] == 1
+    assert "energy ledger does not close" in s["failures"][0]["error"] and s["failures"][0]["inputs"]
