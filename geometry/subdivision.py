@@ -43,11 +43,17 @@ def _check_count(field: str, n) -> int:
     return int(n)
 
 
-def _check_lengths(e: np.ndarray, field: str, what: str, allowed: str = "") -> np.ndarray:
-    """Refuse edges ``e`` [m] that make a segment shorter than :data:`MIN_SEGMENT_M` (or not increasing)."""
+def _check_lengths(e: np.ndarray, field: str, what: str, allowed: str = "", pts=None) -> np.ndarray:
+    """Refuse edges ``e`` [m] that make a segment shorter than :data:`MIN_SEGMENT_M` (or not increasing).
+
+    With ``pts`` (the natural breakpoints and ends), a natural part that is itself shorter than the minimum is the
+    geometry's matter (its own checks name the dimension), not the subdivision's: its segments are not checked."""
     d = np.diff(e)
-    if len(d) and not (np.all(np.isfinite(d)) and float(d.min()) >= MIN_SEGMENT_M):
-        j = int(np.argmin(np.where(np.isfinite(d), d, -np.inf)))
+    if pts is not None and len(d):  # a segment that is a whole natural part: the geometry's own length
+        whole = np.isin(e[:-1], pts) & np.isin(e[1:], pts)
+        d = np.where(whole, np.inf, d)
+    if len(d) and not (np.all(np.isfinite(d) | (d == np.inf)) and float(d.min()) >= MIN_SEGMENT_M):
+        j = int(np.argmin(np.where(np.isnan(d), -np.inf, d)))
         raise GeometryError(f"{field}: {what} makes segment {j + 1} of {len(d)} {float(d[j]):.3g} m long over a part of "
                             f"{float(e[-1] - e[0]):.4g} m; allowed: segments >= {MIN_SEGMENT_M:g} m{allowed}")
     return e
@@ -99,7 +105,7 @@ class Uniform:
         pts = _points(z0, z1, breakpoints, field)
         counts = _allocate(self.n, np.diff(pts), field)
         e = np.concatenate([np.linspace(a, b, c + 1)[:-1] for a, b, c in zip(pts[:-1], pts[1:], counts)] + [[pts[-1]]])
-        return _check_lengths(e, field, f"n = {self.n}")
+        return _check_lengths(e, field, f"n = {self.n}", pts=pts)
 
 
 @dataclass(frozen=True)
@@ -130,11 +136,12 @@ class Graded:
                 q = self.ratio ** (1.0 / (c - 1))
                 w = q ** np.arange(c)
                 part = a + (b - a) * np.concatenate([[0], np.cumsum(w)[:-1]]) / w.sum()
-            lo, hi = _graded_ratio_range(int(c), float(b - a))
-            _check_lengths(np.concatenate([part, [b]]), field, f"ratio = {self.ratio!r} (n = {self.n})",
-                           f" (here: ratio within [{lo:.3g}, {hi:.3g}])")
+            if b - a >= MIN_SEGMENT_M:
+                lo, hi = _graded_ratio_range(int(c), float(b - a))
+                _check_lengths(np.concatenate([part, [b]]), field, f"ratio = {self.ratio!r} (n = {self.n})",
+                               f" (here: ratio within [{lo:.3g}, {hi:.3g}])")
             out.append(part)
-        return _check_lengths(np.concatenate(out + [[pts[-1]]]), field, f"ratio = {self.ratio!r} (n = {self.n})")
+        return _check_lengths(np.concatenate(out + [[pts[-1]]]), field, f"ratio = {self.ratio!r} (n = {self.n})", pts=pts)
 
 
 @dataclass(frozen=True)

@@ -184,8 +184,6 @@ def refinement_study(cfg, rods=None, tubes=None, solver=None, jobs=None, *, leve
             say(i + 1, n, levels[-1])
     else:
         levels = [None] * n
-        import os
-
         from ..studies.executor import _worker_init  # the workers end with this process (even SIGKILLed)
 
         with ProcessPoolExecutor(max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),)) as ex:

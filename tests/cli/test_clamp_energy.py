@@ -45,7 +45,8 @@ def runs(tmp_path_factory):
 
     for key, machine in (("boundary", '{kind = "boundary"}'),
                          ("mass_store", '{kind = "mass", heat_capacity_J_K = 2000.0, hA_room_W_K = 0.0}'),
-                         ("mass_huge", '{kind = "mass", heat_capacity_J_K = 1e12, hA_room_W_K = 0.0}'),
+                         # 1e9 J/K stays at ambient (1e-6 K); 1e12 made C T ~ 3e14 J, whose round-off broke the 1e-6 ledger
+                         ("mass_huge", '{kind = "mass", heat_capacity_J_K = 1e9, hA_room_W_K = 0.0}'),
                          ("mass_room", '{kind = "mass", heat_capacity_J_K = 2000.0, hA_room_W_K = 2.0}')):
         buf = io.StringIO()
         mp.setattr(sys, "stdout", buf)
