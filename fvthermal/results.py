@@ -73,6 +73,7 @@ __all__ = [
     "OutputNotWritableError",
     "ResultExistsError",
     "check_output_dir",
+    "check_writable",
     "damper_profiles",
     "jsonable",
     "LEDGER_TOLERANCE",
@@ -295,7 +296,7 @@ def check_output_dir(out_dir, force: bool = False) -> Path:
     if str(out_dir) == "" or out.name in ("", ".", ".."):
         raise ResultExistsError(f"result folder {str(out_dir)!r}: allowed: a folder name (e.g. --out results/run1), "
                                 "not empty, '.' or '..'")
-    _check_writable(out)
+    check_writable(out)
     if out.exists() or out.is_symlink():
         if not force:
             raise ResultExistsError(f"result folder {str(out)!r} already exists; choose another folder or use --force to replace it")
@@ -311,19 +312,20 @@ class OutputNotWritableError(PermissionError):
     """The result folder cannot be created where asked (a read-only or missing-permission parent)."""
 
 
-def _check_writable(out: Path) -> None:
+def check_writable(out, what: str = "result folder") -> None:
     """Refuse (before a long run) an ``out`` whose first existing ancestor is not a folder we can create in."""
+    out = Path(out)
     a = out.parent
     while not (a.exists() or a.is_symlink()) and a != a.parent:
         a = a.parent
     if not a.is_dir():
-        raise OutputNotWritableError(f"result folder {str(out)!r}: {str(a)!r} is not a folder; allowed: a path under a folder")
+        raise OutputNotWritableError(f"{what} {str(out)!r}: {str(a)!r} is not a folder; allowed: a path under a folder")
     probe = a / f".fvthermal-write-test-{os.getpid()}-{uuid.uuid4().hex[:8]}"
     try:
         os.mkdir(probe)
         os.rmdir(probe)
     except OSError as exc:
-        raise OutputNotWritableError(f"result folder {str(out)!r}: cannot create it in {str(a)!r} "
+        raise OutputNotWritableError(f"{what} {str(out)!r}: cannot create it in {str(a)!r} "
                                      f"({exc.strerror or exc}); allowed: a folder you can write to") from None
 
 

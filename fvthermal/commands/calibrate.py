@@ -65,6 +65,9 @@ def run(args) -> int:
             raise ConfigError(f"--out {out}: the file exists; allowed: a new file, or --force to replace it")
         if not out.parent.is_dir():
             raise ConfigError(f"--out {out}: the folder {str(out.parent)!r} does not exist")
+        from ..results import check_writable
+
+        check_writable(out, "--out file")  # a read-only folder is found now, not after the fit
     probes = [p.name for p in build_model(cfg).probes]
     measured = cal.read_measured(args.measured, probes)
     rep = cal.calibrate(cfg, params, measured, solver=args.solver, sigma_K=args.sigma, max_evaluations=args.max_evaluations)

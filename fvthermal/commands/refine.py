@@ -74,6 +74,9 @@ def _sequences(args) -> tuple:
 
 
 def _check_out(out: Path, force: bool) -> None:
+    from ..results import check_writable
+
+    check_writable(out)  # a read-only place is found now, not after the study
     if out.exists() or out.is_symlink():
         if not force:
             raise FvthermalError(f"output folder {str(out)!r} exists; choose another folder or use --force to replace it")

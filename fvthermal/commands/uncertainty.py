@@ -59,6 +59,10 @@ def run(args) -> int:
     out = Path(args.out) if args.out else default_out("uncertainty")
     if out.exists() and any(out.iterdir()) and not args.force:
         raise FvthermalError(f"output folder {str(out)!r} exists and is not empty; use --force to replace its files")
+    if not out.exists():
+        from ..results import check_writable
+
+        check_writable(out)  # a read-only place is found now, not after the runs
     if args.plot:
         try:
             import matplotlib  # noqa: F401
