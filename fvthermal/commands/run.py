@@ -145,22 +145,26 @@ def run(args) -> int:
     res = run_model(model, args.solver, dt=args.dt, duration=args.duration, progress=progress(args),
                     error_estimate=args.error_estimate)
     failed = results.ledger_failure(res.solution)
-    before_marker = None
-    if args.plot:  # the pictures are part of the result: written before its COMPLETE marker
-        from .. import plots
+    written = []
 
-        def before_marker(loaded):
-            return [p.name for p in plots.write_plots(loaded, measured_csv=args.measured)]
+    def before_marker(loaded):  # the pictures and the ParaView series are part of the result: before COMPLETE
+        if args.plot:
+            from .. import plots
 
-    path = results.write_damper_result(out, res, force=args.force, failed=failed, before_marker=before_marker)
-    extra_files = [str(path / f) for f in ("probes.png", "profiles.png", "ledger.png") if args.plot and (path / f).is_file()]
+            written.extend(p.relative_to(loaded.path) for p in plots.write_plots(loaded, measured_csv=args.measured))
+        if args.vtk:
+            from .. import vtk
+
+            pv = vtk.write_vtk_series(model, res.solution, loaded.path / "paraview")
+            written.append((pv / "damper.pvd" if (pv / "damper.pvd").is_file() else pv).relative_to(loaded.path))
+        return [str(f) for f in written]
+
+    path = results.write_damper_result(out, res, force=args.force, failed=failed,
+                                       before_marker=before_marker if (args.plot or args.vtk) else None)
+    extra_files = [str(path / f) for f in written]
     if failed:
         print(f"fvthermal: error: run failed: {failed}; its folder, marked FAILED: {path}", file=sys.stderr)
         return 1
-    if args.vtk:
-        from .. import vtk
-
-        extra_files.append(str(vtk.write_vtk_series(model, res.solution, path / "paraview")))
     if args.json:
         s = res.summary()
         s["out"] = str(path)
