@@ -7,7 +7,7 @@ import os
 from pathlib import Path
 
 from ..errors import FvthermalError
-from . import (SOLVERS, _sizing, add_clamp_arguments, add_layout_arguments, counts, default_out, finite_positive,
+from . import (out_path, SOLVERS, _sizing, add_clamp_arguments, add_layout_arguments, counts, default_out, finite_positive,
                load_config_from_args, positive_int)
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run", "refinement_study", "validate_sequences", "check_inputs", "within_tolerance"]
@@ -47,7 +47,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--jobs", type=positive_int, metavar="N", help="worker processes (default: the machine's cores)")
     parser.add_argument("--json", action="store_true", help="print the report as one JSON object")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
-    parser.add_argument("--out", metavar="DIR", help="result folder, created new (default: fvthermal-results/refine-<time>)")
+    parser.add_argument("--out", type=out_path, metavar="DIR", help="result folder, created new (default: fvthermal-results/refine-<time>)")
     parser.add_argument("--force", action="store_true", help="replace an existing refine result folder")
     _sizing.add_size_arguments(parser)
 
@@ -74,6 +74,9 @@ def _sequences(args) -> tuple:
 
 
 def _check_out(out: Path, force: bool) -> None:
+    from ..results import check_writable
+
+    check_writable(out)  # a read-only place is found now, not after the study
     if out.exists() or out.is_symlink():
         if not force:
             raise FvthermalError(f"output folder {str(out)!r} exists; choose another folder or use --force to replace it")
@@ -184,7 +187,9 @@ def refinement_study(cfg, rods=None, tubes=None, solver=None, jobs=None, *, leve
             say(i + 1, n, levels[-1])
     else:
         levels = [None] * n
-        with ProcessPoolExecutor(max_workers=workers) as ex:
+        from ..studies.executor import _worker_init  # the workers end with this process (even SIGKILLed)
+
+        with ProcessPoolExecutor(max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),)) as ex:
             futs = {ex.submit(_refine_level, p): i for i, p in enumerate(payloads)}
             for k, fut in enumerate(as_completed(futs)):
                 levels[futs[fut]] = fut.result()

@@ -45,7 +45,7 @@ from .studies import bands_figure, refine_profiles_figure
 
 # The old module's private helpers too, importable from here as before (``from ..plots import _mpl``); they are
 # the submodules' own objects, so patch them where they live.
-from .common import _MINUTES_BEYOND_S, _ZERO_C, _as_loaded, _figure, _mpl, _save, _time_label, _time_scale, _title  # noqa: F401
+from .common import _MINUTES_BEYOND_S, _ZERO_C, _as_loaded, _figure, _mpl, _save, _text, _time_label, _time_scale, _title  # noqa: F401
 from .ledger import _GROUPS, _palette, _species, _stack  # noqa: F401
 from .profiles import _PROFILE_PARTS, _draw_part, _probe_labels, _probe_marks, _profile_rows  # noqa: F401
 
@@ -88,8 +88,8 @@ def write_plots(result_dir, measured_csv=None) -> list:
         The files written.
     """
     _mpl()  # fail early and clearly without matplotlib
-    loaded = load_result(result_dir)
-    d = Path(result_dir)
+    loaded = _as_loaded(result_dir)  # a folder, or a LoadedResult (a run's folder before its COMPLETE marker)
+    d = Path(loaded.path)
     out = []
     if loaded.probes:
         out.append(plot_probes(loaded, d / "probes.png", measured_csv))

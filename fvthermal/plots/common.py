@@ -75,9 +75,14 @@ def _time_label(t: float) -> str:
     return f"t = {t:.4g} s"
 
 
+def _text(s) -> str:
+    """User text (a title, a probe name) drawn as written: a ``$`` is not mathtext (issue 20)."""
+    return str(s).replace("$", r"\$")
+
+
 def _title(loaded: LoadedResult, what: str) -> str:
     title = loaded.summary.get("title") if isinstance(loaded.summary, dict) else None
-    return f"{title}: {what}" if title else what
+    return f"{_text(title)}: {what}" if title else what
 
 
 def save_figure(fig, out_png) -> Path:

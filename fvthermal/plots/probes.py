@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .common import _ZERO_C, _as_loaded, _figure, _save, _time_scale, _title
+from .common import _ZERO_C, _as_loaded, _figure, _save, _text, _time_scale, _title
 from .measured import read_measured_csv
 
 __all__ = ["plot_probes", "probes_figure"]
@@ -27,9 +27,9 @@ def probes_figure(result, measured_csv=None):
         c = f"C{k % 10}"
         colours[name] = c
         T_C = np.asarray(T) - _ZERO_C
-        ax.plot(t[fin] / scale, T_C[fin], color=c, label=name, marker="." if fin.sum() < 30 else None)
+        ax.plot(t[fin] / scale, T_C[fin], color=c, label=_text(name), marker="." if fin.sum() < 30 else None)
         if not fin.all():
-            ax.axhline(T_C[~fin][-1], color=c, ls="--", lw=1.0, label=f"{name} (steady state)")
+            ax.axhline(T_C[~fin][-1], color=c, ls="--", lw=1.0, label=f"{_text(name)} (steady state)")
     if measured_csv is not None:
         tm, meas = read_measured_csv(measured_csv)
         k = len(colours)
@@ -39,7 +39,7 @@ def probes_figure(result, measured_csv=None):
                 k += 1
             ok = ~np.isnan(T_C)
             ax.plot(tm[ok] / scale, T_C[ok], ls="none", marker="o", ms=4, mfc="none", color=colours[name],
-                    label=f"{name} measured")
+                    label=f"{_text(name)} measured")
     ax.set_xlabel(xlabel)
     ax.set_ylabel("temperature [°C]")
     ax.set_title(_title(loaded, "probe temperatures"))

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ..results import LoadedResult
-from .common import _ZERO_C, _as_loaded, _figure, _save, _time_label, _title
+from .common import _ZERO_C, _as_loaded, _figure, _save, _text, _time_label, _title
 
 __all__ = ["plot_profiles", "profiles_figure"]
 
@@ -64,7 +64,7 @@ def _probe_labels(ax, marks) -> None:
         level = level + 1 if last_x is not None and (x_mm - last_x) / span < 0.08 else 0
         last_x = x_mm
         right = (x_mm - lo) / span > 0.8
-        ax.annotate(name, (x_mm, 1.0), xycoords=("data", "axes fraction"), xytext=(-3 if right else 3, -10 - 10 * (level % 3)),
+        ax.annotate(_text(name), (x_mm, 1.0), xycoords=("data", "axes fraction"), xytext=(-3 if right else 3, -10 - 10 * (level % 3)),
                     textcoords="offset points", fontsize="x-small", color="0.25", ha="right" if right else "left",
                     va="top", annotation_clip=True)
 
