@@ -159,11 +159,8 @@ def solve_linear_esdirk(system, t_span, T0, dt, t_eval=None, *, error_tol_K=None
     invC = 1.0 / C
     Z = np.empty((ns_, system.n))
     Fs = np.empty((ns_, system.n))
-    while t < t1 - 1e-12 * max(1.0, abs(t1)):
-        hq = dt * 2.0 ** (np.floor(4.0 * np.log2(h / dt) + 1e-9) / 4.0) if adaptive else h
-        hq = min(hq, t1 - t)
-        if t1 - (t + hq) < 1e-9 * hq:
-            hq = t1 - t
+    def stages(hq, Z, Fs, output=False):
+        """The six stages of a step of length hq from (t, T, F) into Z, Fs (factors cached by step length)."""
         lin = lus.pop(hq, None)
         if lin is None:
             lin = LinearSolver()
@@ -171,6 +168,8 @@ def solve_linear_esdirk(system, t_span, T0, dt, t_eval=None, *, error_tol_K=None
             Ad[system._j_diagpos] += C
             lin.factor_pattern(system, Ad)
             stats.factorizations += 1
+            if output:
+                stats.extra["output_factorizations"] = stats.extra.get("output_factorizations", 0) + 1
             while len(lus) >= _lu_cache:
                 lus.pop(next(iter(lus)))
         lus[hq] = lin
@@ -183,6 +182,26 @@ def solve_linear_esdirk(system, t_span, T0, dt, t_eval=None, *, error_tol_K=None
             Z[i] = lin.solve(expl + (ghr if const_b else gh * r_of(t + c[i] * hq)))
             Fs[i] = (C * Z[i] - expl) * (1.0 / gh)
         stats.newton_iterations += ns_ - 1
+
+    Zs, Fss = np.empty_like(Z), np.empty_like(Fs)
+    assert abs(c[1] - 0.5) < 1e-15  # the second stage sits at the step's midpoint (c_2 = 2 gamma)
+
+    def hermite_ok(h, T0_, D0, T1_, D1, Zmid, err_ratio):
+        """Whether the cubic Hermite interpolant is trusted inside this step: at the midpoint it agrees with the
+        second stage (an independent second-order value there) to the step's error tolerance, or, with a fixed step,
+        to 1e-3 of the step's change. Where fast modes decay within the step the interpolant's end slopes are far
+        off and it fails this by orders of magnitude."""
+        mid = 0.5 * (T0_ + T1_) + 0.125 * h * (D0 - D1)
+        dev = float(np.max(np.abs(mid - Zmid)))
+        if error_tol_K is not None:
+            return dev <= error_tol_K
+        return dev <= 1e-3 * max(float(np.max(np.abs(T1_ - T0_))), 1e-12)
+    while t < t1 - 1e-12 * max(1.0, abs(t1)):
+        hq = dt * 2.0 ** (np.floor(4.0 * np.log2(h / dt) + 1e-9) / 4.0) if adaptive else h
+        hq = min(hq, t1 - t)
+        if t1 - (t + hq) < 1e-9 * hq:
+            hq = t1 - t
+        stages(hq, Z, Fs)
         Tn = Z[-1]
         if not np.all(np.isfinite(Tn)):
             raise SolverError(f"esdirk4: non-finite temperatures at t = {t + hq:.6g} s (dt = {hq:.3g} s)")
@@ -201,6 +220,17 @@ def solve_linear_esdirk(system, t_span, T0, dt, t_eval=None, *, error_tol_K=None
             L = L + hq * sum(b[i] * ledger(Z[i], t + c[i] * hq) for i in range(ns_) if b[i] != 0.0)
         Fn = Fs[-1].copy()
         tn = t + hq
+        inside = rec.interior(t, tn)
+        if inside and hermite_ok(hq, T, F * invC, Tn, Fn * invC, Z[1], err_ratio):
+            inside = []  # the cubic Hermite interpolant of the recorder serves (push_step below)
+        for ts in inside:
+            # an output time inside the step where the interpolant is not trusted: a step of the method from t to it,
+            # fourth order as the step ends are (a cubic Hermite interpolant overshoots by orders of magnitude where
+            # fast modes decay within the step)
+            stages(ts - t, Zs, Fss, output=True)
+            Qs = system.path_rates(coefs, system.extended(ts, Zs[-1])) if save_heat_rates else None
+            rec.store_exact(Zs[-1].copy(), M, Qs, coefs.source)
+            stats.extra["output_steps"] = stats.extra.get("output_steps", 0) + 1
         Qn = system.path_rates(coefs, system.extended(tn, Tn)) if save_heat_rates else None
         rec.push_step(t, T, F * invC, tn, Tn, Fn * invC, M, Qn, coefs.source)
         T, F, t = Tn.copy(), Fn, tn

@@ -9,30 +9,13 @@ import numpy as np
 import scipy.sparse as sps
 
 from .compiled import CompiledNetwork
-from .errors import SolverError, StabilityError
+from .errors import SolverError
 from .explicit_kernel import _explicit_kernel_loop
+from .stability import explicit_stable_step, refuse_step
 from .solution import Solution, SolverStats
 from .stepping import _Progress, _Recorder, _as_system, _check_finite, _default_t_eval, _initial, _make_solution
 
 __all__ = ["solve_explicit", "explicit_stable_step"]
-
-
-def explicit_stable_step(system: CompiledNetwork, t: float, T, M=None) -> tuple:
-    """The explicit-Euler stability limit ``min_i M_i c_i / |J_ii|`` [s] and the volume that sets it.
-
-    For a network of linear paths this is the classic diagonal bound
-    (C / sum G); with temperature-dependent coefficients it is evaluated at
-    the state given.
-    """
-    M = system.M0 if M is None else M
-    coefs = system.coefficients(t, T)
-    Tx = system.extended(t, T)
-    diag = system.jacobian_diagonal_sum(coefs, Tx)
-    cap = M * system.specific_heat(T)
-    with np.errstate(divide="ignore"):
-        lim = np.where((diag > 0) & ~system.junction, cap / np.where(diag > 0, diag, 1), np.inf)
-    i = int(np.argmin(lim))
-    return float(lim[i]), system.names[i]
 
 
 # ---------------------------------------------------------------- explicit Euler
@@ -92,10 +75,7 @@ def solve_explicit(
     if _affine_static(system):
         lim, who = explicit_stable_step(system, t0, T, M)
         if min(dt, t1 - t0) > lim:
-            raise StabilityError(
-                f"explicit step dt = {dt:.4g} s exceeds the stability limit {lim:.4g} s set by volume {who!r}; "
-                f"allowed: dt <= {lim:.4g} s (or use an implicit solver)"
-            )
+            refuse_step(system, t0, T, M, min(dt, t1 - t0))
         loop, path = _explicit_affine_loop, "affine"
     elif _path == "kernel" and check_stability_every == 1:
         loop, path = _explicit_kernel_loop, "kernel"
@@ -131,12 +111,7 @@ def solve_explicit(
             cap = M * system.specific_heat(T)
             over = h * diag - cap
             if np.any(over[not_junction] > 0):
-                i = int(np.argmax(np.where(not_junction, h * diag / np.where(cap > 0, cap, 1e-300), -np.inf)))
-                lim = float(cap[i] / diag[i])
-                raise StabilityError(
-                    f"explicit step dt = {h:.4g} s exceeds the stability limit {lim:.4g} s set by volume {system.names[i]!r} "
-                    f"at t = {t:.6g} s (step {n}); allowed: dt <= {lim:.4g} s (or use an implicit solver)"
-                )
+                refuse_step(system, t, T, M, h, n)
         E = E + h * dE
         if has_liq:
             M = M + h * system.mass_rate(coefs)

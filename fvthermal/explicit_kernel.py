@@ -15,7 +15,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sps
 
-from .errors import SolverError, StabilityError
+from .errors import SolverError
+from .stability import refuse_step
 from .stepping import _check_finite
 
 __all__: list = []
@@ -146,11 +147,7 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
             diag = absd / scale
             cap_x = M * system.specific_heat(T)
             if np.any(h * diag > cap_x):
-                i = int(np.argmax(h * diag / np.where(cap_x > 0, cap_x, 1e-300)))
-                lim = float(cap_x[i] / diag[i])
-                raise StabilityError(
-                    f"explicit step dt = {h:.4g} s exceeds the stability limit {lim:.4g} s set by volume {names[i]!r} "
-                    f"at t = {t:.6g} s (step {step}); allowed: dt <= {lim:.4g} s (or use an implicit solver)")
+                refuse_step(system, t, T, M, h, step)  # the number quoted is explicit_stable_step's
         rM += r[:P.n_acc]
         np.divide(E, M, out=e)
         if quad:

@@ -187,6 +187,66 @@ def solve_implicit(
     static_net = _coef_fn is None and _coef_interval is None and transfer is None and system.all_static
     last_eval = None  # (coefs, boundary temperatures, dE, Q) of the last accepted state
     hold = 0  # accepted steps since the step last changed (error control: keep h for p + 1 steps, as scipy's BDF)
+
+    def _output_step(ts, step_coefs):
+        """The state at the output time ``ts`` inside the step that starts at ``t``: one step of the method from
+        the accepted state (its history, lagging and mass transfer as a regular step; averaged coefficients: the
+        step's own mean), off the trajectory. None if its Newton iteration fails (then the output is interpolated)."""
+        hs = ts - t
+        if method == "bdf2" and prev is not None:
+            ws = hs / h_prev
+            a_c, a_p, be = (1 + ws) ** 2 / (1 + 2 * ws), ws * ws / (1 + 2 * ws), (1 + ws) / (1 + 2 * ws)
+            hE, hM = a_c * cur.E - a_p * prev.E, a_c * cur.M - a_p * prev.M
+        else:
+            a_c, a_p, be = 1.0, 0.0, 1.0
+            hE, hM = cur.E, cur.M
+        bhs = be * hs
+        T_lag_s = T + (hs / h_prev) * (T - T_prev) if (method == "bdf2" and T_prev is not None) else T
+        if _coef_interval is not None or (static_net and step_coefs.static):
+            cs = step_coefs
+        else:
+            cs = coef_fn(ts, T_lag_s)
+        if transfer is not None:
+            m_s = transfer(ts, T_lag_s)
+            md = (m_s - a_c * m_cur + a_p * m_prev) / bhs if (method == "bdf2" and prev is not None) else (m_s - m_cur) / bhs
+            cs = system.with_mdot(cs, md, where=transfer_where)
+        Ms = M if (fixed_mass or not has_liquid) else hM + bhs * system.mass_rate(cs)
+        if has_liquid and np.any(Ms[system.liquid] <= 0):
+            return None
+        bTs = system.boundary_T(ts)
+        Ts = T.copy()
+        ls = LinearSolver()
+        last = None
+        refac = True
+        for it_s in range(max_newton):
+            Txs = np.concatenate([Ts, bTs]) if system.nb else Ts
+            if coefficients == "newton" and it_s > 0:
+                cs = coef_fn(ts, Ts)
+            dEs, Qs = system.energy_rate(cs, Txs)
+            Fs = Ms * (system.c0 * (Ts - system.Tr) + 0.5 * system.c1 * (Ts - system.Tr) ** 2) - hE - bhs * dEs
+            if refac:
+                Ad = -bhs * system.jacobian_data(cs, Txs)
+                Ad[system._j_diagpos] += Ms * system.specific_heat(Ts)
+                ls.factor_pattern(system, Ad)
+                nfact[0] += 1
+                stats.extra["output_factorizations"] = stats.extra.get("output_factorizations", 0) + 1
+            d = -ls.solve(Fs)
+            nrm = float(np.max(np.abs(d))) if len(d) else 0.0
+            refac = last is not None and nrm > 0.1 * last
+            last = nrm
+            Ts = Ts + d
+            stats.newton_iterations += 1
+            if not np.all(np.isfinite(Ts)):
+                return None
+            if nrm <= newton_tol or (linear and it_s == 0 and coefficients == "lagged"):
+                Txs = np.concatenate([Ts, bTs]) if system.nb else Ts
+                if coefficients == "newton":
+                    cs = coef_fn(ts, Ts)
+                Qs = system.energy_rate(cs, Txs)[1]
+                stats.extra["output_steps"] = stats.extra.get("output_steps", 0) + 1
+                return Ts, Ms, Qs, cs.source
+        return None
+
     while t < t1 - 1e-12 * max(1.0, abs(t1)):
         if ladder is not None and h > 0:
             h = ladder * 2.0 ** (np.floor(4.0 * np.log2(h / ladder) + 1e-9) / 4.0)
@@ -313,6 +373,12 @@ def solve_implicit(
                     stats.rejected += 1
                     h = max(h * max(0.2, 0.9 * err_ratio ** (-1.0 / need)), dt_min)
                     continue
+        for ts in rec.interior(t, tn):
+            # an output time inside the step: a step of the same method from t to it (not an interpolation,
+            # which is off by far more than the method's error where the solution bends within a step)
+            out = _output_step(ts, coefs)
+            if out is not None:
+                rec.store_exact(*out)
         Lr = _ledger_rates(system, coefs, Q, Tk)
         new = _Hist(system.energy(Mn, Tk), Mn.copy(), histL + bh * Lr)
         prev, cur = cur, new
@@ -375,8 +441,8 @@ def solve_steady(
     """Steady state ``dE/dt(t, T) = 0`` by sparse Newton with coefficients re-evaluated each iteration.
 
     Each Newton step is globalised by a backtracking line search on the
-    residual (full step first): a linear network converges in one step, the
-    second iteration only confirms it; a nonlinear one (radiation, coefficients
+    residual (full step first): a linear network with static coefficients is
+    solved by its one full step (returned after one iteration); a nonlinear one (radiation, coefficients
     that depend on T) takes full steps once close. Returns ``(T, info)`` with
     ``info = {"iterations", "residual_W", "factorizations", "backtracks"}``.
     A network without a boundary has no steady state and is refused. Raises
@@ -388,6 +454,7 @@ def solve_steady(
         raise SolverError(f"steady state: network {system.title!r} has no boundary (an adiabatic system); it has no steady "
                           "state under a net input and its Jacobian is singular: integrate it in time instead")
     coef_fn = _coef_fn or system.coefficients
+    exact_linear = _coef_fn is None and system.linear_in_T and system.all_static
     T = _initial(system, 293.15 if T_guess is None else T_guess)
     bT = system.boundary_T(t)
     lin = LinearSolver()
@@ -430,7 +497,9 @@ def solve_steady(
                     break  # accept the tiny step: the iteration count limit decides
                 raise SolverError("steady state: Newton left the physical range (T <= 0 K) and the line search could not recover")
         T, coefs, Tx, dE = Tn, c_n, Tx_n, dE_n
-        if big * lam <= tol:
+        # a linear network with coefficients that depend on neither T nor t: the full Newton step solves the linear
+        # system exactly (to the round-off of one LU solve); no confirming iteration is needed
+        if big * lam <= tol or (exact_linear and lam == 1.0):
             return T, {"iterations": it, "residual_W": float(np.max(np.abs(dE))), "factorizations": lin.factorizations,
                        "backtracks": backtracks}
     raise SolverError(f"steady state: Newton did not converge in {max_iter} iterations (last correction {big:.3g} K)")

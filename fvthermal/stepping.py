@@ -56,6 +56,23 @@ class _Recorder:
             self._store(self.prev, cur, w)
         self.prev = (t, T.copy(), M.copy(), None if Q is None else Q.copy(), S.copy())
 
+    def interior(self, t0, t1):
+        """The output times not yet recorded that fall strictly inside the step (t0, t1): those a step's end
+        points cannot give by interpolation to the method's order; the stepper computes them by a step of its own
+        method from t0 (:meth:`store_exact`)."""
+        out = []
+        k = self.k
+        tol = 1e-9 * max(1.0, abs(t1))
+        while k < len(self.t_eval) and self.t_eval[k] < t1 - tol:
+            if self.t_eval[k] > t0:
+                out.append(float(self.t_eval[k]))
+            k += 1
+        return out
+
+    def store_exact(self, T, M, Q, S):
+        """Record the next output time's state as computed there (not interpolated)."""
+        self._store((None, T, M, Q, S), (None, T, M, Q, S), 1.0)
+
     def _store(self, p, c, w):
         k = self.k
         self.T[k] = (1 - w) * p[1] + w * c[1]

@@ -109,6 +109,8 @@ def summary_text(result) -> str:
     lines.append(energy_line(s["energy"]))
     sv = s["solver"]
     lines.append(f"Solver: {sv['name']}, {sv['steps']} steps, {sv['wall_s']:.2f} s wall")
+    for note in s.get("notices") or ():
+        lines.append(f"Notice: {note}")
     est = s.get("averaging_error_K")
     if est:
         where = f" in volume {est['max_volume']}" if est.get("max_volume") else ""

@@ -142,6 +142,15 @@ def periodic_options(cfg, period: float) -> dict:
                 ripple=bool(cfg.get("solver.ripple_correction")), mean_start=bool(cfg.get("solver.mean_start")))
 
 
+def _fastest_period(excitation) -> float | None:
+    """The period [s] of the excitation's fastest sine (a periodic test), else its period, else None."""
+    w = getattr(excitation, "_w", None)
+    A = getattr(excitation, "_A", None)
+    if w is not None and A is not None and np.any((w > 0) & (A > 0)):
+        return float(2.0 * np.pi / np.max(w[(w > 0) & (A > 0)]))
+    return getattr(excitation, "period", None)
+
+
 def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None = None, duration: float | None = None,
               output_interval: float | None = None, progress=None, error_estimate: bool = False) -> DamperResult:
     """Run the model's test with ``solver`` (default: the configuration's) and read its probes."""
@@ -171,6 +180,16 @@ def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None
         raise ConfigError(f"solver {solver!r} needs a periodic excitation; this one is not: use 'implicit' or 'explicit'")
     samples = int(cfg.get("solver.samples_per_period"))
     cfg_dt = cfg.get("solver.dt_s")
+    wave = _fastest_period(model.excitation)
+    if solver in ("explicit", "implicit") and wave:
+        h = float(dt or cfg_dt or 0.01)
+        if wave / h < 10.0 * (1.0 - 1e-9):
+            # a resolved step samples the stroke at a few fixed phases: the dissipation it integrates is off by
+            # an aliasing error (reference damper: dt 0.05 s, 1.97 K; dt 0.01 s, 0.007 K), said, not hidden
+            extra.setdefault("notices", []).append(
+                f"the step dt = {h:.4g} s samples the excitation (fastest period {wave:.4g} s) at {wave / h:.3g} points "
+                f"per period, fewer than 10: the stroke's heat is aliased; use dt <= {wave / 10:.4g} s or an "
+                f"averaged solver ('periodic', 'windowed')")
     if solver == "explicit":
         sol = sv.solve_explicit(system, (0.0, dur), T0, dt or cfg_dt or 0.01, t_eval, progress=progress,
                                 save_heat_rates=system.n_exchange * len(t_eval) < 2e7)

@@ -85,7 +85,9 @@ def test_error_control_on_fine_rod_and_ledger():
         sol = fv.solve_implicit(net, (0.0, 3000.0), 293.15, 1.0, t_eval, method="esdirk4", error_tol_K=tol)
         errs.append(np.max(np.abs(sol.T - tight.T)))
         assert sol.ledger.residual < 1e-10
-        assert sol.stats.factorizations < sol.stats.steps  # the factors are reused while the step is kept
+        # the factors are reused while the step is kept (the output times inside steps, each a step of its own
+        # from the step's start, factorise apart: counted in output_factorizations)
+        assert sol.stats.factorizations - sol.stats.extra.get("output_factorizations", 0) < sol.stats.steps
     assert errs[1] < errs[0] < 0.05
     # the same network by BDF2 at a tight tolerance agrees
     b = fv.solve_implicit(net, (0.0, 3000.0), 293.15, 0.1, t_eval, method="bdf2", error_tol_K=1e-6)

@@ -40,7 +40,7 @@ def test_jacobian_diagonal_is_the_diagonal_of_the_jacobian():
     np.testing.assert_allclose(s.jacobian_diagonal_sum(coefs, Tx), np.abs(s.jacobian(coefs, Tx).diagonal()), rtol=1e-13)
 
 
-# ---------------------------------------------------------------- solve_steady: 1-2 Newton iterations on a linear network
+# ---------------------------------------------------------------- solve_steady: one Newton iteration on a linear network
 def rod(n=50, G=3.0, C=1.0):
     net = fv.Network("rod")
     for i in range(n):
@@ -53,12 +53,13 @@ def rod(n=50, G=3.0, C=1.0):
     return net
 
 
-def test_steady_newton_converges_in_two_iterations_on_a_linear_network():
+def test_steady_newton_converges_in_one_iteration_on_a_linear_network():
     n, G, Q = 50, 3.0, 100.0
     T, info = fv.solve_steady(rod(n, G), 293.15)  # the answer is ~1960 K away from the guess at the tip
     exact = 300.0 + Q / G * np.arange(1, n + 1)  # every link carries Q
     np.testing.assert_allclose(T, exact, rtol=1e-12)
-    assert info["iterations"] <= 2 and info["backtracks"] == 0
+    assert info["iterations"] == 1 and info["backtracks"] == 0 and info["factorizations"] == 1
+    assert info["residual_W"] < 1e-9 * Q
 
 
 def test_steady_newton_with_radiation_still_converges():
