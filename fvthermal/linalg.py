@@ -1,6 +1,17 @@
-"""Sparse, banded and tridiagonal LU with reuse for the implicit solvers (:class:`LinearSolver`)."""
+"""Sparse, banded, bordered-banded and tridiagonal LU with reuse for the implicit solvers (:class:`LinearSolver`).
+
+A refined damper's Jacobian is a chain (the rod's segments, numbered along it) plus a few volumes that touch
+hundreds of segments (the oil chambers, the rod core): banded after those few are set apart, so
+:class:`BorderedPlan` orders the rest by reverse Cuthill–McKee and solves by the Schur complement (block
+elimination; Golub & Van Loan, *Matrix Computations*, 4th ed., §4.3 and §3.2.10): with ``B`` the banded block,
+``E``/``F`` the couplings to the ``k`` border volumes and ``D`` their own block,
+``S = D - F B^-1 E`` (k x k), and ``A x = b`` is ``y = B^-1 b_1``, ``S x_2 = b_2 - F y``, ``x_1 = y - (B^-1 E) x_2``:
+one banded solve and O(k n) work per solve, instead of a general sparse LU whose fill the dense couplings make dear.
+"""
 
 from __future__ import annotations
+
+import weakref
 
 import numpy as np
 import scipy.sparse as sps
@@ -10,7 +21,90 @@ from scipy.linalg import lapack
 from .compiled import CompiledNetwork
 from .errors import SolverError
 
-__all__ = ["LinearSolver"]
+__all__ = ["LinearSolver", "BorderedPlan", "bordered_plan"]
+
+_PLANS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+class BorderedPlan:
+    """How a system's fixed Jacobian pattern splits into a banded block and a few dense border volumes.
+
+    ``border``: the volumes (at most ``max_border``) coupled to more than ``dense_degree`` others; ``rest``: the
+    other volumes in reverse Cuthill–McKee order, whose block has the bandwidth ``(kl, ku)``. The maps place each
+    pattern entry in LAPACK's band storage of ``B`` or in the dense ``E`` (n-k x k), ``F`` (k x n-k), ``D`` (k x k).
+    """
+
+    def __init__(self, indices, indptr, n, border, rest, min_band: int = 0):
+        self.n, self.k = n, len(border)
+        self.border, self.rest = border, rest
+        where = np.empty(n, np.int64)  # position of each volume in its block
+        where[rest] = np.arange(len(rest))
+        where[border] = np.arange(len(border))
+        isb = np.zeros(n, bool)
+        isb[border] = True
+        col = np.repeat(np.arange(n), np.diff(indptr))
+        row = indices
+        rb, cb = isb[row], isb[col]
+        m = len(rest)
+        selB = ~rb & ~cb
+        off = where[row[selB]] - where[col[selB]]
+        self.kl = max(min_band, int(max(0, off.max())) if len(off) else 0)
+        self.ku = max(min_band, int(max(0, -off.min())) if len(off) else 0)
+        self.m = m
+        self.iB = np.flatnonzero(selB)
+        self.fB = (self.kl + self.ku + off) * m + where[col[selB]]
+        self.iE = np.flatnonzero(~rb & cb)
+        self.fE = where[row[self.iE]] * self.k + where[col[self.iE]]
+        self.iF = np.flatnonzero(rb & ~cb)
+        self.fF = where[row[self.iF]] * m + where[col[self.iF]]
+        self.iD = np.flatnonzero(rb & cb)
+        self.fD = where[row[self.iD]] * self.k + where[col[self.iD]]
+
+
+def bordered_plan(system, dense_degree: int = 16, max_border: int = 16, max_band: int = 8):
+    """The :class:`BorderedPlan` of ``system`` (cached), or None when its pattern is not banded plus a few border
+    volumes: more than ``max_border`` volumes of more than ``dense_degree`` couplings, or a rest whose bandwidth
+    ``kl + ku`` exceeds ``max_band`` in reverse Cuthill–McKee order."""
+    try:
+        return _PLANS[system]
+    except (KeyError, TypeError):
+        pass
+    from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+    n = system.n
+    indices, indptr = system._pat_indices, system._pat_indptr
+    deg = np.diff(indptr)
+    border = np.flatnonzero(deg > dense_degree + 1)  # the diagonal is in the pattern
+    plan = None
+    if 0 < len(border) <= max_border and n - len(border) > 64:
+        rest = np.setdiff1d(np.arange(n), border)
+        # first choice: the rest tridiagonal in the volume order (the chains numbered along themselves), the few
+        # volumes coupled off the tridiagonal (a chain's ends, the small parts between chains) moved to the border
+        isb = np.zeros(n, bool)
+        isb[border] = True
+        col = np.repeat(np.arange(n), np.diff(indptr))
+        pos = np.cumsum(~isb) - 1  # position in the rest, in the volume order
+        inner = ~isb[indices] & ~isb[col]
+        far = inner & (np.abs(pos[indices] - pos[col]) > 1)
+        extra = np.unique(np.concatenate([indices[far], col[far]]))
+        if len(border) + len(extra) <= 2 * max_border:
+            border2 = np.union1d(border, extra)
+            cand = BorderedPlan(indices, indptr, n, border2, np.setdiff1d(np.arange(n), border2), min_band=1)
+            if cand.kl == 1 and cand.ku == 1:
+                plan = cand
+        if plan is None:  # else the rest banded in reverse Cuthill-McKee order
+            P = sps.csc_matrix((np.ones(len(indices)), indices, indptr), shape=(n, n))
+            sub = P[rest][:, rest]
+            sub = (sub + sub.T).tocsr()
+            rest = rest[reverse_cuthill_mckee(sub, symmetric_mode=True)]
+            cand = BorderedPlan(indices, indptr, n, border, rest)
+            if cand.kl + cand.ku <= max_band:
+                plan = cand
+    try:
+        _PLANS[system] = plan
+    except TypeError:
+        pass
+    return plan
 
 
 class LinearSolver:
@@ -28,9 +122,11 @@ class LinearSolver:
         self._dense = None
         self._band = None
         self._tri = None
+        self._border = None
 
     def factor(self, A: sps.csc_matrix):
         self.factorizations += 1
+        self._border = None
         if A.shape[0] <= 64:
             import scipy.linalg as sla
 
@@ -71,20 +167,89 @@ class LinearSolver:
                         raise SolverError(f"tridiagonal LU failed (info = {info}): the system matrix is singular")
                     self._tri = ("gt", dl2, d2, du2, du22, ipiv)
                 self._band = True
+                self._border = None
                 self._dense = None
                 self.lu = None
                 return
             lu, piv, info = lapack.dgbtrf(ab, kl, ku)
             if info != 0:
                 raise SolverError(f"banded LU failed (info = {info}): the system matrix is singular")
+            self._border = None
             self._band = (lu, piv, kl, ku)
             self._dense = None
             self.lu = None
             return
         self._band = None
+        plan = bordered_plan(system) if n > 64 else None
+        if plan is not None:
+            self._factor_bordered(plan, data)
+            return
+        self._border = None
         self.factor(sps.csc_matrix((data, system._pat_indices, system._pat_indptr), shape=(n, n)))
 
+    def _factor_bordered(self, plan: BorderedPlan, data: np.ndarray):
+        """Factorise by the Schur complement of the border (module docstring): B banded (LAPACK), S dense."""
+        self.factorizations += 1
+        m, k, kl, ku = plan.m, plan.k, plan.kl, plan.ku
+        ab = np.zeros((2 * kl + ku + 1, m))
+        ab.flat[plan.fB] = data[plan.iB]
+        E = np.zeros(m * k)
+        E[plan.fE] = data[plan.iE]
+        E = E.reshape(m, k)
+        F = np.zeros(k * m)
+        F[plan.fF] = data[plan.iF]
+        F = sps.csr_matrix(F.reshape(k, m))
+        D = np.zeros(k * k)
+        D[plan.fD] = data[plan.iD]
+        D = D.reshape(k, k)
+        if kl == 1 and ku == 1:
+            # a tridiagonal rest: LAPACK's tridiagonal LU (gttrf), LDL^T (pttrf) when symmetric positive definite
+            du, d, dl = ab[1, 1:], ab[2], ab[3, :-1]
+            Bf = None
+            if np.array_equal(du, dl):
+                dd, ee, info = lapack.dpttrf(d, dl)
+                if info == 0:
+                    Bf = ("pt", dd, ee)
+            if Bf is None:
+                dl2, d2, du2, du22, ipiv, info = lapack.dgttrf(dl, d, du)
+                if info != 0:
+                    raise SolverError(f"tridiagonal LU failed (info = {info}): the system matrix is singular")
+                Bf = ("gt", dl2, d2, du2, du22, ipiv)
+        else:
+            lu, piv, info = lapack.dgbtrf(ab, kl, ku)
+            if info != 0:
+                raise SolverError(f"banded LU failed (info = {info}): the system matrix is singular")
+            Bf = ("gb", lu, piv)
+        self._border = (plan, Bf, None, None, None, None)
+        W = self._solve_B(E)  # B^-1 E, k right-hand sides at once
+        S = D - F @ W
+        Slu, Spiv, info = lapack.dgetrf(S)
+        if info != 0 or not np.all(np.isfinite(Slu)):
+            raise SolverError("bordered LU failed: the Schur complement is singular")
+        self._border = (plan, Bf, W, F, Slu, Spiv)
+        self._dense = None
+        self.lu = None
+
+    def _solve_B(self, b):
+        plan, Bf = self._border[0], self._border[1]
+        if Bf[0] == "pt":
+            return lapack.dpttrs(Bf[1], Bf[2], b)[0]
+        if Bf[0] == "gt":
+            return lapack.dgttrs(*Bf[1:], b)[0]
+        return lapack.dgbtrs(Bf[1], plan.kl, plan.ku, b, Bf[2])[0]
+
+    def _solve_bordered(self, b):
+        plan, Bf, W, F, Slu, Spiv = self._border
+        y = self._solve_B(b[plan.rest])
+        x2 = lapack.dgetrs(Slu, Spiv, b[plan.border] - F @ y)[0]
+        x = np.empty(plan.n)
+        x[plan.rest] = y - W @ x2
+        x[plan.border] = x2
+        return x
+
     def solve(self, b):
+        if getattr(self, "_border", None) is not None:
+            return self._solve_bordered(b)
         if getattr(self, "_band", None) is not None:
             tri = self._tri
             if tri is not None:
@@ -102,4 +267,5 @@ class LinearSolver:
 
     @property
     def ready(self):
-        return self.lu is not None or self._dense is not None or getattr(self, "_band", None) is not None
+        return (self.lu is not None or self._dense is not None or getattr(self, "_band", None) is not None
+                or getattr(self, "_border", None) is not None)

@@ -6,13 +6,21 @@ A result folder holds
 ``config.toml``           the resolved configuration (every default filled in)
 ``summary.json``          the run's summary (as ``fvthermal run --json``) plus ``"version"``
 ``solution.npz``          the full :class:`~fvthermal.solution.Solution`, binary, bit-exact
-``history.csv``           ``time_s,<volume>_K,...``: every volume's temperature [K]
+``history.csv``           ``time_s,<volume>_K,...``: every volume's temperature [K] (see below)
 ``probes.csv``            ``time_s,<probe>_K,...,<probe>_C,...`` (if the run has probes)
 ``profiles.json``         axial profiles: ``{part: {"z_m": [...], "names": [...], "extent_m": ...}}`` (if given)
 ``ledger.json``           the energy ledger [J]
 ``solver.json``           the solver statistics
 ``COMPLETE``              written last: the folder is complete (JSON: format, version, files)
 ========================  ================================================================
+
+What people read is always written: the probes, the temperatures of every volume at the output times (the
+profiles, in ``solution.npz``), the final state (``summary.json``), the ledger. The full history, the text
+``history.csv`` and the path heat rates ``Q`` in ``solution.npz``, is written when asked for
+(``full_history=True``, ``fvthermal run --full-history``) or when it is small (by default, at most
+:data:`HISTORY_AUTO_VALUES` temperatures, ~40 MB of text: every network of a few thousand volumes); a refined run
+(10^5 volumes: 186 MB of text, 12 s to write) leaves it out unless asked, and says so in ``COMPLETE``
+(``"history": "omitted"``) and in ``summary.json`` (``"history"``).
 
 Temperatures are kelvin everywhere except the ``_C`` columns of ``probes.csv``.
 Numbers in the CSV files are written with the shortest representation that
@@ -61,7 +69,10 @@ from .solution import EnergyLedger, Solution, SolverStats
 
 __all__ = [
     "FORMAT",
+    "HISTORY_AUTO_VALUES",
     "IncompleteResultError",
+    "history_note",
+    "history_written",
     "LoadedResult",
     "ResultExistsError",
     "check_output_dir",
@@ -75,6 +86,8 @@ __all__ = [
 
 #: Version of the result folder's layout (recorded in ``COMPLETE``).
 FORMAT = 1
+#: Without ``full_history``, the full history is written when it holds at most this many temperatures.
+HISTORY_AUTO_VALUES = 2_000_000
 _MARKER = "COMPLETE"
 
 
@@ -303,7 +316,7 @@ def _stats_dict(stats: SolverStats) -> dict:
     return dataclasses.asdict(stats)
 
 
-def _write_npz(d: Path, solution: Solution) -> str:
+def _write_npz(d: Path, solution: Solution, full_history: bool = True) -> str:
     arrays = {
         "t": np.asarray(solution.t, dtype=float),
         "T": np.asarray(solution.T, dtype=float),
@@ -317,7 +330,7 @@ def _write_npz(d: Path, solution: Solution) -> str:
         "meta": np.array(json.dumps(jsonable(solution.meta), allow_nan=False)),
         "format": np.array(FORMAT),
     }
-    if solution.Q is not None:
+    if solution.Q is not None and full_history:
         arrays["Q"] = np.asarray(solution.Q, dtype=float)
     if solution.source_Q is not None:
         arrays["source_Q"] = np.asarray(solution.source_Q, dtype=float)
@@ -372,10 +385,10 @@ def _write_solver(d: Path, solution: Solution) -> str:
     return "solver.json"
 
 
-def _write_marker(d: Path, files: list) -> str:
+def _write_marker(d: Path, files: list, history: str = "written") -> str:
     from . import __version__
 
-    _write_text(d / _MARKER, _json_text({"format": FORMAT, "version": __version__, "files": files}))
+    _write_text(d / _MARKER, _json_text({"format": FORMAT, "version": __version__, "files": files, "history": history}))
     return _MARKER
 
 
@@ -390,8 +403,24 @@ def _rename(src: Path, dst: Path) -> None:
     os.rename(src, dst)
 
 
+def history_written(solution: Solution, full_history: bool | None) -> bool:
+    """Whether the full history goes into the folder: asked for (True/False), or by default when it is small."""
+    if full_history is not None:
+        return bool(full_history)
+    return np.asarray(solution.T).size <= HISTORY_AUTO_VALUES
+
+
+def history_note(solution: Solution, full_history: bool | None) -> str:
+    """``"written"``, or the line that says what was left out and how to get it."""
+    if history_written(solution, full_history):
+        return "written"
+    nt, n = np.asarray(solution.T).shape
+    return (f"omitted: history.csv and the path heat rates ({n} volumes x {nt} output times); the temperatures at the "
+            f"output times are in solution.npz; --full-history (full_history=True) writes them")
+
+
 def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved: dict, probes: dict | None = None,
-                 profiles: dict | None = None, force: bool = False) -> Path:
+                 profiles: dict | None = None, force: bool = False, full_history: bool | None = None) -> Path:
     """Write a result folder atomically (see the module's docstring for its files).
 
     Parameters
@@ -410,6 +439,9 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
         ``{part: {"z_m": [...], "names": [...], ...}}`` (see :func:`damper_profiles`).
     force : bool, optional
         Replace an existing result folder (only once the new one is complete).
+    full_history : bool, optional
+        Write ``history.csv`` and the path heat rates (True), or not (False); default (None): when the history
+        holds at most :data:`HISTORY_AUTO_VALUES` temperatures (module docstring).
 
     Returns
     -------
@@ -427,21 +459,24 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
     _check_solution(solution, probes)
     parent = out.parent
     parent.mkdir(parents=True, exist_ok=True)
+    full = history_written(solution, full_history)
+    note = history_note(solution, full_history)
     tmp = _temp_sibling(out)
     try:
         files = [
             _write_config(tmp, config_resolved),
-            _write_summary(tmp, summary),
-            _write_npz(tmp, solution),
-            _write_history_csv(tmp, solution),
+            _write_summary(tmp, summary if full else {**summary, "history": note}),
+            _write_npz(tmp, solution, full),
         ]
+        if full:
+            files.append(_write_history_csv(tmp, solution))
         if probes:
             files.append(_write_probes_csv(tmp, solution, probes))
         if profiles:
             files.append(_write_profiles(tmp, profiles))
         files.append(_write_ledger(tmp, solution))
         files.append(_write_solver(tmp, solution))
-        _write_marker(tmp, files)
+        _write_marker(tmp, files, "written" if full else "omitted")
         _install(tmp, out, force)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -606,13 +641,14 @@ def damper_profiles(model) -> dict:
     return out
 
 
-def write_damper_result(out_dir, result, *, force: bool = False) -> Path:
+def write_damper_result(out_dir, result, *, force: bool = False, full_history: bool | None = None) -> Path:
     """:func:`write_result` for a :class:`~fvthermal.damper.run.DamperResult`.
 
     Writes its solution, ``summary()``, the model's resolved configuration, the
-    probe histories and :func:`damper_profiles`.
+    probe histories and :func:`damper_profiles`; the full history as ``full_history`` says (:func:`write_result`).
     """
     check_output_dir(out_dir, force)
     model = result.model
     return write_result(out_dir, solution=result.solution, summary=result.summary(), config_resolved=model.config.resolved(),
-                        probes=dict(result.probe_history_K) or None, profiles=damper_profiles(model), force=force)
+                        probes=dict(result.probe_history_K) or None, profiles=damper_profiles(model), force=force,
+                        full_history=full_history)

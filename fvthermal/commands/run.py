@@ -42,6 +42,9 @@ def add_arguments(parser) -> None:
                         help="with --plot: measured probe temperatures to overlay. Header time_s [s], then <probe> "
                              "or <probe>_C columns in °C, <probe>_K in kelvin; empty cell = not measured; # = comment")
     parser.add_argument("--vtk", action="store_true", help="write a ParaView time series (paraview/damper.pvd and VTU files)")
+    parser.add_argument("--full-history", action="store_true",
+                        help="write the full history (history.csv, the path heat rates) even for a large network "
+                             "(default: only when it holds at most 2e6 temperatures)")
     parser.add_argument("--error-estimate", action="store_true",
                         help="periodic solver only: measure the averaging error against a resolved run of two periods "
                              "(per probe and the volume of the largest error)")
@@ -145,7 +148,8 @@ def run(args) -> int:
     model = build_model(cfg)
     res = run_model(model, args.solver, dt=args.dt, duration=args.duration, progress=progress(args),
                     error_estimate=args.error_estimate)
-    path = results.write_damper_result(out, res, force=args.force)
+    full = True if getattr(args, "full_history", False) else None
+    path = results.write_damper_result(out, res, force=args.force, full_history=full)
     extra_files = []
     if args.plot:
         from .. import plots
@@ -158,6 +162,8 @@ def run(args) -> int:
     if args.json:
         s = res.summary()
         s["out"] = str(path)
+        if not results.history_written(res.solution, full):
+            s["history"] = results.history_note(res.solution, full)
         if extra_files:
             s["files"] = extra_files
         print(json.dumps(results.jsonable(s), indent=2))
@@ -167,6 +173,9 @@ def run(args) -> int:
         print(probe_table(res))
         print(summary_text(res))
         print(f"\nResults: {path}")
+        note = results.history_note(res.solution, full)
+        if note != "written":
+            print(f"  (history {note})")
         for f in extra_files:
             print(f"  {f}")
     return 0
