@@ -221,7 +221,7 @@ class LinearSolver:
                 raise SolverError(f"banded LU failed (info = {info}): the system matrix is singular")
             Bf = ("gb", lu, piv)
         self._border = (plan, Bf, None, None, None, None)
-        W = self._solve_B(E)  # B^-1 E, k right-hand sides at once
+        W = np.ascontiguousarray(self._solve_B(E))  # B^-1 E, k right-hand sides at once (row-major: W @ x2 per solve)
         S = D - F @ W
         Slu, Spiv, info = lapack.dgetrf(S)
         if info != 0 or not np.all(np.isfinite(Slu)):

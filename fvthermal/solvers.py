@@ -188,6 +188,11 @@ def solve_implicit(
     last_eval = None  # (coefs, boundary temperatures, dE, Q) of the last accepted state
     hold = 0  # accepted steps since the step last changed (error control: keep h for p + 1 steps, as scipy's BDF)
 
+    # output times inside a step: a step of the method to each (the plain stepper); the averaged solvers (their own
+    # coefficient hooks) interpolate linearly: their steps are bounded by max_dT and an extra step there would cost an
+    # averaging and a factorisation per output time (1e5 volumes: as much as the run itself)
+    exact_outputs = _coef_fn is None and _coef_interval is None and _transfer is None and _masses is None
+
     def _output_step(ts, step_coefs):
         """The state at the output time ``ts`` inside the step that starts at ``t``: one step of the method from
         the accepted state (its history, lagging and mass transfer as a regular step; averaged coefficients: the
@@ -373,7 +378,7 @@ def solve_implicit(
                     stats.rejected += 1
                     h = max(h * max(0.2, 0.9 * err_ratio ** (-1.0 / need)), dt_min)
                     continue
-        for ts in rec.interior(t, tn):
+        for ts in (rec.interior(t, tn) if exact_outputs else ()):
             # an output time inside the step: a step of the same method from t to it (not an interpolation,
             # which is off by far more than the method's error where the solution bends within a step)
             out = _output_step(ts, coefs)
