@@ -123,6 +123,30 @@ def render(doc: dict) -> str:
                          f"{mt['stepping_ratio_ivp_over_ours']:.2f} (excluding the averaging)")
             else:
                 L.append(f"    {sp.get('note', '')}")
+    fl = doc.get("floor")
+    if fl:
+        L.append("")
+        L.append("floor (issue 24), ratios in this process:")
+        ev = fl.get("explicit_vs_tuned") or {}
+        if ev:
+            L.append(f"  explicit Euler, {ev['n_volumes']} volumes: whole step {ev['whole_step_us']:.1f} us, tuned numpy loop "
+                     f"{ev['tuned_loop_us']:.2f} us: {ev['ratio']:.1f}x")
+        sp = fl.get("same_physics_17") or {}
+        if sp.get("ours"):
+            mt = sp.get("matched")
+            L.append(f"  same physics, averaged {sp['n_volumes']}-volume network: ours {sp['ours']['wall_s']:.3f} s, err "
+                     f"{sp['ours']['max_err_K']:.2e} K; " + (f"solve_ivp / ours = {mt['wall_ratio_ivp_over_ours']:.2f} at rtol "
+                                                            f"{mt['rtol']:.0e}" if mt else sp.get("note", "")))
+        for r in fl.get("end_to_end", []):
+            if "total_s" in r:
+                L.append(f"  end to end --rod {r['n_rod']}: {r['total_s']:.2f} s (build {r['build_s']:.2f}, solve {r['solve_s']:.2f}, "
+                         f"write {r['write_s']:.2f} s, {r['folder_MB']:.1f} MB, history {r['history']})")
+            else:
+                L.append(f"  end to end --rod {r['n_rod']}: SKIPPED: {r.get('skipped')}")
+        nb = fl.get("newton_vs_banded")
+        if nb:
+            L.append(f"  Newton iteration at {nb['n_volumes']} volumes ({nb['path']}, border {nb['border_volumes']}): "
+                     f"{nb['iteration_ratio']:.2f}x a tridiagonal solve (the solve alone {nb['solve_ratio']:.2f}x)")
     rs = doc.get("resolved_signal")
     if rs:
         L.append("")

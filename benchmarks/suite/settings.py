@@ -19,6 +19,7 @@ MODES = {
         signal_span=120.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
         chain_tols=(1e-2, 1e-3, 1e-4, 1e-5), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), synth_steps=20000,
         chain_tols_loose=(5e-2, 2e-2), road_drive_s=1200.0, road_ref_s=15.0, sweep_points=100, sweep_span=6000.0,
+        floor_explicit_steps=5000, floor_same_span=6000.0, floor_e2e_N=(10_000, 100_000),
         budgets=dict(reference=4800.0, explicit=2400.0, implicit=3000.0, bdf=1200.0, scaling_case=2400.0, same_physics=1200.0,
                      signal=600.0, chain=300.0, chain_pyrc=600.0),
     ),
@@ -33,6 +34,7 @@ MODES = {
         signal_span=30.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
         chain_tols=(1e-2, 1e-3, 1e-4), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6), synth_steps=5000,
         road_drive_s=60.0, road_ref_s=2.0, sweep_points=4, sweep_span=300.0,
+        floor_explicit_steps=2000, floor_same_span=1500.0, floor_e2e_N=(1000, 10_000),
         budgets=dict(reference=120.0, explicit=120.0, implicit=120.0, bdf=120.0, scaling_case=120.0, same_physics=120.0,
                      signal=60.0, chain=60.0, chain_pyrc=60.0),
     ),
@@ -45,6 +47,7 @@ MODES = {
         signal_span=1200.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
         chain_tols=(1e-2, 1e-3, 1e-4, 1e-5), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), synth_steps=20000,
         road_drive_s=1200.0, road_ref_s=30.0, sweep_points=100, sweep_span=6000.0,
+        floor_explicit_steps=5000, floor_same_span=6000.0, floor_e2e_N=(10_000, 100_000),
         budgets=dict(reference=4800.0, explicit=2400.0, implicit=3000.0, bdf=1200.0, scaling_case=2400.0, same_physics=1200.0,
                      signal=1200.0, chain=300.0, chain_pyrc=600.0),
     ),
@@ -58,6 +61,7 @@ MODES = {
         signal_span=4.0, signal_window=1.0, chain_N=50, chain_span=600.0,
         chain_tols=(1e-2,), chain_rtols=(1e-3, 1e-5), synth_steps=200,
         road_drive_s=5.0, road_ref_s=0.5, sweep_points=2, sweep_span=60.0,
+        floor_explicit_steps=200, floor_same_span=60.0, floor_e2e_N=(10, 100),
         budgets=dict(reference=None, explicit=None, implicit=None, bdf=None, scaling_case=None, same_physics=None,
                      signal=None, chain=None, chain_pyrc=None),
     ),
@@ -78,8 +82,13 @@ TARGETS = {
     "chain_ratio_min": 3.0,  # pyrc_chain: scipy BDF stepping wall / ours at matched accuracy
     "pyrc_ratio_min": 1000.0,  # pyrc_chain: PyRC wall (setup included) / ours at the same or better accuracy
     "explicit_engine_us_max": 25.0,  # explicit Euler, engine share per step, 17 volumes (synthetic signal)
+    # issue 24, section floor: ratios measured in this process
+    "explicit_vs_tuned_max": 8.0,  # the whole explicit damper step / a tuned 17-node numpy Euler loop
+    "averaged_ivp_over_ours_min": 2.0,  # scipy BDF / ours on the same averaged damper network, matched accuracy
+    "e2e_1e5_s_max": 10.0,  # fvthermal run --rod 100000 end to end (build, solve, write)
+    "newton_vs_banded_max": 3.0,  # one Newton iteration at 1e5 volumes / one tridiagonal solve
 }
 
 BDF_OPTS = dict(method="BDF", rtol=1e-6, atol=1e-4, max_step=0.02)  # run_model's "bdf", max_step resolves 10 Hz
 
-SECTIONS = ("baseline", "scaling", "resolved_signal", "pyrc_chain", "explicit_engine", "road", "sweep")
+SECTIONS = ("baseline", "scaling", "resolved_signal", "pyrc_chain", "explicit_engine", "floor", "road", "sweep")

@@ -76,6 +76,7 @@ def evaluate_targets(report: dict, mode_name: str) -> list:
         out.append({"target": "explicit Euler, 17 volumes: engine share <= 25 us/step", "value": ee["engine_us_per_step"],
                     "limit": TARGETS["explicit_engine_us_max"], "met": ee["engine_us_per_step"] <= TARGETS["explicit_engine_us_max"],
                     "binding": full})
+    out += floor_targets(report, full)
     tri = report.get("tridiagonal")
     for r in [r for r in rows if r["n_rod"] == nmax and r["solver"].startswith("periodic")]:
         if not tri:
@@ -92,4 +93,41 @@ def evaluate_targets(report: dict, mode_name: str) -> list:
                     "detail": f"{r['ns_per_volume_step']:.0f} ns per volume-step vs {tri['solve_banded_ns_per_unknown']:.1f} ns "
                               f"per unknown (solve_banded); excluding the averaging, "
                               f"{r['ns_per_volume_newton_iteration_excl_averaging']:.0f} ns per volume per Newton iteration"})
+    return out
+
+
+def floor_targets(report: dict, full: bool) -> list:
+    """Issue 24's targets from the ``floor`` section and the scaling section's same-physics comparison."""
+    out = []
+    fl = report.get("floor") or {}
+    ev = fl.get("explicit_vs_tuned")
+    if ev:
+        out.append({"target": "explicit Euler, 17 volumes: whole damper step / tuned 17-node numpy loop <= 8", "value": ev["ratio"],
+                    "limit": TARGETS["explicit_vs_tuned_max"], "met": ev["ratio"] <= TARGETS["explicit_vs_tuned_max"],
+                    "binding": full, "detail": f"{ev['whole_step_us']:.1f} us vs {ev['tuned_loop_us']:.2f} us per step"})
+    for sp in [fl.get("same_physics_17")] + list(report.get("same_physics") or []):
+        if not sp:
+            continue
+        mt = sp.get("matched")
+        v = mt["wall_ratio_ivp_over_ours"] if mt else None
+        out.append({"target": f"averaged damper network, {sp['n_volumes']} volumes: scipy BDF / ours at matched accuracy >= 2",
+                    "value": v, "limit": TARGETS["averaged_ivp_over_ours_min"],
+                    "met": v is not None and v >= TARGETS["averaged_ivp_over_ours_min"], "binding": full,
+                    "detail": (f"matched at rtol {mt['rtol']:g}; excluding the averaging {mt['stepping_ratio_ivp_over_ours']:.2f}"
+                               if mt else sp.get("note") or sp.get("skipped", ""))})
+    rows = [r for r in fl.get("end_to_end", []) if "total_s" in r]
+    big = next((r for r in rows if r["n_rod"] == 100_000), None)
+    if big:
+        ratio = fl.get("end_to_end_ratio", {}).get("ratio")
+        out.append({"target": "fvthermal run --rod 100000 end to end (build, solve, write) <= 10 s", "value": big["total_s"],
+                    "limit": TARGETS["e2e_1e5_s_max"], "met": big["total_s"] <= TARGETS["e2e_1e5_s_max"], "binding": full,
+                    "detail": f"build {big['build_s']:.2f} s, solve {big['solve_s']:.2f} s, write {big['write_s']:.2f} s "
+                              f"({big['folder_MB']:.0f} MB); " + (f"{ratio:.1f}x the 1e4 run" if ratio else "")})
+    nb = fl.get("newton_vs_banded")
+    if nb:
+        out.append({"target": f"one Newton iteration at {nb['n_volumes']} volumes / one tridiagonal solve <= 3",
+                    "value": nb["iteration_ratio"], "limit": TARGETS["newton_vs_banded_max"],
+                    "met": nb["iteration_ratio"] <= TARGETS["newton_vs_banded_max"], "binding": full and nb["n_volumes"] > 50_000,
+                    "detail": f"{nb['path']} solve alone {nb['solve_ratio']:.2f}x; energy rates {nb['energy_rate_s'] * 1e3:.2f} ms, "
+                              f"solve {nb['solve_s'] * 1e3:.2f} ms, tridiagonal {nb['tridiagonal_solve_s'] * 1e3:.2f} ms"})
     return out

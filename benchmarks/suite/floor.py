@@ -1,0 +1,147 @@
+"""Section floor (issue 24): the targets at the floor, each a ratio measured in this process.
+
+* ``explicit_vs_tuned``: the paper's explicit Euler, the whole damper step (correlations included) of the
+  17-volume reference damper, against a tuned numpy Euler loop of a 17-node linear network run beside it;
+* ``same_physics_17``: scipy's BDF against ours on the same averaged 17-volume network at matched accuracy (the
+  1e3-volume comparison is the scaling section's ``same_physics``);
+* ``end_to_end``: ``fvthermal run --rod N`` as the CLI runs it (build, solve with the default solver, write the
+  result folder with its default content), at each size of ``floor_e2e_N``; the ratio of the largest to the next;
+* ``newton_vs_banded``: at the largest size, one modified-Newton iteration (the residual, i.e. the energy rates,
+  and one solve with the stored factors: bordered-banded, fvthermal.linalg) and the solve alone, against one
+  tridiagonal LAPACK solve (``gttrs``) of the same size.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fvthermal import solvers as sv
+
+from .common import BudgetExceeded, _log, _model, time_budget
+from .scaling import same_physics
+
+__all__ = ["bench_floor", "tuned_euler_us"]
+
+
+def _best(f, repeats=7):
+    best = np.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        f()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def tuned_euler_us(steps: int, n: int = 17, seed: int = 0) -> float:
+    """µs per step of a tuned numpy explicit Euler loop on an n-node linear network (dense ``A``, preallocated)."""
+    rng = np.random.default_rng(seed)
+    G = rng.uniform(0.1, 1.0, (n, n))
+    G = np.triu(G, 1)
+    G = G + G.T
+    A = G - np.diag(G.sum(axis=1) + 0.5)
+    C = rng.uniform(50.0, 500.0, n)
+    A /= C[:, None]
+    b = rng.uniform(0.0, 10.0, n) / C
+    T = np.full(n, 300.0)
+    r = np.empty(n)
+    dt = 0.01
+
+    def loop():
+        for _ in range(steps):
+            np.dot(A, T, out=r)
+            np.add(r, b, out=r)
+            np.multiply(r, dt, out=r)
+            np.add(T, r, out=T)
+
+    return _best(loop, 3) / steps * 1e6
+
+
+def bench_floor(mode: dict, report: dict):
+    out = {}
+    budgets = mode["budgets"]
+    # 1. explicit Euler: the whole damper step against the tuned loop, measured side by side
+    model = _model()
+    system = model.compile()
+    steps = int(mode["floor_explicit_steps"])
+    _log(f"floor: explicit Euler, {steps} steps of the reference damper, and the tuned numpy loop")
+    tuned = tuned_euler_us(steps)
+    sv.solve_explicit(system, (0.0, 0.5), model.T_initial, 0.01, [0.0, 0.5], save_heat_rates=False)  # warm: kernel setup, caches
+    r = sv.solve_explicit(system, (0.0, steps * 0.01), model.T_initial, 0.01, [0.0, steps * 0.01], save_heat_rates=False)
+    whole = r.stats.wall_s / r.stats.steps * 1e6
+    tuned2 = tuned_euler_us(steps)
+    tuned = min(tuned, tuned2)
+    out["explicit_vs_tuned"] = {"n_volumes": system.n, "steps": steps, "whole_step_us": whole, "tuned_loop_us": tuned,
+                                "ratio": whole / tuned}
+    # 2. the same averaged 17-volume network: scipy BDF / ours at matched accuracy
+    span = float(mode["floor_same_span"])
+    out["same_physics_17"] = same_physics(model, system, span, mode["same_physics_rtols"], budgets["same_physics"])
+    # 3. end to end, as the CLI runs it
+    from fvthermal import results
+    from fvthermal.damper.run import run_model
+
+    rows = []
+    last = None
+    tmp = Path(tempfile.mkdtemp(prefix="fvthermal-bench-"))
+    try:
+        for N in mode["floor_e2e_N"]:
+            _log(f"floor: end to end, --rod {N} (build, solve, write)")
+            try:
+                with time_budget(budgets["scaling_case"], f"end-to-end run at --rod {N}"):
+                    t0 = time.perf_counter()
+                    m = _model(N)
+                    s = m.compile()
+                    t1 = time.perf_counter()
+                    res = run_model(m)
+                    t2 = time.perf_counter()
+                    folder = results.write_damper_result(tmp / f"rod{N}", res)
+                    t3 = time.perf_counter()
+            except BudgetExceeded as exc:
+                rows.append({"n_rod": N, "skipped": str(exc)})
+                break
+            size = sum(f.stat().st_size for f in folder.iterdir())
+            rows.append({"n_rod": N, "n_volumes": s.n, "build_s": t1 - t0, "solve_s": t2 - t1, "write_s": t3 - t2,
+                         "total_s": t3 - t0, "folder_MB": size / 1e6, "history": results.history_note(res.solution, None)[:7],
+                         "steps": int(res.solution.stats.steps), "factorizations": int(res.solution.stats.factorizations)})
+            shutil.rmtree(folder, ignore_errors=True)
+            last = (m, s)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    out["end_to_end"] = rows
+    done = [r for r in rows if "total_s" in r]
+    if len(done) >= 2:
+        out["end_to_end_ratio"] = {"n_rod": [done[-2]["n_rod"], done[-1]["n_rod"]], "ratio": done[-1]["total_s"] / done[-2]["total_s"]}
+    # 4. one Newton iteration at the largest size against one tridiagonal solve
+    if last is not None:
+        from scipy.linalg import lapack
+
+        from fvthermal.linalg import LinearSolver, bordered_plan
+
+        m, s = last
+        _log(f"floor: Newton iteration against a tridiagonal solve, {s.n} volumes")
+        T = np.full(s.n, float(m.T_initial) + 30.0)
+        coefs = s.coefficients_mean(np.linspace(0.0, float(m.excitation.period), 64, endpoint=False), T) \
+            if hasattr(s, "coefficients_mean") else s.coefficients(0.0, T)
+        Tx = s.extended(0.0, T)
+        h = 60.0
+        Ad = -h * s.jacobian_data(coefs, Tx)
+        Ad[s._j_diagpos] += s.M0 * s.specific_heat(T)
+        lin = LinearSolver()
+        t_fact = _best(lambda: lin.factor_pattern(s, Ad), 3)
+        b = np.random.default_rng(0).standard_normal(s.n)
+        t_solve = _best(lambda: lin.solve(b), 15)
+        t_rate = _best(lambda: s.energy_rate(coefs, Tx), 7)
+        d, e = np.full(s.n, 4.0), np.full(s.n - 1, -1.0)
+        f = lapack.dgttrf(e, d, e)
+        t_tri = _best(lambda: lapack.dgttrs(*f[:5], b), 15)
+        plan = bordered_plan(s)
+        out["newton_vs_banded"] = {
+            "n_volumes": s.n, "path": "bordered" if lin._border is not None else ("banded" if lin._band is not None else "splu"),
+            "border_volumes": None if plan is None else int(plan.k), "factor_s": t_fact, "solve_s": t_solve,
+            "energy_rate_s": t_rate, "tridiagonal_solve_s": t_tri, "solve_ratio": t_solve / t_tri,
+            "iteration_ratio": (t_solve + t_rate) / t_tri}
+    report["floor"] = out
