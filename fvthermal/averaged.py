@@ -21,7 +21,9 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["GroupMeans"]
+from .errors import SolverError
+
+__all__ = ["GroupMeans", "period_samples"]
 
 
 class _Field:
@@ -152,3 +154,12 @@ class GroupMeans:
         exchange = {"conduction": tuple(mean_of(f) for f in self.conduction),
                     "convection": mean_of(self.convection), "radiation": mean_of(self.radiation)}
         return exchange, mean_of(self.source), samples_of(self.V), samples_of(self.Vd), samples_of(self.mdot)
+
+
+def period_samples(period: float, samples: int, t_start: float = 0.0) -> np.ndarray:
+    """Midpoint sample times of one period ``[t_start, t_start + period)``."""
+    if not (period > 0 and np.isfinite(period)):
+        raise SolverError(f"periodic: period={period!r} s, allowed: finite > 0")
+    if int(samples) != samples or samples < 8:
+        raise SolverError(f"periodic: samples={samples!r}, allowed: integer >= 8")
+    return t_start + (np.arange(int(samples)) + 0.5) * (period / samples)

@@ -35,7 +35,7 @@ import numpy as np
 from .errors import SolverError
 from .linalg import LinearSolver
 from .solution import SolverStats
-from .stepping import _Progress, _Recorder, _check_finite, _default_t_eval, _initial, _make_solution
+from .stepping import _Progress, _Recorder, _check_finite, _default_t_eval, _initial, _ledger_rates, _make_solution
 
 __all__ = ["solve_linear_esdirk", "ESDIRK4", "linear_static_reason"]
 
@@ -134,8 +134,6 @@ def solve_linear_esdirk(system, t_span, T0, dt, t_eval=None, *, error_tol_K=None
     r_const = r_of(t0) if const_b else None
 
     def ledger(Tv, t):
-        from .solvers import _ledger_rates
-
         Txv = system.extended(t, Tv)
         return _ledger_rates(system, coefs, system.path_rates(coefs, Txv), Tv)
 

@@ -47,21 +47,14 @@ import time
 
 import numpy as np
 
+from .coefficient_sources import PeriodAveragedSource
 from .compiled import CompiledNetwork
 from .errors import SolverError
+from .averaged import period_samples  # noqa: F401  (re-exported)
 from .ripple import _fast_set, _sample_rates, initial_mean_offset, ripple_correction  # noqa: F401  (re-exported)
 from .solvers import LinearSolver, _as_system, _initial, solve_implicit, solve_steady
 
 __all__ = ["solve_periodic_averaged", "solve_periodic_steady", "averaging_error_estimate", "period_samples", "mean_masses", "ripple_correction"]
-
-
-def period_samples(period: float, samples: int, t_start: float = 0.0) -> np.ndarray:
-    """Midpoint sample times of one period ``[t_start, t_start + period)``."""
-    if not (period > 0 and np.isfinite(period)):
-        raise SolverError(f"periodic: period={period!r} s, allowed: finite > 0")
-    if int(samples) != samples or samples < 8:
-        raise SolverError(f"periodic: samples={samples!r}, allowed: integer >= 8")
-    return t_start + (np.arange(int(samples)) + 0.5) * (period / samples)
 
 
 def mean_masses(system: CompiledNetwork, ts: np.ndarray, period: float, T, mdot_samples=None) -> np.ndarray:
@@ -229,7 +222,7 @@ def solve_periodic_averaged(
     sol = solve_implicit(
         system, (t0, t1), T, dt or period, t_eval, method=method, coefficients="lagged", max_dT=max_dT,
         error_tol_K=error_tol_K, dt_max=dt_max or (t1 - t0) / 10, save_heat_rates=save_heat_rates, progress=progress,
-        name="periodic-averaged", _coef_fn=avg, _masses=Mbar,
+        name="periodic-averaged", source=PeriodAveragedSource(system, avg, Mbar),
     )
     sol.stats.wall_s = time.perf_counter() - wall0
     sol.stats.extra.update({"period_s": period, "samples": samples, "averagings": avg.evaluations, "ripple_correction": ripple,
@@ -251,7 +244,7 @@ def solve_periodic_steady(system, period: float, T_guess, *, samples: int = 1024
     wall0 = time.perf_counter()
     T_g = _initial(system, T_guess)
     avg = _Averager(system, ts, 0.0, period, mean_masses(system, ts, period, T_g), ripple)
-    T, info = solve_steady(system, T_g, tol=tol, max_iter=max_iter, _coef_fn=avg)
+    T, info = solve_steady(system, T_g, tol=tol, max_iter=max_iter, source=PeriodAveragedSource(system, avg))
     info["averagings"] = avg.evaluations
     info["wall_s"] = time.perf_counter() - wall0
     return T, info

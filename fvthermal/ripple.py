@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from .compiled import CompiledNetwork
+from .averaged import period_samples
 from .linalg import LinearSolver
 
 __all__ = ["ripple_correction", "initial_mean_offset"]
@@ -79,8 +80,6 @@ def initial_mean_offset(system: CompiledNetwork, period: float, samples: int, T0
     its mean less its value at its start. A gas gets none: it follows its compression within the period, its
     offset (kelvin, from the compression work) holds a negligible energy, and it would only add a transient.
     """
-    from .periodic import period_samples
-
     T0 = np.asarray(T0, dtype=float)
     M = system.M0 if M is None else M
     ts = period_samples(period, samples, t0)

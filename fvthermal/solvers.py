@@ -33,9 +33,10 @@ import scipy.sparse as sps
 
 from .errors import SolverError
 from .solution import Solution, SolverStats
-from .stepping import _Progress, _Recorder, _as_system, _check_finite, _default_t_eval, _initial, _make_solution  # noqa: F401
+from .stepping import _Progress, _Recorder, _as_system, _check_finite, _default_t_eval, _initial, _ledger_rates, _make_solution  # noqa: F401
 from .explicit import explicit_stable_step, solve_explicit  # noqa: F401  (re-exported)
 from .linalg import LinearSolver  # noqa: F401  (re-exported)
+from .coefficient_sources import CoefficientSource, LaggedSource
 
 __all__ = ["solve_explicit", "solve_implicit", "solve_steady", "solve_ivp_reference", "LinearSolver", "explicit_stable_step"]
 
@@ -46,14 +47,6 @@ class _Hist:
     E: np.ndarray
     M: np.ndarray
     L: np.ndarray  # cumulative ledger (sources+gas work, boundaries)
-
-
-def _ledger_rates(system, coefs, Q, T):
-    parts = [coefs.source]
-    if len(system.gas_idx):
-        parts.append(system.gas_work(coefs, T))
-    parts.append(system.boundary_rates(Q) if system.nb else np.zeros(0))
-    return np.concatenate(parts)
 
 
 def solve_implicit(
@@ -75,11 +68,7 @@ def solve_implicit(
     progress: Callable | None = None,
     name: str | None = None,
     reuse_lu: bool | None = None,
-    _coef_fn=None,
-    _masses=None,
-    _coef_interval=None,
-    _transfer=None,
-    _M_start=None,
+    source: CoefficientSource | None = None,
     _lu_cache: int = 6,
 ) -> Solution:
     """Backward Euler or variable-step BDF2 with sparse modified Newton.
@@ -117,8 +106,22 @@ def solve_implicit(
     Advection paths that carry ``transferred`` move exactly the mass the
     antiderivative gives over each step (BDF2: its BDF derivative), so the
     liquid masses equal ``M0 + D m(t)`` to round-off at any step (issue 11).
+
+    ``source`` supplies the coefficients (:mod:`fvthermal.coefficient_sources`): the network's own, lagged
+    (default, :class:`~fvthermal.coefficient_sources.LaggedSource`), or the period or window means of the
+    averaged solvers, with the masses and stream transfers they fix.
+
+    Output times inside a step are a step of the method from the step's start (off the trajectory), not an
+    interpolation, with the network's own coefficients; with an averaging source (whose steps are bounded by
+    ``max_dT``) they are interpolated linearly.
     """
     system = _as_system(system)
+    src = source if source is not None else LaggedSource(system)
+    _coef_fn = None if src.own else src.at
+    _coef_interval = src.mean if src.averaged else None
+    _masses = src.masses
+    _transfer = src.transfer
+    _M_start = src.start_masses
     if method not in ("backward_euler", "bdf2", "esdirk4"):
         raise SolverError(f"implicit: method={method!r}, allowed: 'backward_euler', 'bdf2', 'esdirk4'")
     if method == "esdirk4":
@@ -441,7 +444,7 @@ def solve_steady(
     t: float = 0.0,
     tol: float = 1e-9,
     max_iter: int = 50,
-    _coef_fn=None,
+    source: CoefficientSource | None = None,
 ) -> tuple:
     """Steady state ``dE/dt(t, T) = 0`` by sparse Newton with coefficients re-evaluated each iteration.
 
@@ -452,14 +455,15 @@ def solve_steady(
     ``info = {"iterations", "residual_W", "factorizations", "backtracks"}``.
     A network without a boundary has no steady state and is refused. Raises
     :class:`SolverError` if Newton does not converge. Loads must be
-    time-independent (or evaluated at the fixed ``t``).
+    time-independent (or evaluated at the fixed ``t``). ``source``: the coefficients (default: the network's own;
+    the periodic steady state passes its period means, :mod:`fvthermal.coefficient_sources`).
     """
     system = _as_system(system)
     if system.nb == 0:
         raise SolverError(f"steady state: network {system.title!r} has no boundary (an adiabatic system); it has no steady "
                           "state under a net input and its Jacobian is singular: integrate it in time instead")
-    coef_fn = _coef_fn or system.coefficients
-    exact_linear = _coef_fn is None and system.linear_in_T and system.all_static
+    coef_fn = source.at if source is not None else system.coefficients
+    exact_linear = (source is None or source.own) and system.linear_in_T and system.all_static
     T = _initial(system, 293.15 if T_guess is None else T_guess)
     bT = system.boundary_T(t)
     lin = LinearSolver()

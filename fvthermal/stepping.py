@@ -87,6 +87,15 @@ class _Recorder:
             raise SolverError(f"solver stopped before the output time {self.t_eval[self.k]:.6g} s")
 
 
+def _ledger_rates(system, coefs, Q, T):
+    """The rates of the ledger's entries: source powers, gas work, boundary heats (the order of the ledger)."""
+    parts = [coefs.source]
+    if len(system.gas_idx):
+        parts.append(system.gas_work(coefs, T))
+    parts.append(system.boundary_rates(Q) if system.nb else np.zeros(0))
+    return np.concatenate(parts)
+
+
 def _default_t_eval(t_span, n=201):
     return np.linspace(t_span[0], t_span[1], n)
 

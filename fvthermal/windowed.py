@@ -43,6 +43,7 @@ import time
 
 import numpy as np
 
+from .coefficient_sources import LaggedSource, WindowAveragedSource
 from .compiled import CompiledNetwork
 from .errors import SolverError
 from .solvers import LinearSolver, _as_system, _initial, solve_implicit
@@ -310,7 +311,7 @@ def solve_windowed_averaged(
     sol = solve_implicit(
         system, (t0, t1), T, dt or float(window_s), t_eval, method=method, coefficients="lagged", max_dT=max_dT,
         dt_max=dt_max or float(window_s), save_heat_rates=save_heat_rates, progress=progress,
-        name="windowed-averaged", _coef_interval=avg.interval, _transfer=transfer, _M_start=M_start,
+        name="windowed-averaged", source=WindowAveragedSource(system, avg.interval, transfer, M_start),
     )
     sol.stats.wall_s = time.perf_counter() - wall0
     sol.stats.extra.update({"window_s": float(window_s), "samples_per_window": int(samples_per_window),
@@ -368,7 +369,7 @@ def windowed_error_estimate(system, t_start: float, T_mean, *, window_s: float, 
             m_inst = avg0._m_start[j] + d * np.asarray(md)[sel].sum(axis=0)
         M_inst = system.M0 + system.Dm @ m_inst
     res = _si(system, (float(t_start), t_end), T_mean, dt, t_eval, method="backward_euler", save_heat_rates=False,
-              name="resolved-check", _M_start=M_inst)
+              name="resolved-check", source=LaggedSource(system, M_inst))
     E_a = system.energy(res.M[0], res.T[0])
     E_b = system.energy(res.M[-1], res.T[-1])
     dE_res = (E_b - E_a) / L
