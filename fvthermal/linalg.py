@@ -5,8 +5,9 @@ hundreds of segments (the oil chambers, the rod core): banded after those few ar
 :class:`BorderedPlan` orders the rest by reverse Cuthill–McKee and solves by the Schur complement (block
 elimination; Golub & Van Loan, *Matrix Computations*, 4th ed., §4.3 and §3.2.10): with ``B`` the banded block,
 ``E``/``F`` the couplings to the ``k`` border volumes and ``D`` their own block,
-``S = D - F B^-1 E`` (k x k), and ``A x = b`` is ``y = B^-1 b_1``, ``S x_2 = b_2 - F y``, ``x_1 = y - (B^-1 E) x_2``:
-one banded solve and O(k n) work per solve, instead of a general sparse LU whose fill the dense couplings make dear.
+``S = D - F B^-1 E`` (k x k), and ``A x = b`` is ``y = B^-1 b_1``, ``S x_2 = b_2 - F y``, ``x_1 = B^-1 (b_1 - E x_2)``:
+two banded solves and the sparse couplings per solve, instead of a general sparse LU whose fill the dense couplings
+make dear.
 """
 
 from __future__ import annotations
@@ -221,12 +222,14 @@ class LinearSolver:
                 raise SolverError(f"banded LU failed (info = {info}): the system matrix is singular")
             Bf = ("gb", lu, piv)
         self._border = (plan, Bf, None, None, None, None)
-        W = np.ascontiguousarray(self._solve_B(E))  # B^-1 E, k right-hand sides at once (row-major: W @ x2 per solve)
+        W = self._solve_B(E)  # B^-1 E, k right-hand sides at once: only for the Schur complement, not kept
+        W[np.abs(W) < 1e-280] = 0.0  # the tails along a long chain underflow; subnormals would make F @ W crawl
         S = D - F @ W
+        E = sps.csr_matrix(E)  # a few entries per border volume: the solve applies E, not B^-1 E
         Slu, Spiv, info = lapack.dgetrf(S)
         if info != 0 or not np.all(np.isfinite(Slu)):
             raise SolverError("bordered LU failed: the Schur complement is singular")
-        self._border = (plan, Bf, W, F, Slu, Spiv)
+        self._border = (plan, Bf, E, F, Slu, Spiv)
         self._dense = None
         self.lu = None
 
@@ -239,11 +242,14 @@ class LinearSolver:
         return lapack.dgbtrs(Bf[1], plan.kl, plan.ku, b, Bf[2])[0]
 
     def _solve_bordered(self, b):
-        plan, Bf, W, F, Slu, Spiv = self._border
-        y = self._solve_B(b[plan.rest])
+        """``y = B^-1 b_1``, ``S x_2 = b_2 - F y``, ``x_1 = B^-1 (b_1 - E x_2)``: two banded solves and the sparse
+        couplings (cheaper than applying the dense ``B^-1 E``: at 10^5 volumes 11 MB, read at every solve)."""
+        plan, Bf, E, F, Slu, Spiv = self._border
+        b1 = b[plan.rest]
+        y = self._solve_B(b1)
         x2 = lapack.dgetrs(Slu, Spiv, b[plan.border] - F @ y)[0]
         x = np.empty(plan.n)
-        x[plan.rest] = y - W @ x2
+        x[plan.rest] = self._solve_B(b1 - E @ x2)
         x[plan.border] = x2
         return x
 
