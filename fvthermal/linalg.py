@@ -22,9 +22,12 @@ from scipy.linalg import lapack
 from .compiled import CompiledNetwork
 from .errors import SolverError
 
-__all__ = ["LinearSolver", "BorderedPlan", "bordered_plan"]
+__all__ = ["LinearSolver", "BorderedPlan", "bordered_plan", "BORDERED_MIN_N"]
 
 _PLANS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+#: the bordered solve from this many volumes (below, SuperLU factorises as fast: reference damper, 1014 volumes,
+#: 0.51 ms against 0.54 ms; at 10 014 volumes 22 ms against 6.6 ms, the solves equal)
+BORDERED_MIN_N = 2000
 
 
 class BorderedPlan:
@@ -55,9 +58,9 @@ class BorderedPlan:
         self.iB = np.flatnonzero(selB)
         self.fB = (self.kl + self.ku + off) * m + where[col[selB]]
         self.iE = np.flatnonzero(~rb & cb)
-        self.fE = where[row[self.iE]] * self.k + where[col[self.iE]]
+        self.rE, self.cE = where[row[self.iE]], where[col[self.iE]]
         self.iF = np.flatnonzero(rb & ~cb)
-        self.fF = where[row[self.iF]] * m + where[col[self.iF]]
+        self.rF, self.cF = where[row[self.iF]], where[col[self.iF]]
         self.iD = np.flatnonzero(rb & cb)
         self.fD = where[row[self.iD]] * self.k + where[col[self.iD]]
 
@@ -181,7 +184,7 @@ class LinearSolver:
             self.lu = None
             return
         self._band = None
-        plan = bordered_plan(system) if n > 64 else None
+        plan = bordered_plan(system) if n >= BORDERED_MIN_N else None
         if plan is not None:
             self._factor_bordered(plan, data)
             return
@@ -194,12 +197,10 @@ class LinearSolver:
         m, k, kl, ku = plan.m, plan.k, plan.kl, plan.ku
         ab = np.zeros((2 * kl + ku + 1, m))
         ab.flat[plan.fB] = data[plan.iB]
-        E = np.zeros(m * k)
-        E[plan.fE] = data[plan.iE]
-        E = E.reshape(m, k)
-        F = np.zeros(k * m)
-        F[plan.fF] = data[plan.iF]
-        F = sps.csr_matrix(F.reshape(k, m))
+        dE, dF = data[plan.iE], data[plan.iF]
+        Ed = np.zeros((m, k), order="F")  # the right-hand sides of B W = E, column-major as LAPACK takes them
+        Ed[plan.rE, plan.cE] = dE
+        F = sps.csr_matrix((dF, (plan.rF, plan.cF)), shape=(k, m))
         D = np.zeros(k * k)
         D[plan.fD] = data[plan.iD]
         D = D.reshape(k, k)
@@ -222,10 +223,10 @@ class LinearSolver:
                 raise SolverError(f"banded LU failed (info = {info}): the system matrix is singular")
             Bf = ("gb", lu, piv)
         self._border = (plan, Bf, None, None, None, None)
-        W = self._solve_B(E)  # B^-1 E, k right-hand sides at once: only for the Schur complement, not kept
+        W = self._solve_B(Ed)  # B^-1 E, k right-hand sides at once: only for the Schur complement, not kept
         W[np.abs(W) < 1e-280] = 0.0  # the tails along a long chain underflow; subnormals would make F @ W crawl
         S = D - F @ W
-        E = sps.csr_matrix(E)  # a few entries per border volume: the solve applies E, not B^-1 E
+        E = sps.csr_matrix((dE, (plan.rE, plan.cE)), shape=(m, k))  # the solve applies E, not B^-1 E
         Slu, Spiv, info = lapack.dgetrf(S)
         if info != 0 or not np.all(np.isfinite(Slu)):
             raise SolverError("bordered LU failed: the Schur complement is singular")

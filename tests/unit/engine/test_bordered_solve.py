@@ -62,6 +62,11 @@ def damper_system():
     return build_model(load_config().with_overrides(**{"subdivision.rod": 400})).compile()
 
 
+@pytest.fixture(autouse=True)
+def _bordered_at_any_size(monkeypatch):
+    monkeypatch.setattr(la, "BORDERED_MIN_N", 0)  # small networks here; the default uses it from 2000 volumes
+
+
 @pytest.mark.parametrize("which", ["hubs", "damper"])
 def test_bordered_solve_equals_superlu(which, damper_system):
     s = hub_network() if which == "hubs" else damper_system
