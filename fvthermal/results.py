@@ -107,10 +107,20 @@ def jsonable(obj):
     {'t': [0.0, None], 'n': 3, '(1, 2)': True}
     """
     if isinstance(obj, dict):
-        return {(k if isinstance(k, str) else str(k)): jsonable(v) for k, v in obj.items()}
+        out = {}
+        for k, v in obj.items():  # plain values as they are (a 10^5-volume ledger: one call, not 10^5)
+            t = type(v)
+            out[k if type(k) is str else str(k)] = v if (t is str or t is int or t is bool or v is None or
+                                                         (t is float and math.isfinite(v))) else jsonable(v)
+        return out
     if isinstance(obj, (list, tuple)):
+        kinds = {type(v) for v in obj}
+        if kinds <= _PLAIN and (float not in kinds or all(math.isfinite(v) for v in obj if type(v) is float)):
+            return list(obj)  # a long list of plain numbers or names (a refined part's profile): as it is
         return [jsonable(v) for v in obj]
     if isinstance(obj, np.ndarray):
+        if obj.dtype.kind == "f" and obj.size and bool(np.isfinite(obj).all()):
+            return obj.tolist()
         return jsonable(obj.tolist())
     if isinstance(obj, np.generic):
         return jsonable(obj.item())
@@ -125,8 +135,33 @@ def jsonable(obj):
     raise TypeError(f"cannot write {type(obj).__name__} {obj!r} to JSON")
 
 
+_PLAIN = {float, int, str, bool, type(None)}
+#: documents with more entries than this are written without indentation (json's C encoder: ~10x faster; an
+#: indented dump of a 10^5-volume ledger or profile takes seconds in the pure-Python encoder)
+JSON_INDENT_MAX_ITEMS = 20_000
+
+
+def _count_items(obj, limit: int) -> int:
+    """The number of entries of a JSON document, counted up to ``limit`` (the top levels' lengths)."""
+    n = 0
+    stack = [obj]
+    while stack and n <= limit:
+        o = stack.pop()
+        if isinstance(o, dict):
+            n += len(o)
+            stack.extend(v for v in o.values() if isinstance(v, (dict, list, tuple)))
+        elif isinstance(o, (list, tuple)):
+            n += len(o)
+            if o and isinstance(o[0], (dict, list, tuple)):
+                stack.extend(v for v in o if isinstance(v, (dict, list, tuple)))
+    return n
+
+
 def _json_text(obj) -> str:
-    return json.dumps(jsonable(obj), indent=2, allow_nan=False, ensure_ascii=False) + "\n"
+    data = jsonable(obj)
+    if _count_items(data, JSON_INDENT_MAX_ITEMS) > JSON_INDENT_MAX_ITEMS:
+        return json.dumps(data, allow_nan=False, ensure_ascii=False, separators=(",", ":")) + "\n"
+    return json.dumps(data, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
 
 
 # ---------------------------------------------------------------------------------------- TOML
