@@ -34,7 +34,7 @@ MODES = {
         signal_span=30.0, signal_window=1.0, chain_N=1000, chain_span=6000.0,
         chain_tols=(1e-2, 1e-3, 1e-4), chain_rtols=(1e-3, 1e-4, 1e-5, 1e-6), synth_steps=5000,
         road_drive_s=60.0, road_ref_s=2.0, sweep_points=4, sweep_span=300.0,
-        floor_explicit_steps=2000, floor_same_span=1500.0, floor_e2e_N=(1000, 10_000),
+        floor_explicit_steps=1000, floor_same_span=600.0, floor_e2e_N=(1000, 10_000),
         budgets=dict(reference=120.0, explicit=120.0, implicit=120.0, bdf=120.0, scaling_case=120.0, same_physics=120.0,
                      signal=60.0, chain=60.0, chain_pyrc=60.0),
     ),
