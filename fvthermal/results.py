@@ -6,7 +6,7 @@ A result folder holds
 ``config.toml``           the resolved configuration (every default filled in)
 ``summary.json``          the run's summary (as ``fvthermal run --json``) plus ``"version"``
 ``solution.npz``          the full :class:`~fvthermal.solution.Solution`, binary, bit-exact
-``history.csv``           ``time_s,<volume>_K,...``: every volume's temperature [K]
+``history.csv``           ``time_s,<volume>_K,...``: every volume's temperature [K] (see below)
 ``probes.csv``            ``time_s,<probe>_K,...,<probe>_C,...`` (if the run has probes)
 ``profiles.json``         axial profiles: ``{part: {"z_m": [...], "names": [...], "extent_m": ...}}`` (if given)
 ``ledger.json``           the energy ledger [J]
@@ -19,6 +19,14 @@ A failed run (:func:`ledger_failure`: a relative energy residual above :data:`LE
 writes its folder for inspection, marked: the ``FAILED`` file, ``"failed": "<reason>"`` in ``summary.json``
 and ``COMPLETE``. It never replaces an earlier result: if the folder exists, it goes to a sibling
 ``<name>.failed`` (replacing only an earlier failed folder of that name).
+
+What people read is always written: the probes, the temperatures of every volume at the output times (the
+profiles, in ``solution.npz``), the final state (``summary.json``), the ledger. The full history, the text
+``history.csv`` and the path heat rates ``Q`` in ``solution.npz``, is written when asked for
+(``full_history=True``, ``fvthermal run --full-history``) or when it is small (by default, at most
+:data:`HISTORY_AUTO_VALUES` temperatures, ~40 MB of text: every network of a few thousand volumes); a refined run
+(10^5 volumes: 186 MB of text, 12 s to write) leaves it out unless asked, and says so in ``COMPLETE``
+(``"history": "omitted"``) and in ``summary.json`` (``"history"``).
 
 Temperatures are kelvin everywhere except the ``_C`` columns of ``probes.csv``.
 Numbers in the CSV files are written with the shortest representation that
@@ -67,7 +75,10 @@ from .solution import EnergyLedger, Solution, SolverStats
 
 __all__ = [
     "FORMAT",
+    "HISTORY_AUTO_VALUES",
     "IncompleteResultError",
+    "history_note",
+    "history_written",
     "LoadedResult",
     "CorruptResultError",
     "OutputNotWritableError",
@@ -86,6 +97,8 @@ __all__ = [
 
 #: Version of the result folder's layout (recorded in ``COMPLETE``).
 FORMAT = 1
+#: Without ``full_history``, the full history is written when it holds at most this many temperatures.
+HISTORY_AUTO_VALUES = 2_000_000
 _MARKER = "COMPLETE"
 _FAILED = "FAILED"
 #: The largest relative energy residual of a run that is not failed (issue 20; the solvers close it to ~1e-12).
@@ -120,10 +133,20 @@ def jsonable(obj):
     {'t': [0.0, None], 'n': 3, '(1, 2)': True}
     """
     if isinstance(obj, dict):
-        return {(k if isinstance(k, str) else str(k)): jsonable(v) for k, v in obj.items()}
+        out = {}
+        for k, v in obj.items():  # plain values as they are (a 10^5-volume ledger: one call, not 10^5)
+            t = type(v)
+            out[k if type(k) is str else str(k)] = v if (t is str or t is int or t is bool or v is None or
+                                                         (t is float and math.isfinite(v))) else jsonable(v)
+        return out
     if isinstance(obj, (list, tuple)):
+        kinds = {type(v) for v in obj}
+        if kinds <= _PLAIN and (float not in kinds or all(math.isfinite(v) for v in obj if type(v) is float)):
+            return list(obj)  # a long list of plain numbers or names (a refined part's profile): as it is
         return [jsonable(v) for v in obj]
     if isinstance(obj, np.ndarray):
+        if obj.dtype.kind == "f" and obj.size and bool(np.isfinite(obj).all()):
+            return obj.tolist()
         return jsonable(obj.tolist())
     if isinstance(obj, np.generic):
         return jsonable(obj.item())
@@ -138,8 +161,33 @@ def jsonable(obj):
     raise TypeError(f"cannot write {type(obj).__name__} {obj!r} to JSON")
 
 
+_PLAIN = {float, int, str, bool, type(None)}
+#: documents with more entries than this are written without indentation (json's C encoder: ~10x faster; an
+#: indented dump of a 10^5-volume ledger or profile takes seconds in the pure-Python encoder)
+JSON_INDENT_MAX_ITEMS = 20_000
+
+
+def _count_items(obj, limit: int) -> int:
+    """The number of entries of a JSON document, counted up to ``limit`` (the top levels' lengths)."""
+    n = 0
+    stack = [obj]
+    while stack and n <= limit:
+        o = stack.pop()
+        if isinstance(o, dict):
+            n += len(o)
+            stack.extend(v for v in o.values() if isinstance(v, (dict, list, tuple)))
+        elif isinstance(o, (list, tuple)):
+            n += len(o)
+            if o and isinstance(o[0], (dict, list, tuple)):
+                stack.extend(v for v in o if isinstance(v, (dict, list, tuple)))
+    return n
+
+
 def _json_text(obj) -> str:
-    return json.dumps(jsonable(obj), indent=2, allow_nan=False, ensure_ascii=False) + "\n"
+    data = jsonable(obj)
+    if _count_items(data, JSON_INDENT_MAX_ITEMS) > JSON_INDENT_MAX_ITEMS:
+        return json.dumps(data, allow_nan=False, ensure_ascii=False, separators=(",", ":")) + "\n"
+    return json.dumps(data, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
 
 
 # ---------------------------------------------------------------------------------------- TOML
@@ -383,7 +431,7 @@ def _stats_dict(stats: SolverStats) -> dict:
     return dataclasses.asdict(stats)
 
 
-def _write_npz(d: Path, solution: Solution) -> str:
+def _write_npz(d: Path, solution: Solution, full_history: bool = True) -> str:
     arrays = {
         "t": np.asarray(solution.t, dtype=float),
         "T": np.asarray(solution.T, dtype=float),
@@ -397,7 +445,7 @@ def _write_npz(d: Path, solution: Solution) -> str:
         "meta": np.array(json.dumps(jsonable(solution.meta), allow_nan=False)),
         "format": np.array(FORMAT),
     }
-    if solution.Q is not None:
+    if solution.Q is not None and full_history:
         arrays["Q"] = np.asarray(solution.Q, dtype=float)
     if solution.source_Q is not None:
         arrays["source_Q"] = np.asarray(solution.source_Q, dtype=float)
@@ -452,11 +500,12 @@ def _write_solver(d: Path, solution: Solution) -> str:
     return "solver.json"
 
 
-def _write_marker(d: Path, files: list, failed: str | None = None) -> str:
+def _write_marker(d: Path, files: list, failed: str | None = None, history: str = "written") -> str:
     from . import __version__
 
     extra = {"failed": failed} if failed else {}
-    _write_text(d / _MARKER, _json_text({"format": FORMAT, "version": __version__, "files": files, **extra}))
+    _write_text(d / _MARKER, _json_text({"format": FORMAT, "version": __version__, "files": files, "history": history,
+                                         **extra}))
     return _MARKER
 
 
@@ -472,9 +521,25 @@ def _rename(src: Path, dst: Path) -> None:
     os.rename(src, dst)
 
 
+def history_written(solution: Solution, full_history: bool | None) -> bool:
+    """Whether the full history goes into the folder: asked for (True/False), or by default when it is small."""
+    if full_history is not None:
+        return bool(full_history)
+    return np.asarray(solution.T).size <= HISTORY_AUTO_VALUES
+
+
+def history_note(solution: Solution, full_history: bool | None) -> str:
+    """``"written"``, or the line that says what was left out and how to get it."""
+    if history_written(solution, full_history):
+        return "written"
+    nt, n = np.asarray(solution.T).shape
+    return (f"omitted: history.csv and the path heat rates ({n} volumes x {nt} output times); the temperatures at the "
+            f"output times are in solution.npz; --full-history (full_history=True) writes them")
+
+
 def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved: dict, probes: dict | None = None,
                  profiles: dict | None = None, force: bool = False, failed: str | None = None,
-                 before_marker=None) -> Path:
+                 before_marker=None, full_history: bool | None = None) -> Path:
     """Write a result folder atomically (see the module's docstring for its files).
 
     Parameters
@@ -500,6 +565,9 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
         ``before_marker(loaded)`` with the :class:`LoadedResult` of the temporary folder, once its data files are
         written and before ``COMPLETE``: it writes more files there (the plots of ``--plot``) and returns their
         names; they are part of the result (listed in ``COMPLETE``, and lost with it if the run is killed).
+    full_history : bool, optional
+        Write ``history.csv`` and the path heat rates (True), or not (False); default (None): when the history
+        holds at most :data:`HISTORY_AUTO_VALUES` temperatures (module docstring).
 
     Returns
     -------
@@ -525,6 +593,8 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
             force = True
     parent = out.parent
     parent.mkdir(parents=True, exist_ok=True)
+    full = history_written(solution, full_history)
+    note = history_note(solution, full_history)
     tmp = _temp_sibling(out)
     try:
         files = []
@@ -533,10 +603,11 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
             files.append(_FAILED)
         files += [
             _write_config(tmp, config_resolved),
-            _write_summary(tmp, summary),
-            _write_npz(tmp, solution),
-            _write_history_csv(tmp, solution),
+            _write_summary(tmp, summary if full else {**summary, "history": note}),
+            _write_npz(tmp, solution, full),
         ]
+        if full:
+            files.append(_write_history_csv(tmp, solution))
         if probes:
             files.append(_write_probes_csv(tmp, solution, probes))
         if profiles:
@@ -546,7 +617,7 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
         if before_marker is not None:
             files += [str(Path(f).relative_to(tmp)) if Path(f).is_absolute() else str(f)
                       for f in before_marker(_load_files(tmp))]
-        _write_marker(tmp, files, failed)
+        _write_marker(tmp, files, failed, "written" if full else "omitted")
         _install(tmp, out, force)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -784,14 +855,16 @@ def damper_profiles(model) -> dict:
     return out
 
 
-def write_damper_result(out_dir, result, *, force: bool = False, failed: str | None = None, before_marker=None) -> Path:
+def write_damper_result(out_dir, result, *, force: bool = False, failed: str | None = None, before_marker=None,
+                        full_history: bool | None = None) -> Path:
     """:func:`write_result` for a :class:`~fvthermal.damper.run.DamperResult`.
 
     Writes its solution, ``summary()``, the model's resolved configuration, the
-    probe histories and :func:`damper_profiles`; ``failed`` marks a failed run (see :func:`write_result`).
+    probe histories and :func:`damper_profiles`; ``failed`` marks a failed run, the full history as
+    ``full_history`` says (see :func:`write_result`).
     """
     check_output_dir(out_dir, force)
     model = result.model
     return write_result(out_dir, solution=result.solution, summary=result.summary(), config_resolved=model.config.resolved(),
                         probes=dict(result.probe_history_K) or None, profiles=damper_profiles(model), force=force,
-                        failed=failed, before_marker=before_marker)
+                        failed=failed, before_marker=before_marker, full_history=full_history)

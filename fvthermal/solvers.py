@@ -33,9 +33,10 @@ import scipy.sparse as sps
 
 from .errors import SolverError
 from .solution import Solution, SolverStats
-from .stepping import _Progress, _Recorder, _as_system, _check_finite, _default_t_eval, _initial, _make_solution  # noqa: F401
+from .stepping import _Progress, _Recorder, _as_system, _check_finite, _default_t_eval, _initial, _ledger_rates, _make_solution  # noqa: F401
 from .explicit import explicit_stable_step, solve_explicit  # noqa: F401  (re-exported)
 from .linalg import LinearSolver  # noqa: F401  (re-exported)
+from .coefficient_sources import CoefficientSource, LaggedSource
 
 __all__ = ["solve_explicit", "solve_implicit", "solve_steady", "solve_ivp_reference", "LinearSolver", "explicit_stable_step"]
 
@@ -46,14 +47,6 @@ class _Hist:
     E: np.ndarray
     M: np.ndarray
     L: np.ndarray  # cumulative ledger (sources+gas work, boundaries)
-
-
-def _ledger_rates(system, coefs, Q, T):
-    parts = [coefs.source]
-    if len(system.gas_idx):
-        parts.append(system.gas_work(coefs, T))
-    parts.append(system.boundary_rates(Q) if system.nb else np.zeros(0))
-    return np.concatenate(parts)
 
 
 def solve_implicit(
@@ -75,11 +68,7 @@ def solve_implicit(
     progress: Callable | None = None,
     name: str | None = None,
     reuse_lu: bool | None = None,
-    _coef_fn=None,
-    _masses=None,
-    _coef_interval=None,
-    _transfer=None,
-    _M_start=None,
+    source: CoefficientSource | None = None,
     _lu_cache: int = 6,
 ) -> Solution:
     """Backward Euler or variable-step BDF2 with sparse modified Newton.
@@ -117,8 +106,22 @@ def solve_implicit(
     Advection paths that carry ``transferred`` move exactly the mass the
     antiderivative gives over each step (BDF2: its BDF derivative), so the
     liquid masses equal ``M0 + D m(t)`` to round-off at any step (issue 11).
+
+    ``source`` supplies the coefficients (:mod:`fvthermal.coefficient_sources`): the network's own, lagged
+    (default, :class:`~fvthermal.coefficient_sources.LaggedSource`), or the period or window means of the
+    averaged solvers, with the masses and stream transfers they fix.
+
+    Output times inside a step are a step of the method from the step's start (off the trajectory), not an
+    interpolation, with the network's own coefficients; with an averaging source (whose steps are bounded by
+    ``max_dT``) they are interpolated linearly.
     """
     system = _as_system(system)
+    src = source if source is not None else LaggedSource(system)
+    _coef_fn = None if src.own else src.at
+    _coef_interval = src.mean if src.averaged else None
+    _masses = src.masses
+    _transfer = src.transfer
+    _M_start = src.start_masses
     if method not in ("backward_euler", "bdf2", "esdirk4"):
         raise SolverError(f"implicit: method={method!r}, allowed: 'backward_euler', 'bdf2', 'esdirk4'")
     if method == "esdirk4":
@@ -187,6 +190,71 @@ def solve_implicit(
     static_net = _coef_fn is None and _coef_interval is None and transfer is None and system.all_static
     last_eval = None  # (coefs, boundary temperatures, dE, Q) of the last accepted state
     hold = 0  # accepted steps since the step last changed (error control: keep h for p + 1 steps, as scipy's BDF)
+
+    # output times inside a step: a step of the method to each (the plain stepper); the averaged solvers (their own
+    # coefficient hooks) interpolate linearly: their steps are bounded by max_dT and an extra step there would cost an
+    # averaging and a factorisation per output time (1e5 volumes: as much as the run itself)
+    exact_outputs = _coef_fn is None and _coef_interval is None and _transfer is None and _masses is None
+
+    def _output_step(ts, step_coefs):
+        """The state at the output time ``ts`` inside the step that starts at ``t``: one step of the method from
+        the accepted state (its history, lagging and mass transfer as a regular step; averaged coefficients: the
+        step's own mean), off the trajectory. None if its Newton iteration fails (then the output is interpolated)."""
+        hs = ts - t
+        if method == "bdf2" and prev is not None:
+            ws = hs / h_prev
+            a_c, a_p, be = (1 + ws) ** 2 / (1 + 2 * ws), ws * ws / (1 + 2 * ws), (1 + ws) / (1 + 2 * ws)
+            hE, hM = a_c * cur.E - a_p * prev.E, a_c * cur.M - a_p * prev.M
+        else:
+            a_c, a_p, be = 1.0, 0.0, 1.0
+            hE, hM = cur.E, cur.M
+        bhs = be * hs
+        T_lag_s = T + (hs / h_prev) * (T - T_prev) if (method == "bdf2" and T_prev is not None) else T
+        if _coef_interval is not None or (static_net and step_coefs.static):
+            cs = step_coefs
+        else:
+            cs = coef_fn(ts, T_lag_s)
+        if transfer is not None:
+            m_s = transfer(ts, T_lag_s)
+            md = (m_s - a_c * m_cur + a_p * m_prev) / bhs if (method == "bdf2" and prev is not None) else (m_s - m_cur) / bhs
+            cs = system.with_mdot(cs, md, where=transfer_where)
+        Ms = M if (fixed_mass or not has_liquid) else hM + bhs * system.mass_rate(cs)
+        if has_liquid and np.any(Ms[system.liquid] <= 0):
+            return None
+        bTs = system.boundary_T(ts)
+        Ts = T.copy()
+        ls = LinearSolver()
+        last = None
+        refac = True
+        for it_s in range(max_newton):
+            Txs = np.concatenate([Ts, bTs]) if system.nb else Ts
+            if coefficients == "newton" and it_s > 0:
+                cs = coef_fn(ts, Ts)
+            dEs, Qs = system.energy_rate(cs, Txs)
+            Fs = Ms * (system.c0 * (Ts - system.Tr) + 0.5 * system.c1 * (Ts - system.Tr) ** 2) - hE - bhs * dEs
+            if refac:
+                Ad = -bhs * system.jacobian_data(cs, Txs)
+                Ad[system._j_diagpos] += Ms * system.specific_heat(Ts)
+                ls.factor_pattern(system, Ad)
+                nfact[0] += 1
+                stats.extra["output_factorizations"] = stats.extra.get("output_factorizations", 0) + 1
+            d = -ls.solve(Fs)
+            nrm = float(np.max(np.abs(d))) if len(d) else 0.0
+            refac = last is not None and nrm > 0.1 * last
+            last = nrm
+            Ts = Ts + d
+            stats.newton_iterations += 1
+            if not np.all(np.isfinite(Ts)):
+                return None
+            if nrm <= newton_tol or (linear and it_s == 0 and coefficients == "lagged"):
+                Txs = np.concatenate([Ts, bTs]) if system.nb else Ts
+                if coefficients == "newton":
+                    cs = coef_fn(ts, Ts)
+                Qs = system.energy_rate(cs, Txs)[1]
+                stats.extra["output_steps"] = stats.extra.get("output_steps", 0) + 1
+                return Ts, Ms, Qs, cs.source
+        return None
+
     while t < t1 - 1e-12 * max(1.0, abs(t1)):
         if ladder is not None and h > 0:
             h = ladder * 2.0 ** (np.floor(4.0 * np.log2(h / ladder) + 1e-9) / 4.0)
@@ -313,6 +381,12 @@ def solve_implicit(
                     stats.rejected += 1
                     h = max(h * max(0.2, 0.9 * err_ratio ** (-1.0 / need)), dt_min)
                     continue
+        for ts in (rec.interior(t, tn) if exact_outputs else ()):
+            # an output time inside the step: a step of the same method from t to it (not an interpolation,
+            # which is off by far more than the method's error where the solution bends within a step)
+            out = _output_step(ts, coefs)
+            if out is not None:
+                rec.store_exact(*out)
         Lr = _ledger_rates(system, coefs, Q, Tk)
         new = _Hist(system.energy(Mn, Tk), Mn.copy(), histL + bh * Lr)
         prev, cur = cur, new
@@ -370,24 +444,26 @@ def solve_steady(
     t: float = 0.0,
     tol: float = 1e-9,
     max_iter: int = 50,
-    _coef_fn=None,
+    source: CoefficientSource | None = None,
 ) -> tuple:
     """Steady state ``dE/dt(t, T) = 0`` by sparse Newton with coefficients re-evaluated each iteration.
 
     Each Newton step is globalised by a backtracking line search on the
-    residual (full step first): a linear network converges in one step, the
-    second iteration only confirms it; a nonlinear one (radiation, coefficients
+    residual (full step first): a linear network with static coefficients is
+    solved by its one full step (returned after one iteration); a nonlinear one (radiation, coefficients
     that depend on T) takes full steps once close. Returns ``(T, info)`` with
     ``info = {"iterations", "residual_W", "factorizations", "backtracks"}``.
     A network without a boundary has no steady state and is refused. Raises
     :class:`SolverError` if Newton does not converge. Loads must be
-    time-independent (or evaluated at the fixed ``t``).
+    time-independent (or evaluated at the fixed ``t``). ``source``: the coefficients (default: the network's own;
+    the periodic steady state passes its period means, :mod:`fvthermal.coefficient_sources`).
     """
     system = _as_system(system)
     if system.nb == 0:
         raise SolverError(f"steady state: network {system.title!r} has no boundary (an adiabatic system); it has no steady "
                           "state under a net input and its Jacobian is singular: integrate it in time instead")
-    coef_fn = _coef_fn or system.coefficients
+    coef_fn = source.at if source is not None else system.coefficients
+    exact_linear = (source is None or source.own) and system.linear_in_T and system.all_static
     T = _initial(system, 293.15 if T_guess is None else T_guess)
     bT = system.boundary_T(t)
     lin = LinearSolver()
@@ -430,7 +506,9 @@ def solve_steady(
                     break  # accept the tiny step: the iteration count limit decides
                 raise SolverError("steady state: Newton left the physical range (T <= 0 K) and the line search could not recover")
         T, coefs, Tx, dE = Tn, c_n, Tx_n, dE_n
-        if big * lam <= tol:
+        # a linear network with coefficients that depend on neither T nor t: the full Newton step solves the linear
+        # system exactly (to the round-off of one LU solve); no confirming iteration is needed
+        if big * lam <= tol or (exact_linear and lam == 1.0):
             return T, {"iterations": it, "residual_W": float(np.max(np.abs(dE))), "factorizations": lin.factorizations,
                        "backtracks": backtracks}
     raise SolverError(f"steady state: Newton did not converge in {max_iter} iterations (last correction {big:.3g} K)")

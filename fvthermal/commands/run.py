@@ -43,6 +43,9 @@ def add_arguments(parser) -> None:
                         help="with --plot: measured probe temperatures to overlay. Header time_s [s], then <probe> "
                              "or <probe>_C columns in °C, <probe>_K in kelvin; empty cell = not measured; # = comment")
     parser.add_argument("--vtk", action="store_true", help="write a ParaView time series (paraview/damper.pvd and VTU files)")
+    parser.add_argument("--full-history", action="store_true",
+                        help="write the full history (history.csv, the path heat rates) even for a large network "
+                             "(default: only when it holds at most 2e6 temperatures)")
     parser.add_argument("--error-estimate", action="store_true",
                         help="periodic solver only: measure the averaging error against a resolved run of two periods "
                              "(per probe and the volume of the largest error)")
@@ -110,6 +113,8 @@ def summary_text(result) -> str:
     lines.append(energy_line(s["energy"]))
     sv = s["solver"]
     lines.append(f"Solver: {sv['name']}, {sv['steps']} steps, {sv['wall_s']:.2f} s wall")
+    for note in s.get("notices") or ():
+        lines.append(f"Notice: {note}")
     est = s.get("averaging_error_K")
     if est:
         where = f" in volume {est['max_volume']}" if est.get("max_volume") else ""
@@ -147,6 +152,7 @@ def run(args) -> int:
                     error_estimate=args.error_estimate)
     failed = results.ledger_failure(res.solution)
     written = []
+    full = True if getattr(args, "full_history", False) else None
 
     def before_marker(loaded):  # the pictures and the ParaView series are part of the result: before COMPLETE
         if args.plot:
@@ -160,7 +166,7 @@ def run(args) -> int:
             written.append((pv / "damper.pvd" if (pv / "damper.pvd").is_file() else pv).relative_to(loaded.path))
         return [str(f) for f in written]
 
-    path = results.write_damper_result(out, res, force=args.force, failed=failed,
+    path = results.write_damper_result(out, res, force=args.force, failed=failed, full_history=full,
                                        before_marker=before_marker if (args.plot or args.vtk) else None)
     extra_files = [str(path / f) for f in written]
     if failed:
@@ -169,6 +175,8 @@ def run(args) -> int:
     if args.json:
         s = res.summary()
         s["out"] = str(path)
+        if not results.history_written(res.solution, full):
+            s["history"] = results.history_note(res.solution, full)
         if extra_files:
             s["files"] = extra_files
         print(json.dumps(results.jsonable(s), indent=2))
@@ -178,6 +186,9 @@ def run(args) -> int:
         print(probe_table(res))
         print(summary_text(res))
         print(f"\nResults: {path}")
+        note = results.history_note(res.solution, full)
+        if note != "written":
+            print(f"  (history {note})")
         for f in extra_files:
             print(f"  {f}")
     return 0
