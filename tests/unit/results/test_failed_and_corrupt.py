@@ -53,10 +53,10 @@ def test_plots_are_part_of_the_folder_before_complete(tmp_path, monkeypatch, cap
     seen = {}
     real = R._write_marker
 
-    def spy(d, files, failed=None):
+    def spy(d, files, *args, **kwargs):
         seen["pngs"] = sorted(p.name for p in d.glob("*.png"))
         seen["files"] = list(files)
-        return real(d, files, failed)
+        return real(d, files, *args, **kwargs)
 
     monkeypatch.setattr(R, "_write_marker", spy)
     cfg = tmp_path / "t.toml"
