@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .network import Signal
+from .elements import Signal
 
 __all__ = ["Coefs", "TimePartCache"]
 

@@ -22,7 +22,7 @@ import numpy as np
 import scipy.sparse as sps
 
 from .errors import NetworkError, SolverError
-from .network import Gas, Junction, Liquid, Solid, Source
+from .elements import Gas, Junction, Liquid, Solid, Source
 from .coefficients import Coefs, TimePartCache, _CoefArray
 from .symbolic import TEMPLATES
 

@@ -151,7 +151,7 @@ def network_equations(network) -> Equations:
     conservative form with the liquid mass as a state, which is the same
     equation by continuity.
     """
-    from .network import Advection, Conduction, Convection, Gas, Junction, Liquid, Radiation, Solid, Source
+    from .elements import Advection, Conduction, Convection, Gas, Junction, Liquid, Radiation, Solid, Source
 
     u = sp.Function("u")
     t = sp.Symbol("t")

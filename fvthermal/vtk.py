@@ -1,9 +1,8 @@
 """ParaView output: the damper's volumes as a surface mesh coloured by temperature, one file per output time.
 
-:func:`write_vtk_series` meshes every solid volume of a damper model with
-:func:`geometry.mesh.damper_solids` (and, by default, the oil chambers and
-the gas with :func:`geometry.mesh.damper_fluids`), merges them into one
-triangle surface mesh and writes, into a new folder,
+:func:`write_vtk_series` meshes every solid volume of a damper model's resolved layout
+(:func:`layout_meshes`: every segment a ring; by default also the oil chambers and
+the gas), merges them into one triangle surface mesh and writes, into a new folder,
 
 * ``T_0000.vtu``, ``T_0001.vtu``, ... (VTK unstructured grids, one per time),
   whose cell data are ``T_K`` [K], ``T_C`` [°C], ``volume_id`` (the index of
@@ -24,8 +23,8 @@ on ``kind`` to show one kind).
 The folder is written atomically (hidden temporary sibling, then one rename);
 an existing ``out_dir`` is refused.
 
-This module is part of the composition layer: it imports :mod:`geometry` and
-:mod:`fvthermal`.
+The layout is read by its attributes (``parts``, ``fluids``): this engine module imports none of the
+leaf libraries (``geometry``, ``correlations``, ``clamping``).
 """
 
 from __future__ import annotations
@@ -41,8 +40,6 @@ from xml.sax.saxutils import quoteattr
 import meshio
 import numpy as np
 
-from geometry.mesh import damper_fluids, damper_solids
-
 from .results import ResultExistsError, jsonable
 
 __all__ = ["write_vtk_series", "merged_mesh", "layout_meshes", "KINDS"]
@@ -57,7 +54,7 @@ def merged_mesh(model, names, *, x: float = 0.0, sections: int = 32, include_flu
     Parameters
     ----------
     model : DamperModel
-        Its ``geometry`` [m] and ``segments``.
+        Its ``geometry``: the resolved layout (:class:`geometry.components.ResolvedLayout`) [m].
     names : list of str
         Volume names (``solution.names``): the order of ``volume_id``.
     x : float, optional
@@ -78,14 +75,8 @@ def merged_mesh(model, names, *, x: float = 0.0, sections: int = 32, include_flu
     kind : ndarray, shape (nc,)
         :data:`KINDS` value of each triangle (int32).
     """
-    g = model.geometry
-    if hasattr(g, "parts") and hasattr(g, "fluids"):  # a layout (fvthermal.damper.layouts): any damper
-        meshes = layout_meshes(g, x=x, sections=sections, include_fluids=include_fluids)
-        meshes = {k: m for k, m in meshes.items() if m.metadata.get("kind") == "solid" or k in names}
-    else:  # the former twin-tube geometry
-        meshes = dict(damper_solids(g, model.segments, x=x, sections=sections))
-        if include_fluids:
-            meshes.update({k: m for k, m in damper_fluids(g, x=x, sections=sections).items() if k in names})
+    meshes = layout_meshes(model.geometry, x=x, sections=sections, include_fluids=include_fluids)
+    meshes = {k: m for k, m in meshes.items() if m.metadata.get("kind") == "solid" or k in names}
     index = {n: i for i, n in enumerate(names)}
     missing = [n for n in meshes if n not in index]
     if missing:

@@ -81,9 +81,7 @@ class LayoutCompiler:
     """Builds the network of one resolved layout (``R``) for one configuration; holds what the signal needs."""
 
     def __init__(self, R, cfg, ex, oil, force, T_amb, T_ini):
-        from .config import DamperConfig
-
-        cfg = DamperConfig(cfg.resolved(), cfg.source)  # every default filled in: none lives in this code
+        cfg = type(cfg)(cfg.resolved(), cfg.source)  # every default filled in: none lives in this code
         self.R, self.cfg, self.ex, self.oil, self.force = R, cfg, ex, oil, force
         self.T_amb, self.T_ini = T_amb, T_ini
         self.net = Network(cfg.get("title", "damper"))

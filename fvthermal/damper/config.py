@@ -117,7 +117,7 @@ SCHEMA: dict = {
     "probes": {
         "mode": (str, "interpolated", ("interpolated", "volume"), "interpolate at the position or read the volume there"),
     },
-    "limits": "free",  # [limits.<name>] temperature limits of parts and fluids (fvthermal.studies.limits)
+    "limits": "free",  # [limits.<name>] temperature limits of parts and fluids (fvthermal.damper.limits)
     "probe": "list",  # [[probe]] name, part (reserve_tube|rod), position_m
     "clamp": "list",  # [[clamp]] see clamping.clamp_from_dict
 }
@@ -285,7 +285,7 @@ def from_tree(tree: dict, source: str = "dict") -> DamperConfig:
     initial = tree["test"].get("initial_K")
     if initial is not None and initial <= 0:
         raise ConfigError(f"test.initial_K = {initial}: below absolute zero")
-    from ..studies.limits import parse_limits
+    from .limits import parse_limits
 
     parse_limits(tree.get("limits"))  # [limits.NAME] part, max_K, source: checked here, parts at build time
     return DamperConfig(tree, source, base=base)

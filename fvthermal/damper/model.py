@@ -280,7 +280,7 @@ def _build_model(cfg: DamperConfig, excitation=None) -> DamperModel:
                               f"[{float(e[0])!r}, {float(e[-1])!r}] m")
         model.probes.append(Probe(p["name"], p["part"], float(p["position_m"])))
     model.compiler = comp
-    from ..studies.limits import resolve_limits
+    from .limits import resolve_limits
 
     resolve_limits(model)  # a limit on a part that does not exist is refused here
     return model

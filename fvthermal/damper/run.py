@@ -65,8 +65,8 @@ class DamperResult:
         }
 
     def _limits(self) -> dict:
-        """``limits``: each ``[limits.NAME]``'s margin [K] and the time it is first crossed (fvthermal.studies.limits)."""
-        from ..studies.limits import limit_report
+        """``limits``: each ``[limits.NAME]``'s margin [K] and the time it is first crossed (fvthermal.damper.limits)."""
+        from .limits import limit_report
 
         rep = limit_report(self.model, self)
         return {"limits": rep} if rep else {}
