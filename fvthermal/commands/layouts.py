@@ -27,11 +27,11 @@ def add_arguments(parser) -> None:
 
 
 def describe() -> list:
-    """``fvthermal.damper.layouts.describe_layouts()``, or a clear error where this version has none."""
+    """``fvthermal.damper.model.describe_layouts()``, or a clear error where this version has none."""
     try:
-        from ..damper.layouts import describe_layouts
+        from ..damper.model import describe_layouts
     except ImportError as exc:
-        raise FvthermalError(f"layouts: the layout catalogue (fvthermal.damper.layouts.describe_layouts) "
+        raise FvthermalError(f"layouts: the layout catalogue (fvthermal.damper.model.describe_layouts) "
                              f"is not available in this version ({exc})") from None
     return list(describe_layouts())
 

@@ -3,8 +3,10 @@
 ``layout = "twintube"`` (the default), ``layout = "monotube"`` or
 ``layout = "path/to/file.toml"`` in a configuration selects one; the CLI's
 ``--layout NAME|FILE`` does the same and ``fvthermal layouts`` lists them
-(:func:`describe_layouts`). The format is described in docs/model.md §11 and
-in the comments of ``twintube.toml``.
+(:func:`fvthermal.damper.model.describe_layouts`: it builds each one, so it
+lives above this loader, which imports neither the configuration nor the
+model). The format is described in docs/model.md §11 and in the comments of
+``twintube.toml``.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from geometry.components import layout_from_dict
 
 from ..errors import ConfigError
 
-__all__ = ["load_layout", "builtin_layouts", "describe_layouts", "DEFAULT_LAYOUT"]
+__all__ = ["load_layout", "builtin_layouts", "DEFAULT_LAYOUT"]
 
 DEFAULT_LAYOUT = "twintube"
 _CACHE: dict = {}
@@ -60,18 +62,3 @@ def load_layout(ref: str | None = None):
     if key not in _CACHE:
         _CACHE[key] = _read(p.read_text(encoding="utf-8"), repr(str(p)))
     return _CACHE[key]
-
-
-def describe_layouts() -> list:
-    """One dict per built-in layout: name, description, source, parts and the volumes at its default subdivision."""
-    from .config import load_config
-    from .model import build_model
-
-    out = []
-    for name in builtin_layouts():
-        spec = load_layout(name)
-        model = build_model(load_config().with_overrides(layout=name))
-        out.append({"name": name, "description": spec.description, "source": spec.source,
-                    "parts": spec.part_names(), "fluids": [f["name"] for f in spec.fluids],
-                    "volumes": model.volume_names, "n_volumes": len(model.volume_names)})
-    return out

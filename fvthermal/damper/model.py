@@ -31,7 +31,7 @@ from .config import DamperConfig
 from .force import ForceModel, ForceTable
 from .layouts import load_layout
 
-__all__ = ["DamperModel", "build_model", "Probe", "resolve_layout"]
+__all__ = ["DamperModel", "build_model", "describe_layouts", "Probe", "resolve_layout"]
 
 
 @dataclass(frozen=True)
@@ -284,3 +284,18 @@ def _build_model(cfg: DamperConfig, excitation=None) -> DamperModel:
 
     resolve_limits(model)  # a limit on a part that does not exist is refused here
     return model
+
+
+def describe_layouts() -> list:
+    """One dict per built-in layout: name, description, source, parts and the volumes at its default subdivision."""
+    from .config import load_config
+    from .layouts import builtin_layouts
+
+    out = []
+    for name in builtin_layouts():
+        spec = load_layout(name)
+        model = build_model(load_config().with_overrides(layout=name))
+        out.append({"name": name, "description": spec.description, "source": spec.source,
+                    "parts": spec.part_names(), "fluids": [f["name"] for f in spec.fluids],
+                    "volumes": model.volume_names, "n_volumes": len(model.volume_names)})
+    return out

@@ -170,11 +170,11 @@ def test_physics_choices_are_validated(capsys):
 
 # ------------------------------------------------------------------------------------------ layouts, --document
 def test_layouts_command_prints_the_catalogue(capsys, monkeypatch):
-    fake = types.ModuleType("fvthermal.damper.layouts")
+    fake = types.ModuleType("fvthermal.damper.model")
     fake.describe_layouts = lambda: [
         {"name": "twintube", "description": "Ramos 2005", "volumes": ["rco", "bco"], "parts": ["rod"], "source": "a.toml"},
         {"name": "monotube", "description": "floating piston", "volumes": ["c1"], "parts": ["rod", "fp"], "source": "b.toml"}]
-    monkeypatch.setitem(sys.modules, "fvthermal.damper.layouts", fake)
+    monkeypatch.setitem(sys.modules, "fvthermal.damper.model", fake)
     rc, out, err = _run(capsys, "layouts")
     assert rc == 0, err
     assert "twintube: Ramos 2005" in out and "monotube: floating piston" in out and "fp" in out
@@ -183,7 +183,7 @@ def test_layouts_command_prints_the_catalogue(capsys, monkeypatch):
 
 
 def test_layouts_command_without_a_catalogue_fails_clearly(capsys, monkeypatch):
-    monkeypatch.setitem(sys.modules, "fvthermal.damper.layouts", None)  # import fails
+    monkeypatch.setitem(sys.modules, "fvthermal.damper.model", None)  # import fails
     rc, out, err = _run(capsys, "layouts")
     assert rc == 2 and out == ""
     assert "describe_layouts" in _one_error_line(err)
