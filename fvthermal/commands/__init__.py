@@ -38,6 +38,7 @@ import time
 from datetime import datetime
 from pathlib import Path
 
+from ..damper.solver_table import SOLVER_NAMES
 from ..errors import FvthermalError
 
 __all__ = [
@@ -61,9 +62,9 @@ __all__ = [
     "reference_clamp_dicts",
 ]
 
-#: The damper's solvers (the same tuple as :data:`fvthermal.damper.run.SOLVERS`, kept here so that the
-#: parser needs no numpy; a test checks that they agree).
-SOLVERS = ("periodic", "periodic-steady", "windowed", "explicit", "implicit", "bdf")
+#: The damper's solvers: the live view of the solver table (:mod:`fvthermal.damper.solver_table`, which needs
+#: no numpy); a solver registered there is a ``--solver`` choice at once.
+SOLVERS = SOLVER_NAMES
 
 #: The ``physics`` configuration choices (``--physics``): the paper's model, or the recommended one.
 PHYSICS = ("paper", "recommended")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from . import SOLVERS, add_config_arguments, finite_positive, load_config_from_args, positive_int
+from . import SOLVERS, _sizing, add_config_arguments, finite_positive, load_config_from_args, positive_int
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run"]
 
@@ -44,6 +44,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--sigma", type=finite_positive, metavar="K",
                         help="measurement noise [K] for the standard errors (default: estimated from the residuals)")
     parser.add_argument("--max-evaluations", type=positive_int, metavar="N", help="model runs allowed (default 60 per parameter)")
+    _sizing.add_size_arguments(parser)
     parser.add_argument("--out", metavar="FILE.toml", help="write the calibrated configuration (a new file; converged fits only)")
     parser.add_argument("--force", action="store_true", help="replace an existing --out file")
     parser.add_argument("--json", action="store_true",
@@ -59,6 +60,9 @@ def run(args) -> int:
 
     cfg = load_config_from_args(args)
     params = cal.parse_fit(args.fit)
+    _sizing.check_study(cfg, args, solver=args.solver or "periodic-steady",
+                        runs=args.max_evaluations or 60 * max(1, len(params)),
+                        option="--max-evaluations" if args.max_evaluations else "--fit")
     if args.out is not None:
         out = Path(args.out)
         if out.exists() and not args.force:

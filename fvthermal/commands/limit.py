@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 
 from ..errors import FvthermalError
-from . import add_config_arguments, finite_positive, load_config_from_args
+from . import _sizing, add_config_arguments, finite_positive, load_config_from_args
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run", "parse_limit_option"]
 
@@ -44,6 +45,7 @@ def add_arguments(parser) -> None:
                         help="length of the transient runs that time the crossings (default: 10 x the test duration)")
     parser.add_argument("--no-crossing", action="store_true", help="skip the transient runs (the steady answer only)")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object (kelvin, seconds)")
+    _sizing.add_size_arguments(parser)
 
 
 def parse_limit_option(text: str) -> tuple:
@@ -75,6 +77,12 @@ def run(args) -> int:
             table[name] = d
         cfg = cfg.with_overrides(limits=table)
     parse_limits(cfg)
+    # the bisection: up to ~40 periodic steady states; then 4 transient periodic runs of the crossing duration
+    _sizing.check_study(cfg, args, solver="periodic-steady", runs=40, option="--scale " + args.scale)
+    if not args.no_crossing:
+        dur = args.crossing_duration or 10 * float(cfg.get("test.duration_s"))
+        _sizing.check_study(cfg, argparse.Namespace(**{**vars(args), "duration": dur}), solver="periodic", runs=4,
+                            option="--crossing-duration" if args.crossing_duration else "crossing runs")
     resolve_limits(build_model(cfg))  # a limit on a part that does not exist: refused before the search
     found = find_limit_scale(cfg, args.scale, tol_K=args.tol)
     if not args.no_crossing and found["binding"] != "stroke":

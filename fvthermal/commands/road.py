@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..errors import FvthermalError
-from . import add_config_arguments, default_out, load_config_from_args, progress
+from . import _sizing, add_config_arguments, default_out, load_config_from_args, progress
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run", "ROADS", "CORNER_NAMES"]
 
@@ -86,6 +86,10 @@ def add_arguments(parser) -> None:
     parser.add_argument("--out", metavar="DIR",
                         help="result folder, created new (default with --plot/--vtk: fvthermal-results/road-<time>)")
     parser.add_argument("--force", action="store_true", help="replace an existing result folder")
+    parser.add_argument("--max-time", type=float, metavar="S", default=_sizing.DEFAULT_MAX_TIME_S,
+                        help="refuse a drive estimated to take longer than S seconds")
+    parser.add_argument("--force-size", action="store_true",
+                        help="lift the time limit (what cannot fit in this machine's memory is still refused)")
 
 
 def check_inputs(args) -> None:
@@ -116,8 +120,9 @@ def run(args) -> int:
     from ..road.output import summary_text, write_drive_folder
     from ..road.vehicle import load_vehicle_tree
 
-    load_vehicle_tree(args.vehicle)  # refuse a bad vehicle file before any computation
+    vehicle = load_vehicle_tree(args.vehicle)  # refuse a bad vehicle file before any computation
     cfg = load_config_from_args(args)
+    _sizing.check_road(cfg, args, float((vehicle.get("drive") or {}).get("step_s", 1e-3)))  # the shared guard
     corners = {}
     for name, path in args.corner or []:
         if name in corners:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from . import SOLVERS, add_config_arguments, finite_positive, load_config_from_args
+from . import SOLVERS, _sizing, add_config_arguments, finite_positive, load_config_from_args
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run"]
 
@@ -39,6 +39,7 @@ def add_arguments(parser) -> None:
                         help="finite-difference step relative to the value (the step is R when the value is 0)")
     parser.add_argument("--solver", choices=SOLVERS, default="periodic-steady", help="solver of every run")
     parser.add_argument("--json", action="store_true", help="print one JSON object (kelvin; relative changes as fractions)")
+    _sizing.add_size_arguments(parser)
 
 
 def run(args) -> int:
@@ -48,6 +49,11 @@ def run(args) -> int:
     cfg = load_config_from_args(args)
     if args.factor == 1.0:
         raise ConfigError("--factor = 1: no change to study; allowed a number > 0 other than 1")
+    from ..calibration.sensitivity import SCALE_GROUPS
+
+    # the base run, one per group, two per derivative (central differences)
+    _sizing.check_study(cfg, args, solver=args.solver, runs=1 + len(SCALE_GROUPS) + 2 * len(args.param),
+                        option="--param" if args.param else "groups")
     rep = sensitivity_report(cfg, factor=args.factor, params=args.param, rel_step=args.rel_step, solver=args.solver)
     if args.json:
         from ..results import jsonable

@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 from ..errors import FvthermalError
-from . import SOLVERS, add_config_arguments, default_out, finite_positive, load_config_from_args, positive_int
+from . import SOLVERS, _sizing, add_config_arguments, default_out, finite_positive, load_config_from_args, positive_int
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run", "table_text"]
 
@@ -61,6 +61,7 @@ def add_arguments(parser) -> None:
                         help="run at most K new points, then stop (--resume continues): to split a sweep into batches")
     parser.add_argument("--json", action="store_true", help="print the JSON summary instead of the table")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
+    _sizing.add_size_arguments(parser)
 
 
 def _c(v):
@@ -86,6 +87,28 @@ def table_text(summary: dict, rows: list) -> str:
     return "\n".join(lines)
 
 
+#: Keys that change a run's size: a sweep over them is estimated point by point, any other one run times the points.
+_SIZE_KEYS = ("subdivision", "solver", "test.duration_s", "test.segment", "clamp", "layout", "geometry")
+
+
+def _check_sweep_size(cfg, params, method, args) -> None:
+    """The shared size guard over the whole sweep (every point's estimate), before any point runs."""
+    import os
+
+    from ..studies.params import apply_values, design_points
+
+    option = "--lhs" if method == "lhs" else "--grid"
+    if method == "lhs":
+        _sizing.check_runs(args.lhs, "--lhs")
+    points = design_points(params, method, args.lhs, args.seed if args.seed is not None else 0)
+    parallel = 1 if args.scheduler is None and args.jobs == 1 else (args.jobs or os.cpu_count() or 1)
+    if any(p.key.startswith(_SIZE_KEYS) for p in params):
+        configs = [apply_values(cfg, v) for v in points]
+        _sizing.check_study(cfg, args, solver=args.solver, configs=configs, option=option, parallel=parallel)
+    else:
+        _sizing.check_study(cfg, args, solver=args.solver, runs=len(points), option=option, parallel=parallel)
+
+
 def run(args) -> int:
     import sys
 
@@ -101,6 +124,7 @@ def run(args) -> int:
     if args.resume and args.force:
         raise FvthermalError("--resume and --force: choose one (continue the sweep, or start it again)")
     method = "lhs" if args.lhs else "grid"
+    _check_sweep_size(cfg, params, method, args)
     out = Path(args.out) if args.out else default_out("sweep")
     show = not args.json and not args.quiet and sys.stderr.isatty()
 
@@ -112,7 +136,7 @@ def run(args) -> int:
     summary = run_sweep(cfg, params, out=out, method=method, n=args.lhs, seed=(args.seed if args.seed is not None else 0),
                         solver=args.solver, duration=args.duration, jobs=args.jobs, scheduler=args.scheduler,
                         connect_timeout=args.connect_timeout, resume=args.resume, force=args.force,
-                        stop_after=args.stop_after, on_point=on_point)
+                        stop_after=args.stop_after, on_point=on_point, size_limits=_sizing.size_limits(args))
     if args.json:
         print(json.dumps(summary, indent=2, default=str))
     else:

@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 from ..errors import FvthermalError
-from . import SOLVERS, add_config_arguments, default_out, finite_positive, load_config_from_args, positive_int
+from . import SOLVERS, _sizing, add_config_arguments, default_out, finite_positive, load_config_from_args, positive_int
 
 __all__ = ["NAME", "HELP", "DESCRIPTION", "add_arguments", "run"]
 
@@ -48,6 +48,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--force", action="store_true", help="replace the files in an existing --out")
     parser.add_argument("--plot", action="store_true", help="draw the bands into uncertainty.png (needs matplotlib)")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object (kelvin)")
+    _sizing.add_size_arguments(parser)
 
 
 def run(args) -> int:
@@ -56,6 +57,11 @@ def run(args) -> int:
 
     cfg = load_config_from_args(args)
     params = parse_params(args.param, cfg)
+    import os
+
+    runs = args.samples if args.method == "lhs" else 1 + 2 * len(params)
+    _sizing.check_study(cfg, args, solver=args.solver, runs=runs, option="--samples" if args.method == "lhs" else
+                        "--method linear", parallel=args.jobs or os.cpu_count() or 1)
     out = Path(args.out) if args.out else default_out("uncertainty")
     if out.exists() and any(out.iterdir()) and not args.force:
         raise FvthermalError(f"output folder {str(out)!r} exists and is not empty; use --force to replace its files")
@@ -65,7 +71,8 @@ def run(args) -> int:
         except ImportError:
             raise FvthermalError("--plot needs matplotlib: pip install 'fvthermal[plot]'") from None
     res = propagate(cfg, params, method=args.method, samples=args.samples, seed=args.seed, solver=args.solver,
-                    duration=args.duration, jobs=args.jobs, scheduler=args.scheduler, connect_timeout=args.connect_timeout)
+                    duration=args.duration, jobs=args.jobs, scheduler=args.scheduler, connect_timeout=args.connect_timeout,
+                    size_limits=_sizing.size_limits(args))
     out.mkdir(parents=True, exist_ok=True)
     doc = as_json(res)
     doc["config_source"] = cfg.source

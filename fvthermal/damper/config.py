@@ -14,18 +14,34 @@ the reference's value, so that a file can say only what differs.
 from __future__ import annotations
 
 import copy
+import difflib
 import math
 import tomllib
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 from ..errors import ConfigError
+from .solver_table import SOLVER_NAMES
 
-__all__ = ["DamperConfig", "load_config", "reference_config_text", "SCHEMA", "merge", "physics_preset"]
+__all__ = ["DamperConfig", "load_config", "reference_config_text", "SCHEMA", "PRESET", "merge", "physics_preset",
+           "preset_default", "scale_groups", "unknown_key_message"]
 
 REQ = object()  # marks a required value
+
+
+class _Preset:
+    """The default of a key that both physics presets set (``fvthermal/data/physics/*.toml``): its value is the
+    preset's (:func:`preset_default`), never a schema number."""
+
+    def __repr__(self):
+        return "<from the physics preset>"
+
+
+#: Marks a default that comes from the physics preset (``physics = "paper"`` or ``"recommended"``).
+PRESET = _Preset()
 
 # The schema: section -> key -> (type, default or REQ, range or choices, doc)
 _NUM = (int, float)
@@ -43,7 +59,7 @@ SCHEMA: dict = {
         "rho15_kg_m3": (_NUM, 870.0, (500, 1500), ""),
         "alpha_per_K": (_NUM, 7.0e-4, (0, 0.01), "volumetric expansion coefficient"),
         "specific_gravity": (_NUM, 0.87, (0.5, 1.5), "for the Watson–Nelson specific heat"),
-        "thermal_expansion": (bool, False, None, "the reserve level and the gas follow the oil's volume m/rho(T) (paper: off)"),
+        "thermal_expansion": (bool, PRESET, None, "the reserve level and the gas follow the oil's volume m/rho(T) (paper: off)"),
     },
     "gas": {
         "species": (str, "N2", ("N2", "air"), ""),
@@ -62,7 +78,7 @@ SCHEMA: dict = {
         "fade_m": (_NUM, 0.533, (0, 5), ""),
         "fade_per_K": (_NUM, 0.0025, (0, 0.05), "for fade = linear"),
         "friction_N": (_NUM, 0.0, (0, 5000), "Coulomb friction of seal and band"),
-        "friction_deposit": (str, "oil", ("oil", "solids"), "oil (the paper) or g1/ptfe"),
+        "friction_deposit": (str, PRESET, ("oil", "solids"), "oil (the paper) or g1/ptfe"),
         "includes_gas_force": (bool, False, None, "subtract (p_air - p_atm) A_r before forming the power"),
         "tables": (list, [], None, "extra tables [{temperature_K, rebound_N, compression_N}] at other temperatures"),
     },
@@ -74,19 +90,19 @@ SCHEMA: dict = {
         "stream_density": (str, "mean", ("mean", "upstream"), "density of the streams (see docs)"),
     },
     "heat_transfer": {
-        "internal_C": (_NUM, 0.023, (0, 100), "Nu = C Re^m Pr^(1/3), internal oil flows (fitted)"),
-        "internal_m": (_NUM, 0.8, (0, 2), ""),
-        "external_C": (_NUM, 0.664, (0, 100), "Nu = C Re^m Pr^(1/3), moving reserve tube in air (fitted)"),
-        "external_m": (_NUM, 0.5, (0, 2), ""),
-        "fan_air_speed_m_s": (_NUM, 0.0, (0, 50), "cooling fan cross-flow on the damper (0: none)"),
-        "radiation": (bool, False, None, "radiation to the surroundings and across the gas gap (paper: off)"),
+        "internal_C": (_NUM, PRESET, (0, 100), "Nu = C Re^m Pr^(1/3), internal oil flows (fitted)"),
+        "internal_m": (_NUM, PRESET, (0, 2), ""),
+        "external_C": (_NUM, PRESET, (0, 100), "Nu = C Re^m Pr^(1/3), moving reserve tube in air (fitted)"),
+        "external_m": (_NUM, PRESET, (0, 2), ""),
+        "fan_air_speed_m_s": (_NUM, PRESET, (0, 50), "cooling fan cross-flow on the damper (0: none)"),
+        "radiation": (bool, PRESET, None, "radiation to the surroundings and across the gas gap (paper: off)"),
         "emissivity_reserve_tube": (_NUM, 0.9, (0, 1), "painted"),
         "emissivity_rod": (_NUM, 0.08, (0, 1), "hard chrome"),
         "emissivity_gap": (_NUM, 0.3, (0, 1), "oily steel inside the reserve chamber [A]"),
         "contact_resistance_m2K_W": (_NUM, 0.0, (0, 1), "R''_c of every solid contact (paper: 0)"),
         "gas_gap": (str, "conduction", ("conduction", "raithby_hollands"), "gas gap between the tubes: conduction (Nu ~ 1) or free convection"),
-        "correlations": (str, "paper", ("paper", "regime"), "paper: Colburn form and Sparrow-Geiger; regime: laminar/transition/turbulent branches"),
-        "scale": (dict, {}, None, "multiply a correlation group: internal, disc, external, free, gas_gap"),
+        "correlations": (str, PRESET, ("paper", "regime"), "paper: Colburn form and Sparrow-Geiger; regime: laminar/transition/turbulent branches"),
+        "scale": (dict, {}, None, "multiply a correlation group (scale_groups()) by a factor in [0, 100]"),
     },
     "test": {
         "ambient_K": (_NUM, REQ, (150, 500), ""),
@@ -97,8 +113,9 @@ SCHEMA: dict = {
         "signal_csv": (str, None, None, "a recorded displacement (CSV time_s,x_m) instead of the wave; path relative to the file"),
     },
     "solver": {
-        "name": (str, "periodic", ("periodic", "periodic-steady", "windowed", "explicit", "implicit", "bdf"),
-                 "periodic for the test wave; a recorded signal defaults to windowed"),
+        "name": (str, "periodic", SOLVER_NAMES,
+                 "a solver of the solver table (fvthermal.damper.solver_table); periodic for the test wave, a "
+                 "recorded signal defaults to windowed"),
         "window_s": (_NUM, 1.0, (1e-3, 1e5), "windowed: averaging window of a known (non-periodic) signal"),
         "samples_per_window": (int, 1000, (8, 10**7), "windowed: samples per window (1 ms at the default window)"),
         "window_reaverage_dT_K": (_NUM, 0.25, (0, 100), "windowed: re-average a window's mean when T moved this much"),
@@ -153,16 +170,57 @@ def _check_value(key, spec, value):
         return
     elif not isinstance(value, typ):
         raise ConfigError(f"{key} = {value!r}: must be {_typename(typ)}")
-    if typ is str and isinstance(rng, tuple) and value not in rng:
-        raise ConfigError(f"{key} = {value!r}: allowed: {', '.join(map(repr, rng))}")
+    if typ is str and isinstance(rng, Sequence) and not isinstance(rng, str) and value not in rng:
+        raise ConfigError(f"{key} = {value!r}{_close(value, rng)}: allowed: {', '.join(map(repr, rng))}")
+
+
+def _close(key, allowed) -> str:
+    """`` (did you mean 'x'?)`` for the allowed name closest to ``key`` (case ignored first: a case slip such as
+    ``internal_c`` is the nearest of all), or ``""``."""
+    allowed = [str(a) for a in allowed]
+    lower = {a.lower(): a for a in allowed}
+    key = str(key)
+    close = [lower[key.lower()]] if key.lower() in lower else \
+        [lower[c] for c in difflib.get_close_matches(key.lower(), list(lower), n=1, cutoff=0.6)]
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def unknown_key_message(full: str, key: str, allowed, where: str = "") -> str:
+    """``unknown key 'oil.nu40_cst' (did you mean 'nu40_cSt'?); allowed here: ...`` (difflib's close match)."""
+    allowed = sorted(map(str, allowed))
+    return f"unknown key {full!r}{where}{_close(key, allowed)}; allowed here: {', '.join(allowed)}"
+
+
+
+
+def _check_keys(where: str, d, allowed, required=(), *, named: str | None = None) -> None:
+    """A table's keys: each one known (a close match suggested), every required one present. ``named``: the
+    table's own name for the message (``clamp 'c': unknown key(s) 'lenght_m' ...``) instead of its path."""
+    if not isinstance(d, dict):
+        raise ConfigError(f"{named or where} must be a table")
+    for k in d:
+        if k not in allowed:
+            if named:
+                raise ConfigError(f"{named}: unknown key(s) {k!r}{_close(k, allowed)}; allowed keys: {', '.join(allowed)}")
+            raise ConfigError(unknown_key_message(f"{where}.{k}", k, allowed))
+    for k in required:
+        if k not in d:
+            raise ConfigError(f"missing required value {where}.{k}")
+
+
+def scale_groups() -> tuple:
+    """The groups of ``heat_transfer.scale`` (each multiplies the h of every path of one correlation group).
+
+    The one list of them in the configuration; the convection-method registry (issue 19) is meant to be its
+    source (each registered method names its scale group)."""
+    return ("internal", "disc", "external", "free", "gas_gap")
 
 
 def _validate(tree: dict, schema: dict, prefix: str = "") -> None:
     for key, value in tree.items():
         full = f"{prefix}{key}"
         if key not in schema:
-            allowed = ", ".join(sorted(schema))
-            raise ConfigError(f"unknown key {full!r}; allowed here: {allowed}")
+            raise ConfigError(unknown_key_message(full, key, schema))
         spec = schema[key]
         if spec in ("free", "list", "layout"):
             if spec == "layout" and not isinstance(value, dict):
@@ -212,12 +270,16 @@ class DamperConfig:
     base: dict | None = None  # the tree before the layout's defaults were merged under it
 
     def get(self, dotted: str, default: Any = None):
-        """The value at a dotted key; a key the tree lacks gives the schema's default (the one place defaults live),
-        else ``default``."""
+        """The value at a dotted key; a key the tree lacks gives the schema's default (the one place defaults live;
+        the physics preset's for a key the presets set), else ``default``. A key the schema does not know is
+        refused (KeyError naming the close match): a misspelt key in code must not return ``default`` silently."""
         node: Any = self.tree
         for part in dotted.split("."):
             if not isinstance(node, dict) or part not in node:
+                _check_known(dotted)
                 spec = _schema_spec(dotted)
+                if spec is not None and spec[1] is PRESET:
+                    return preset_default(dotted, self.tree.get("physics", "paper"))
                 return spec[1] if spec is not None and spec[1] is not REQ and spec[1] is not None else default
             node = node[part]
         return node
@@ -238,6 +300,33 @@ class DamperConfig:
         return _fill_defaults(copy.deepcopy(self.tree), SCHEMA)
 
 
+def _check_known(dotted: str) -> None:
+    """Refuse a dotted key the schema cannot hold (KeyError with the close match); keys under free, list and
+    layout sections (materials, geometry, subdivision, limits, probe, clamp) and under a table value
+    (``heat_transfer.scale``) are the configuration's own."""
+    node: Any = SCHEMA
+    path = []
+    for part in dotted.split("."):
+        if not isinstance(node, dict):
+            return  # under a table-valued key or a free section
+        if part not in node:
+            raise KeyError(unknown_key_message(".".join([*path, part]), part, node, " (DamperConfig.get)"))
+        path.append(part)
+        node = node[part]
+        if isinstance(node, str) or (isinstance(node, tuple) and node[0] is dict):
+            return
+
+
+def preset_default(dotted: str, physics: str = "paper"):
+    """The value a physics preset gives a key (the default of the keys marked :data:`PRESET` in the schema)."""
+    node: Any = physics_preset(physics)
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            raise KeyError(f"{dotted}: the physics preset {physics!r} does not set it")
+        node = node[part]
+    return node
+
+
 def _schema_spec(dotted: str):
     node: Any = SCHEMA
     for part in dotted.split("."):
@@ -251,7 +340,7 @@ def _fill_defaults(tree, schema):
     for key, spec in schema.items():
         if isinstance(spec, dict):
             tree[key] = _fill_defaults(tree.get(key, {}), spec)
-        elif isinstance(spec, tuple) and key not in tree and spec[1] is not REQ and spec[1] is not None:
+        elif isinstance(spec, tuple) and key not in tree and spec[1] not in (REQ, None, PRESET):
             tree[key] = copy.deepcopy(spec[1])
     return tree
 
@@ -264,24 +353,16 @@ def from_tree(tree: dict, source: str = "dict") -> DamperConfig:
     base = copy.deepcopy(tree)
     tree = _with_layout_defaults(tree)
     _check_required(tree, SCHEMA)
+    seg_keys = ("duration_s", "amplitudes_m", "frequencies_Hz")
     for i, seg in enumerate(tree["test"]["segment"]):
-        allowed = {"duration_s", "amplitudes_m", "frequencies_Hz"}
-        if not isinstance(seg, dict):
-            raise ConfigError(f"test.segment[{i}] must be a table")
-        unknown = set(seg) - allowed
-        if unknown:
-            raise ConfigError(f"unknown key(s) test.segment[{i}].{sorted(unknown)[0]}; allowed: {', '.join(sorted(allowed))}")
-        for k in allowed:
-            if k not in seg:
-                raise ConfigError(f"missing required value test.segment[{i}].{k}")
+        _check_keys(f"test.segment[{i}]", seg, seg_keys, seg_keys)
+        for j, f in enumerate(seg["frequencies_Hz"] if isinstance(seg["frequencies_Hz"], list) else ()):
+            if not isinstance(f, bool) and isinstance(f, _NUM) and not (0 < f <= MAX_TEST_FREQUENCY_HZ):
+                raise ConfigError(f"test.segment[{i}].frequencies_Hz[{j}] = {f!r} Hz: outside the allowed range "
+                                  f"(0, {MAX_TEST_FREQUENCY_HZ:g}] Hz")
     for i, p in enumerate(tree.get("probe", [])):
-        allowed = {"name", "part", "position_m"}
-        unknown = set(p) - allowed
-        if unknown:
-            raise ConfigError(f"unknown key(s) probe[{i}].{sorted(unknown)[0]}; allowed: {', '.join(sorted(allowed))}")
-        for k in allowed:
-            if k not in p:
-                raise ConfigError(f"missing required value probe[{i}].{k}")
+        _check_keys(f"probe[{i}]", p, ("name", "part", "position_m"), ("name", "part", "position_m"))
+    _check_tables(tree)
     initial = tree["test"].get("initial_K")
     if initial is not None and initial <= 0:
         raise ConfigError(f"test.initial_K = {initial}: below absolute zero")
@@ -289,6 +370,62 @@ def from_tree(tree: dict, source: str = "dict") -> DamperConfig:
 
     parse_limits(tree.get("limits"))  # [limits.NAME] part, max_K, source: checked here, parts at build time
     return DamperConfig(tree, source, base=base)
+
+
+#: The highest test-wave frequency [Hz]: damper test rigs drive up to ~100 Hz (road input is below ~30 Hz); beyond
+#: 1 kHz the strokes are not a damper test and a resolved run needs more than 10^7 steps per 6000 s.
+MAX_TEST_FREQUENCY_HZ = 1000.0
+#: Keys of a ``force.tables`` entry (a force table at another oil temperature); ``velocity_m_s`` defaults to
+#: the main table's.
+FORCE_TABLE_KEYS = ("temperature_K", "rebound_N", "compression_N", "velocity_m_s")
+#: Keys of a ``[materials.NAME]`` table (geometry.material_from_dict); emissivity and source optional.
+MATERIAL_KEYS = ("rho_kg_m3", "cp_J_kgK", "k_W_mK", "emissivity", "source")
+
+
+def _check_tables(tree: dict) -> None:
+    """The tables whose keys the sections above leave open: ``heat_transfer.scale``, ``force.tables``,
+    ``[materials.NAME]`` and ``[[clamp]]`` (with its fixture and machine), each key known or refused at load."""
+    for k, v in (tree.get("heat_transfer", {}).get("scale") or {}).items():
+        if k not in scale_groups():
+            raise ConfigError(unknown_key_message(f"heat_transfer.scale.{k}", k, scale_groups()))
+        _check_value(f"heat_transfer.scale.{k}", (_NUM, None, (0, 100), ""), v)
+    tables = tree.get("force", {}).get("tables") or []
+    for i, t in enumerate(tables):
+        where = f"force.tables[{i}]"
+        _check_keys(where, t, FORCE_TABLE_KEYS, FORCE_TABLE_KEYS[:3])
+        _check_value(f"{where}.temperature_K", SCHEMA["force"]["temperature_K"], t["temperature_K"])
+        for k in ("rebound_N", "compression_N", "velocity_m_s"):
+            if k in t and not isinstance(t[k], list):
+                raise ConfigError(f"{where}.{k} = {t[k]!r}: must be a list")
+    mats = tree.get("materials") or {}
+    if not isinstance(mats, dict):
+        raise ConfigError("materials must be a table of [materials.NAME] tables")
+    for name, d in mats.items():
+        _check_keys(f"materials.{name}", d, MATERIAL_KEYS, MATERIAL_KEYS[:3])
+        for k in MATERIAL_KEYS[:4]:
+            if k in d:
+                _check_value(f"materials.{name}.{k}", (_NUM, None, (0, 1) if k == "emissivity" else (0, 1e6), ""), d[k])
+        if not all(d[k] > 0 for k in MATERIAL_KEYS[:3]):
+            raise ConfigError(f"materials.{name}: rho_kg_m3, cp_J_kgK and k_W_mK must be > 0")
+    clamps = tree.get("clamp") or []
+    if not isinstance(clamps, list):
+        raise ConfigError("clamp must be a list of [[clamp]] tables")
+    if clamps:
+        from clamping.config import CLAMP_KEYS, FIXTURE_KEYS, MACHINE_KEYS  # the clamp library owns its keys
+
+        for i, c in enumerate(clamps):
+            where = f"clamp[{i}]"
+            named = f"clamp {c['name']!r}" if isinstance(c, dict) and isinstance(c.get("name"), str) else where
+            _check_keys(where, c, CLAMP_KEYS, named=named)
+            if isinstance(c.get("fixture"), dict):
+                _check_keys(f"{where}.fixture", c["fixture"], FIXTURE_KEYS, named=f"{named}: fixture")
+            m = c.get("machine")
+            if isinstance(m, dict):
+                kind = m.get("kind", "boundary")
+                if kind not in MACHINE_KEYS:
+                    raise ConfigError(f"{named}: machine kind = {kind!r}{_close(kind, MACHINE_KEYS)} is unknown; "
+                                      f"allowed kinds: {', '.join(map(repr, MACHINE_KEYS))}")
+                _check_keys(f"{where}.machine", m, MACHINE_KEYS[kind], named=f"{named}: machine (kind {kind!r})")
 
 
 def _with_layout_defaults(tree: dict) -> dict:
@@ -304,7 +441,8 @@ def _with_layout_defaults(tree: dict) -> dict:
     parts = spec.refinable_parts()
     for k in sub:
         if k not in parts:
-            raise ConfigError(f"subdivision.{k}: layout {spec.name!r} has no refinable part {k!r}; allowed: {', '.join(parts)}")
+            raise ConfigError(f"subdivision.{k}: layout {spec.name!r} has no refinable part {k!r}{_close(k, parts)}; "
+                              f"allowed: {', '.join(parts)}")
     allowed = [*spec.part_names(), *spec.tree.get("profiles", {})]
     for i, p in enumerate(tree.get("probe", [])):
         if isinstance(p, dict) and p.get("part") not in allowed:
@@ -328,7 +466,7 @@ def _check_geometry(user: dict, ref: dict, prefix: str, layout: str, ranges: dic
     for k, v in user.items():
         full = f"{prefix}.{k}"
         if k not in ref:
-            raise ConfigError(f"unknown key {full!r} for layout {layout!r}; allowed here: {', '.join(sorted(ref))}")
+            raise ConfigError(unknown_key_message(full, k, ref, f" for layout {layout!r}"))
         r = ref[k]
         if isinstance(r, dict):
             if not isinstance(v, dict):

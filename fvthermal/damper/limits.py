@@ -44,6 +44,7 @@ The studies built on them (:func:`fvthermal.studies.limits.find_limit_scale`, th
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass
 
@@ -88,7 +89,9 @@ def parse_limits(cfg_or_table) -> list:
             raise ConfigError(f"{where} must be a table with part, max_K and source")
         unknown = sorted(set(d) - _FIELDS)
         if unknown:
-            raise ConfigError(f"unknown key {where}.{unknown[0]}; allowed: {', '.join(sorted(_FIELDS))}")
+            close = difflib.get_close_matches(unknown[0], sorted(_FIELDS), n=1)
+            raise ConfigError(f"unknown key {where}.{unknown[0]}" + (f" (did you mean {close[0]!r}?)" if close else "")
+                              + f"; allowed: {', '.join(sorted(_FIELDS))}")
         for k in ("part", "max_K", "source"):
             if k not in d:
                 raise ConfigError(f"missing required value {where}.{k}")

@@ -1,13 +1,9 @@
 """Running a damper model: solver dispatch and the result a test engineer reads.
 
-Solvers (``--solver``):
-
-* ``periodic`` (default for periodic tests) — the period-averaged network with
-  large implicit steps (:mod:`fvthermal.periodic`);
-* ``periodic-steady`` — the stabilisation temperatures directly;
-* ``explicit`` — the paper's explicit Euler (``dt = 0.01 s`` by default);
-* ``implicit`` — resolved BDF2 (every stroke resolved), dt default 0.01 s;
-* ``bdf`` — :func:`scipy.integrate.solve_ivp` BDF with the sparse Jacobian.
+Solvers (``--solver``) are the entries of :mod:`fvthermal.damper.solver_table` (``periodic``, the default for
+a test wave; ``periodic-steady``; ``windowed``, the default for a recorded signal; ``explicit``, the paper's;
+``implicit``; ``bdf``): :func:`run_model` looks the name up there and calls its runner with a
+:class:`RunContext`. The built-in runners are the ``run_*`` functions of this module.
 """
 
 from __future__ import annotations
@@ -22,10 +18,13 @@ from .. import solvers as sv
 from ..errors import ConfigError
 from ..solution import Solution
 from .model import DamperModel
+from .solver_table import SOLVER_NAMES, get_solver
 
-__all__ = ["DamperResult", "run_model", "SOLVERS"]
+__all__ = ["DamperResult", "RunContext", "run_model", "SOLVERS", "periodic_options", "run_bdf", "run_explicit",
+           "run_implicit", "run_periodic", "run_periodic_steady", "run_windowed"]
 
-SOLVERS = ("periodic", "periodic-steady", "windowed", "explicit", "implicit", "bdf")
+#: The registered solver names (a live view of :mod:`fvthermal.damper.solver_table`).
+SOLVERS = SOLVER_NAMES
 
 
 @dataclass
@@ -142,74 +141,59 @@ def periodic_options(cfg, period: float) -> dict:
                 ripple=bool(cfg.get("solver.ripple_correction")), mean_start=bool(cfg.get("solver.mean_start")))
 
 
+@dataclass
+class RunContext:
+    """What a solver's runner gets (:mod:`fvthermal.damper.solver_table`): the model and its compiled network,
+    the configuration, the initial temperature, the time span and output times, the step asked for (``dt``:
+    ``--dt``, else ``solver.dt_s``, else the solver's default; None for a solver without one), the period of
+    a periodic excitation (None otherwise), the progress callback, whether an averaging error estimate was
+    asked for, and whether the history can hold every path's heat rate."""
+
+    model: DamperModel
+    system: object
+    cfg: object
+    T0: float
+    t_span: tuple
+    t_eval: np.ndarray
+    dt: float | None
+    period: float | None
+    progress: object = None
+    error_estimate: bool = False
+    save_heat_rates: bool = True
+
+
 def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None = None, duration: float | None = None,
               output_interval: float | None = None, progress=None, error_estimate: bool = False) -> DamperResult:
-    """Run the model's test with ``solver`` (default: the configuration's) and read its probes."""
+    """Run the model's test with ``solver`` (default: the configuration's) and read its probes.
+
+    The solver is looked up in the solver table (:mod:`fvthermal.damper.solver_table`); its runner does the
+    time integration."""
     cfg = model.config
     period = getattr(model.excitation, "period", None)
     if solver is None:
         solver = cfg.get("solver.name")
         if solver in ("periodic", "periodic-steady") and not period:
             solver = "windowed"  # a recorded or generated (non-periodic) signal: averaged over windows of it
-    if solver not in SOLVERS:
-        raise ConfigError(f"solver = {solver!r}, allowed: {', '.join(SOLVERS)}")
+    entry = get_solver(solver)
     dur = float(duration if duration is not None else model.duration)
-    if not dur > 0:
+    if not (np.isfinite(dur) and dur > 0):
         raise ConfigError(f"duration = {dur!r} s, allowed: > 0")
-    if error_estimate and solver not in ("periodic", "windowed"):
-        raise ConfigError(f"error_estimate with solver {solver!r}: allowed only with solver 'periodic' or 'windowed' "
-                          f"(it measures the averaging, which {solver!r} does not do)")
+    if error_estimate and not entry.error_estimate:
+        allowed = [n for n in SOLVERS if get_solver(n).error_estimate]
+        raise ConfigError(f"error_estimate with solver {solver!r}: allowed only with solver "
+                          f"{' or '.join(map(repr, allowed))} (it measures the averaging, which {solver!r} does not do)")
     if dt is not None and not (np.isfinite(dt) and dt > 0):
         raise ConfigError(f"dt = {dt!r} s, allowed: > 0")
+    if entry.needs_period and not period:
+        raise ConfigError(f"solver {solver!r} needs a periodic excitation; this one is not: use 'implicit' or 'explicit'")
     interval = output_interval if output_interval is not None else cfg.get("solver.output_interval_s")
     interval = min(interval, dur / 10) if interval else dur / 100
     t_eval = _t_eval(dur, interval)
     system = model.compile()
-    T0 = model.T_initial
-    extra = {}
-    if solver in ("periodic", "periodic-steady") and not period:
-        raise ConfigError(f"solver {solver!r} needs a periodic excitation; this one is not: use 'implicit' or 'explicit'")
-    samples = int(cfg.get("solver.samples_per_period"))
-    cfg_dt = cfg.get("solver.dt_s")
-    if solver == "explicit":
-        sol = sv.solve_explicit(system, (0.0, dur), T0, dt or cfg_dt or 0.01, t_eval, progress=progress,
-                                save_heat_rates=system.n_exchange * len(t_eval) < 2e7)
-    elif solver == "implicit":
-        sol = sv.solve_implicit(system, (0.0, dur), T0, dt or cfg_dt or 0.01, t_eval, method="bdf2", progress=progress,
-                                save_heat_rates=system.n_exchange * len(t_eval) < 2e7)
-    elif solver == "bdf":
-        sol = sv.solve_ivp_reference(system, (0.0, dur), T0, t_eval, method="BDF", rtol=1e-6, atol=1e-4,
-                                     max_step=(dt or cfg_dt or 0.02))
-    elif solver == "windowed":
-        from ..windowed import solve_windowed_averaged, windowed_error_estimate
-
-        W = float(cfg.get("solver.window_s"))
-        S = int(cfg.get("solver.samples_per_window"))
-        sol = solve_windowed_averaged(system, (0.0, dur), T0, t_eval, window_s=W, samples_per_window=S,
-                                      reaverage_dT=float(cfg.get("solver.window_reaverage_dT_K")), progress=progress,
-                                      save_heat_rates=system.n_exchange * len(t_eval) < 2e7)
-        if error_estimate:
-            tk = max(W, dur - 6 * W)  # the estimate resolves 5 windows after tk
-            est = windowed_error_estimate(system, tk, sol.at(tk), window_s=W, samples_per_window=S, dt=0.01)
-            extra["averaging_error_K"] = {"max_abs": est["max_abs_K"], "max_volume": est["max_volume"],
-                                          "probes": model.read_probes(np.abs(est["dT_K"]))}
-    elif solver == "periodic":
-        opts = periodic_options(cfg, period)
-        if dt:
-            opts["dt"] = dt
-        sol = per.solve_periodic_averaged(system, period, (0.0, dur), T0, t_eval, progress=progress,
-                                          save_heat_rates=system.n_exchange * len(t_eval) < 2e7, **opts)
-        if error_estimate:
-            est = per.averaging_error_estimate(system, period, sol.T[-1], t_start=0.0, periods=2, dt=0.01, samples=samples)
-            j = int(np.argmax(np.abs(est["dT_K"])))
-            extra["averaging_error_K"] = {"max_abs": est["max_abs_K"], "max_volume": system.names[j],
-                                          "probes": model.read_probes(np.abs(est["dT_K"])),
-                                          "ripple_probes": model.read_probes(est["ripple_K"])}
-    else:  # periodic-steady
-        wall0 = time.perf_counter()
-        T, info = per.solve_periodic_steady(system, period, np.full(system.n, T0 + 30.0), samples=samples,
-                                            ripple=bool(cfg.get("solver.ripple_correction")))
-        sol = _steady_solution(system, T, info, T0, time.perf_counter() - wall0)
+    ctx = RunContext(model, system, cfg, model.T_initial, (0.0, dur), t_eval, dt or cfg.get("solver.dt_s") or entry.default_dt,
+                     period, progress, bool(error_estimate), system.n_exchange * len(t_eval) < 2e7)
+    sol, extra = entry.load()(ctx)
+    extra = dict(extra or {})
     probes_hist = model.probe_histories(sol)
     probes_final = {k: float(v[-1]) for k, v in probes_hist.items()}
     if len(model.volume_names) <= 5000:  # per path: the fraction of the run outside its correlation's range
@@ -219,15 +203,79 @@ def run_model(model: DamperModel, solver: str | None = None, *, dt: float | None
     return DamperResult(model, sol, solver, probes_final, probes_hist, extra)
 
 
+# ------------------------------------------------------------------------------------------ the runners
+# (registered in fvthermal.damper.solver_table; each takes a RunContext, returns (Solution, extra))
+def run_explicit(ctx: RunContext):
+    """The paper's explicit Euler (:func:`fvthermal.solvers.solve_explicit`)."""
+    return sv.solve_explicit(ctx.system, ctx.t_span, ctx.T0, ctx.dt, ctx.t_eval, progress=ctx.progress,
+                             save_heat_rates=ctx.save_heat_rates), {}
+
+
+def run_implicit(ctx: RunContext):
+    """Resolved BDF2 (:func:`fvthermal.solvers.solve_implicit`)."""
+    return sv.solve_implicit(ctx.system, ctx.t_span, ctx.T0, ctx.dt, ctx.t_eval, method="bdf2", progress=ctx.progress,
+                             save_heat_rates=ctx.save_heat_rates), {}
+
+
+def run_bdf(ctx: RunContext):
+    """scipy's BDF with the sparse Jacobian, its step at most ``dt`` (:func:`fvthermal.solvers.solve_ivp_reference`)."""
+    return sv.solve_ivp_reference(ctx.system, ctx.t_span, ctx.T0, ctx.t_eval, method="BDF", rtol=1e-6, atol=1e-4,
+                                  max_step=ctx.dt), {}
+
+
+def run_windowed(ctx: RunContext):
+    """Averaged over windows of a known signal (:func:`fvthermal.windowed.solve_windowed_averaged`)."""
+    from ..windowed import solve_windowed_averaged, windowed_error_estimate
+
+    cfg, extra = ctx.cfg, {}
+    W = float(cfg.get("solver.window_s"))
+    S = int(cfg.get("solver.samples_per_window"))
+    sol = solve_windowed_averaged(ctx.system, ctx.t_span, ctx.T0, ctx.t_eval, window_s=W, samples_per_window=S,
+                                  reaverage_dT=float(cfg.get("solver.window_reaverage_dT_K")), progress=ctx.progress,
+                                  save_heat_rates=ctx.save_heat_rates)
+    if ctx.error_estimate:
+        dur = ctx.t_span[1]
+        tk = max(W, dur - 6 * W)  # the estimate resolves 5 windows after tk
+        est = windowed_error_estimate(ctx.system, tk, sol.at(tk), window_s=W, samples_per_window=S, dt=0.01)
+        extra["averaging_error_K"] = {"max_abs": est["max_abs_K"], "max_volume": est["max_volume"],
+                                      "probes": ctx.model.read_probes(np.abs(est["dT_K"]))}
+    return sol, extra
+
+
+def run_periodic(ctx: RunContext):
+    """The period-averaged network with large implicit steps (:func:`fvthermal.periodic.solve_periodic_averaged`)."""
+    cfg, system, extra = ctx.cfg, ctx.system, {}
+    opts = periodic_options(cfg, ctx.period)
+    if ctx.dt and ctx.dt != cfg.get("solver.dt_s"):
+        opts["dt"] = ctx.dt
+    sol = per.solve_periodic_averaged(system, ctx.period, ctx.t_span, ctx.T0, ctx.t_eval, progress=ctx.progress,
+                                      save_heat_rates=ctx.save_heat_rates, **opts)
+    if ctx.error_estimate:
+        est = per.averaging_error_estimate(system, ctx.period, sol.T[-1], t_start=0.0, periods=2, dt=0.01,
+                                           samples=int(cfg.get("solver.samples_per_period")))
+        j = int(np.argmax(np.abs(est["dT_K"])))
+        extra["averaging_error_K"] = {"max_abs": est["max_abs_K"], "max_volume": system.names[j],
+                                      "probes": ctx.model.read_probes(np.abs(est["dT_K"])),
+                                      "ripple_probes": ctx.model.read_probes(est["ripple_K"])}
+    return sol, extra
+
+
+def run_periodic_steady(ctx: RunContext):
+    """The periodic steady state directly (:func:`fvthermal.periodic.solve_periodic_steady`)."""
+    cfg, system = ctx.cfg, ctx.system
+    wall0 = time.perf_counter()
+    T, info = per.solve_periodic_steady(system, ctx.period, np.full(system.n, ctx.T0 + 30.0),
+                                        samples=int(cfg.get("solver.samples_per_period")),
+                                        ripple=bool(cfg.get("solver.ripple_correction")))
+    return _steady_solution(system, T, info, ctx.T0, time.perf_counter() - wall0), {}
+
+
 def _steady_solution(system, T, info, T0, wall):
     from ..solution import EnergyLedger, SolverStats
 
     stats = SolverStats("periodic-steady", steps=int(info["iterations"]), factorizations=int(info["factorizations"]), wall_s=wall,
                         extra={"residual_W": info["residual_W"]})
-    E0 = system.energy(system.M0, np.full(system.n, T0))
-    stored = system.energy(system.M0, T) - E0
     ledger = EnergyLedger.close({}, {n: 0.0 for n in system.names}, {b: 0.0 for b in system.boundary_names})
-    del stored
     Tt = np.vstack([np.full(system.n, T0), T])
     return Solution(t=np.array([0.0, np.inf]), T=Tt, names=list(system.names), M=np.vstack([system.M0, system.M0]),
                     path_names=[], Q=None, source_names=list(system.source_names), source_Q=None, ledger=ledger, stats=stats,

@@ -65,7 +65,8 @@ ALIASES = {
 #: Distribution names and their parameters.
 DISTRIBUTIONS = {"normal": ("mu", "sigma"), "uniform": ("lo", "hi")}
 
-_HT_SCALE_GROUPS = ("internal", "disc", "external", "free", "gas_gap")
+#: The most points one range ``lo:hi:n`` may have (a study of more runs is refused by the size guard anyway).
+MAX_RANGE_POINTS = 100_000
 _TEXT_KEYS = ("layout", "physics")  # top-level text keys the lead's schema adds (a layout name or file, a physics set)
 _TOKEN = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)$")
 
@@ -110,8 +111,10 @@ def _schema_kind(key: str, toks: list) -> tuple:
             continue
         typ, _default, rng, _doc = spec[:4]
         if here == "heat_transfer.scale":
-            if len(rest) != 1 or rest[0][0] not in _HT_SCALE_GROUPS or rest[0][1] or idx:
-                raise ConfigError(f"--param {key}: allowed heat_transfer.scale.<group>, group one of {', '.join(_HT_SCALE_GROUPS)}")
+            from ..damper.config import scale_groups
+
+            if len(rest) != 1 or rest[0][0] not in scale_groups() or rest[0][1] or idx:
+                raise ConfigError(f"--param {key}: allowed heat_transfer.scale.<group>, group one of {', '.join(scale_groups())}")
             return "number", None
         if typ is list:
             if not idx:
@@ -323,6 +326,8 @@ def parse_param(text: str, cfg=None) -> Param:
             raise ConfigError(f"--param {key}={spec}: n = {parts[2]!r} must be a whole number") from None
         if n < 1:
             raise ConfigError(f"--param {key}={spec}: a range with no values (n = {n}); allowed n >= 1")
+        if n > MAX_RANGE_POINTS:
+            raise ConfigError(f"--param {key}={spec}: n = {n} points; allowed 1 <= n <= {MAX_RANGE_POINTS}")
         if n == 1 and lo != hi:
             raise ConfigError(f"--param {key}={spec}: n = 1 with lo != hi; allowed n >= 2 (or lo = hi)")
         if log and not (lo > 0 and hi > 0):
@@ -396,9 +401,13 @@ def design_points(params, method: str = "grid", n: int | None = None, seed: int 
         dists = [p for p in params if p.kind == "dist"]
         if dists:
             raise ConfigError(f"--param {dists[0].key}={dists[0].spec} is a distribution: sample it with --lhs N (not --grid)")
+        total = math.prod(len(p.values) for p in params)
+        if total > MAX_RANGE_POINTS:
+            raise ConfigError(f"--grid of {' x '.join(str(len(p.values)) for p in params)} = {total} points; allowed "
+                              f"<= {MAX_RANGE_POINTS} (fewer values, or --lhs N)")
         return [dict(zip((p.key for p in params), combo)) for combo in itertools.product(*(p.values for p in params))]
-    if n is None or n < 1:
-        raise ConfigError(f"--lhs {n!r}: allowed a number of points >= 1")
+    if n is None or n < 1 or n > MAX_RANGE_POINTS:
+        raise ConfigError(f"--lhs {n!r}: allowed a number of points in [1, {MAX_RANGE_POINTS}]")
     from scipy.stats import qmc
 
     u = qmc.LatinHypercube(d=len(params), rng=seed).random(n)

@@ -55,12 +55,16 @@ _DESIGN_VERSION = 1
 
 
 def run_point(payload: dict) -> dict:
-    """Run one point (in a worker): ``payload = {config, values, solver, duration}`` -> its results."""
+    """Run one point (in a worker): ``payload = {config, values, solver, duration, size}`` -> its results; the
+    point's own size is checked first (``size``: the command's limits, :func:`fvthermal.commands._sizing.check_point`)."""
     from ..damper.model import build_model
     from ..damper.run import run_model
 
     t0 = time.perf_counter()
     cfg = apply_values(payload["config"], payload["values"])
+    from ..commands._sizing import check_point
+
+    check_point(cfg, payload.get("solver"), payload.get("duration"), payload.get("size"))  # again, where it runs
     model = build_model(cfg)
     res = run_model(model, payload.get("solver"), duration=payload.get("duration"))
     sol = res.solution
@@ -198,7 +202,7 @@ def _canon(obj) -> str:
 def run_sweep(cfg, params, *, out, method: str = "grid", n: int | None = None, seed: int | None = None,
               solver: str | None = None, duration: float | None = None, jobs: int | None = None, scheduler=None,
               connect_timeout: float = 5.0, resume: bool = False, force: bool = False, stop_after: int | None = None,
-              on_point=None) -> dict:
+              on_point=None, size_limits: dict | None = None) -> dict:
     """Run a sweep into folder ``out``; returns the summary (also written to ``summary.json``).
 
     ``scheduler``: ``None`` (local: ``jobs`` processes, default the cores; ``jobs=1`` in this process),
@@ -248,7 +252,8 @@ def run_sweep(cfg, params, *, out, method: str = "grid", n: int | None = None, s
         todo = [pt for pt in design["points"] if records.get(pt["point"], {}).get("status") != "ok"]
         if stop_after is not None:
             todo = todo[:stop_after]
-        tasks = [(pt["point"], {"config": cfg, "values": pt["inputs"], "solver": solver, "duration": duration})
+        tasks = [(pt["point"], {"config": cfg, "values": pt["inputs"], "solver": solver, "duration": duration,
+                                "size": size_limits})
                  for pt in todo]
         inputs = {pt["point"]: pt["inputs"] for pt in design["points"]}
         with (out / "points.jsonl").open("a", encoding="utf-8") as fh:

@@ -47,7 +47,10 @@ def history_point(payload: dict) -> dict:
     from ..damper.model import build_model
     from ..damper.run import run_model
 
+    from ..commands._sizing import check_point
+
     cfg = apply_values(payload["config"], payload["values"])
+    check_point(cfg, payload.get("solver"), payload.get("duration"), payload.get("size"))  # again, where it runs
     model = build_model(cfg)
     res = run_model(model, payload.get("solver"), duration=payload.get("duration"))
     return {"t_s": [float(v) for v in res.solution.t],
@@ -55,8 +58,9 @@ def history_point(payload: dict) -> dict:
             "solver": res.solver}
 
 
-def _run_all(cfg, points, solver, duration, jobs, scheduler, connect_timeout):
-    tasks = [(i, {"config": cfg, "values": v, "solver": solver, "duration": duration}) for i, v in enumerate(points)]
+def _run_all(cfg, points, solver, duration, jobs, scheduler, connect_timeout, size_limits=None):
+    tasks = [(i, {"config": cfg, "values": v, "solver": solver, "duration": duration, "size": size_limits})
+             for i, v in enumerate(points)]
     client = executor.connect(scheduler, connect_timeout) if isinstance(scheduler, str) else scheduler
     try:
         got = {k: (r, e) for k, r, e in executor.run_tasks(history_point, tasks, jobs=jobs, scheduler=client)}
@@ -74,7 +78,7 @@ def _shares(contrib: dict) -> list:
 
 def propagate(cfg, params, *, method: str = "lhs", samples: int = 32, seed: int | None = 0, solver: str | None = None,
               duration: float | None = None, fd_step: float = 1.0, jobs: int | None = None, scheduler=None,
-              connect_timeout: float = 5.0) -> dict:
+              connect_timeout: float = 5.0, size_limits: dict | None = None) -> dict:
     """Mean and 5–95 % band of every probe's history under the input distributions ``params``.
 
     Returns ``{method, params, t_s, probes: {probe: {mean_K, p05_K, p95_K}}, final: {probe: {mean_K, p05_K,
@@ -104,7 +108,7 @@ def propagate(cfg, params, *, method: str = "lhs", samples: int = 32, seed: int 
             h = fd_step * p.std()
             points += [{**mu, p.key: p.mean() + h}, {**mu, p.key: p.mean() - h}]
     apply_values(cfg, {k: (p.mean() if p.kind == "dist" else p.values[0]) for k, p in zip(keys, params)})  # keys valid
-    runs = _run_all(cfg, points, solver, duration, jobs, scheduler, connect_timeout)
+    runs = _run_all(cfg, points, solver, duration, jobs, scheduler, connect_timeout, size_limits)
     good = [(pt, r) for pt, (r, e) in zip(points, runs) if e is None]
     for i, (pt, (r, e)) in enumerate(zip(points, runs)):
         if e is not None:

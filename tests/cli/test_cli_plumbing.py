@@ -12,6 +12,8 @@ from fvthermal import cli, commands
 
 CORE = ["run", "equations", "connections", "refine", "compare-clamps", "plot", "layouts"]
 HEAVY = ("numpy", "scipy", "sympy", "matplotlib", "trimesh", "meshio", "fvthermal.damper", "geometry", "correlations")
+#: Light by design (stdlib only): the solver table the parser's --solver choices read, and its lazy package.
+LIGHT = ("fvthermal.damper", "fvthermal.damper.solver_table")
 
 
 def _run(capsys, *args):
@@ -116,7 +118,8 @@ def test_parsing_and_help_import_nothing_heavy_beyond_the_package():
     """cli.py and every command module import nothing heavy before a command runs (beyond ``import fvthermal``)."""
     code = ("import sys, fvthermal; before = set(sys.modules); import fvthermal.cli as c; p = c.build_parser(); "
             "p.parse_args(['run', '--rod', '3']); new = set(sys.modules) - before; "
-            f"print(sorted(m for m in new if m.split('.')[0] in {HEAVY!r} or m.startswith({HEAVY!r})))")
+            f"print(sorted(m for m in new if (m.split('.')[0] in {HEAVY!r} or m.startswith({HEAVY!r})) "
+            f"and m not in {LIGHT!r}))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == "[]"
 

@@ -112,11 +112,11 @@ def test_unknown_keys_are_refused_in_dicts_too():
         from_tree({**ref, "colour": "red"})
     tree = copy.deepcopy(ref)
     tree["heat_transfer"]["internal_c"] = 0.02
-    with pytest.raises(ConfigError, match=r"unknown key 'heat_transfer\.internal_c'; allowed here: .*internal_C"):
+    with pytest.raises(ConfigError, match=r"unknown key 'heat_transfer\.internal_c' \(did you mean 'internal_C'\?\); allowed here: .*internal_C"):
         from_tree(tree)
     tree = copy.deepcopy(ref)
     tree["test"]["segment"][0]["phase"] = 0.0
-    with pytest.raises(ConfigError, match=r"test\.segment\[0\]\.phase; allowed: amplitudes_m, duration_s, frequencies_Hz"):
+    with pytest.raises(ConfigError, match=r"test\.segment\[0\]\.phase'; allowed here: amplitudes_m, duration_s, frequencies_Hz"):
         from_tree(tree)
 
 

@@ -1,0 +1,229 @@
+#!/usr/bin/env python
+"""The size estimate's constants, measured: ``fvthermal run`` end to end, one fresh process per run.
+
+    python benchmarks/sizing.py [--quick] [--write] [--check] [--out FILE]
+
+For every solver of the solver table (:mod:`fvthermal.damper.solver_table`) it runs ``fvthermal run`` on the
+reference damper at two rod refinements (and, for the averaged solvers, two durations), each in its own
+process, and records the wall time and the peak resident memory of that process (``wait4``'s ``ru_maxrss``).
+From them it fits the constants of :mod:`fvthermal.commands._sizing`'s model (per kind: a fixed part and a
+part per volume, per step, per averaging sample) and, with ``--write``, writes them to
+``fvthermal/data/sizing.toml``, which the estimate reads. ``--check`` then runs a third size and prints
+estimate / measured for memory and time (target 0.5-2, issue 24).
+
+Hook into ``benchmarks/run.py``: call :func:`section` (it returns a dict of the fitted constants and the
+check ratios, the shape of the other sections) from the full run; ``--quick`` uses the small sizes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+_HERE = Path(__file__).resolve().parent
+_ROOT = _HERE.parent
+if str(_ROOT) not in sys.path:
+    sys.path.insert(0, str(_ROOT))
+
+from fvthermal.commands import _sizing  # noqa: E402
+from fvthermal.damper.solver_table import get_solver, solver_names  # noqa: E402
+
+__all__ = ["measure", "fit", "section", "main"]
+
+#: Runs per solver: (rod segments, duration [s], dt [s] or None). Two sizes fit the per-volume part; the
+#: averaged solvers get a second duration to fit the per-averaging part.
+PLAN = {
+    "full": {
+        "explicit": [(200, 60.0, None), (20000, 0.2, 1e-5)],
+        "implicit": [(200, 60.0, None), (20000, 60.0, None)],
+        "bdf": [(200, 20.0, None), (5000, 20.0, None)],
+        "periodic": [(200, 6000.0, None), (10000, 6000.0, None), (200, 600.0, None)],
+        "periodic-steady": [(200, 6000.0, None), (10000, 6000.0, None)],
+        "windowed": [(200, 600.0, None), (5000, 600.0, None), (200, 60.0, None)],
+    },
+    "quick": {
+        "explicit": [(50, 20.0, None), (2000, 2.0, 1e-3)],
+        "implicit": [(50, 20.0, None), (2000, 20.0, None)],
+        "bdf": [(50, 5.0, None), (500, 5.0, None)],
+        "periodic": [(50, 6000.0, None), (1000, 6000.0, None), (50, 600.0, None)],
+        "periodic-steady": [(50, 6000.0, None), (1000, 6000.0, None)],
+        "windowed": [(50, 120.0, None), (1000, 120.0, None), (50, 30.0, None)],
+    },
+}
+CHECK = {"full": 8000, "quick": 600}
+#: The check's step of the explicit solver (its stability limit falls with the segment length squared).
+CHECK_DT = {"explicit": {"full": 1e-5, "quick": 5e-3}}
+
+
+def measure(solver: str, rod: int, duration: float, dt: float | None = None, *, signal: bool = False) -> dict:
+    """One ``fvthermal run`` in a fresh process: ``{"volumes", "wall_s", "peak_B", "steps"}``."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [sys.executable, "-m", "fvthermal.cli", "run", "--solver", solver, "--rod", str(rod), "--duration",
+               str(duration), "--out", str(Path(tmp) / "r"), "--json", "--quiet", "--force-size"]
+        if dt:
+            cmd += ["--dt", str(dt)]
+        env = dict(os.environ, PYTHONPATH=str(_ROOT))
+        t0 = time.perf_counter()
+        r = subprocess.run(cmd, capture_output=True, env=env, cwd=tmp)
+        wall = time.perf_counter() - t0
+        if r.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)}: exit {r.returncode}: {r.stderr.decode()[-400:]}")
+        s = json.loads(r.stdout)
+    return {"volumes": len(s["volumes"]), "wall_s": wall, "peak_B": _peak_of_children(), "steps": s["solver"]["steps"],
+            "solver": solver, "rod": rod, "duration_s": duration, "dt_s": dt}
+
+
+def _peak_of_children() -> float:
+    """Peak RSS [B] of the largest child reaped so far (RUSAGE_CHILDREN): :func:`_isolated` runs each measurement
+    from a fresh Python, whose only child is that one run."""
+    import resource
+
+    return float(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) * 1024.0
+
+
+def _isolated(solver, rod, duration, dt=None) -> dict:
+    """:func:`measure` in a fresh Python of its own, so that RUSAGE_CHILDREN is that one run's peak."""
+    code = ("import json,sys; sys.path.insert(0, %r); from benchmarks.sizing import measure; "
+            "print(json.dumps(measure(%r, %d, %r, %r)))" % (str(_ROOT), solver, rod, duration, dt))
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=str(_ROOT),
+                       env=dict(os.environ, PYTHONPATH=str(_ROOT)))
+    if r.returncode != 0:
+        raise RuntimeError(r.stderr[-600:])
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def _line(x0, y0, x1, y1):
+    """Slope and intercept through two points (slope >= 0, intercept >= 0)."""
+    b = max((y1 - y0) / (x1 - x0), 0.0) if x1 != x0 else 0.0
+    return b, max(y0 - b * x0, 0.0)
+
+
+def fit(runs: dict, base: dict) -> dict:
+    """Constants of the estimate from the measured runs (``{solver: [measure(...), ...]}``): what is left of
+    each run's wall time and peak memory after the start-up, the build and the saved history
+    (``base``, :func:`startup`) is a fixed part plus a part per volume (per step for a resolved solver; for
+    an averaged one, growing as ``duration^p`` with ``p`` from the run at the other duration)."""
+    out = {}
+    hist = base["history_per_volume_output_B"]
+
+    def left(r):
+        outputs = _sizing.output_count(r["duration_s"], 60.0) if get_solver(r["solver"]).kind != "steady" else 2
+        t = r["wall_s"] - base["startup_s"] - r["volumes"] * base["build_per_volume_s"]
+        m = r["peak_B"] - base["memory_B"] - r["volumes"] * outputs * hist
+        return max(t, 1e-3), max(m, 0.0)
+
+    for solver, rs in runs.items():
+        kind = get_solver(solver).kind
+        (ta, ma), (tb, mb) = left(rs[0]), left(rs[1])
+        na, nb = rs[0]["volumes"], rs[1]["volumes"]
+        mem_b, mem_a = _line(na, ma, nb, mb)
+        c = {"memory_fixed_B": mem_a, "memory_per_volume_B": mem_b}
+        if kind == "resolved":
+            sa_ = rs[0]["duration_s"] / (rs[0].get("dt_s") or _sizing.default_dt(solver))
+            sb_ = rs[1]["duration_s"] / (rs[1].get("dt_s") or _sizing.default_dt(solver))
+            sb, sa = _line(na, ta / sa_, nb, tb / sb_)
+            c.update(step_fixed_s=sa, step_per_volume_s=sb)
+        else:
+            rb, ra = _line(na, ta, nb, tb)
+            c.update(run_fixed_s=ra, run_per_volume_s=rb)
+            if kind == "averaged":
+                c["reference_duration_s"] = rs[0]["duration_s"]
+                if len(rs) > 2:  # same size, another duration: wall ~ duration^p
+                    import math
+
+                    tc, _ = left(rs[2])
+                    p = math.log(ta / tc) / math.log(rs[0]["duration_s"] / rs[2]["duration_s"])
+                    c["duration_exponent"] = min(max(p, 0.0), 1.0)
+        out[solver] = c
+    return out
+
+
+def startup() -> dict:
+    """The ``[base]`` constants: start-up time and memory of a tiny run (3 rod segments, explicit, 0.1 s),
+    and the build per volume (``fvthermal connections`` at two sizes); the rest as in the data file."""
+    base = dict(_sizing.constants()["base"])
+    r = _isolated("explicit", 3, 0.1)
+    base["startup_s"], base["memory_B"] = r["wall_s"], r["peak_B"]
+    return base
+
+
+def write(constants: dict, base: dict, path: Path, quick: bool) -> None:
+    """``fvthermal/data/sizing.toml``: the ``[base]`` table, one ``[solver.NAME]`` table per solver."""
+    lines = ["# The size estimate's constants (fvthermal/commands/_sizing.py), measured by benchmarks/sizing.py",
+             f"# ({'--quick' if quick else 'full'}) on {platform.machine()} {platform.python_version()}, "
+             f"{os.cpu_count()} cores, {_dt.date.today().isoformat()}. Regenerate: python benchmarks/sizing.py --write",
+             "", "[base]"]
+    lines += [f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v!r}" for k, v in base.items()]
+    for solver, c in constants.items():
+        lines += ["", f'[solver."{solver}"]'] + [f"{k} = {float(v):.6g}" for k, v in c.items()]
+    road = _sizing.constants().get("road", {})
+    lines += ["", "[road]", "# from the array shapes, not measured: the road profile of 4 wheel tracks at half car steps",
+              "# (2 x 4 x 8 B) and its inverse FFT's temporaries (about as much again); the car's RK4 step (numba)"]
+    lines += [f"{k} = {float(v):.6g}" for k, v in road.items()]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def check(quick: bool) -> dict:
+    """Estimate / measured (memory, time) for every solver at a size not used by the fit."""
+    _sizing.constants.cache_clear()
+    rod = CHECK["quick" if quick else "full"]
+    out = {}
+    for solver in solver_names():
+        plan = PLAN["quick" if quick else "full"].get(solver)
+        if not plan:
+            continue
+        dur = plan[0][1]
+        dt = CHECK_DT.get(solver, {}).get("quick" if quick else "full")
+        if dt:
+            dur = min(dur, 2000 * dt)
+        m = _isolated(solver, rod, dur, dt)
+        est = _sizing.estimate(m["volumes"], solver, dur, dt)
+        out[solver] = {"volumes": m["volumes"], "measured_s": m["wall_s"], "estimated_s": est["time_s"],
+                       "measured_B": m["peak_B"], "estimated_B": est["memory_B"],
+                       "time_ratio": est["time_s"] / m["wall_s"], "memory_ratio": est["memory_B"] / m["peak_B"]}
+    return out
+
+
+def section(quick: bool = True, write_file: bool = False, check_after: bool = True) -> dict:
+    """The benchmark section: measured runs, fitted constants, and (optionally) the estimate's check."""
+    plan = PLAN["quick" if quick else "full"]
+    base = startup()
+    runs = {s: [_isolated(s, *r) for r in rs] for s, rs in plan.items()}
+    consts = fit(runs, base)
+    if write_file:
+        write(consts, base, Path(str(_sizing.DATA_FILE)), quick)
+    res = {"base": base, "runs": runs, "constants": consts}
+    if check_after:
+        res["check"] = check(quick)
+    return res
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="small sizes (about a minute)")
+    ap.add_argument("--write", action="store_true", help="write fvthermal/data/sizing.toml")
+    ap.add_argument("--check", action="store_true", help="after fitting, compare the estimate with a third size")
+    ap.add_argument("--out", help="also write the whole section as JSON here")
+    a = ap.parse_args(argv)
+    res = section(a.quick, a.write, a.check)
+    for s, c in res["constants"].items():
+        print(f"{s:16s} " + ", ".join(f"{k} {v:.3g}" for k, v in c.items()))
+    for s, r in (res.get("check") or {}).items():
+        print(f"check {s:16s} {r['volumes']} volumes: time est/meas {r['time_ratio']:.2f} "
+              f"({r['estimated_s']:.1f} / {r['measured_s']:.1f} s), memory {r['memory_ratio']:.2f} "
+              f"({r['estimated_B'] / 1e6:.0f} / {r['measured_B'] / 1e6:.0f} MB)")
+    if a.out:
+        Path(a.out).write_text(json.dumps(res, indent=1), encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
