@@ -40,6 +40,8 @@ __all__ = [
     "GAS_CONSTANT_AIR",
     "GAS_CONSTANT_AIR_DRY",
     "GAS_CONSTANT_NITROGEN",
+    "CV_AIR",
+    "CV_NITROGEN",
     "OilProperties",
     "REFERENCE_OIL",
     "MIL_H_5606",
@@ -73,6 +75,10 @@ GAS_CONSTANT_AIR = 287.0
 GAS_CONSTANT_AIR_DRY = 287.05
 #: Specific gas constant of N₂ [J/(kg K)], 8.314462618 / 0.0280134 (docs/model.md §5).
 GAS_CONSTANT_NITROGEN = 296.8
+#: Specific heat at constant volume of N₂ [J/(kg K)] (docs/data.md §3; the gas energy equation, docs/model.md §5).
+CV_NITROGEN = 743.0
+#: Specific heat at constant volume of air [J/(kg K)], c_p 1005 less R 287 near 300 K (docs/data.md §3).
+CV_AIR = 718.0
 
 #: Validity ranges {property: {variable: (lo, hi)}}, closed intervals, T in K.
 VALIDITY: dict[str, dict[str, tuple[float, float]]] = {

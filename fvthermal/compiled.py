@@ -224,7 +224,7 @@ class CompiledNetwork:
         return out
 
     def coefficients_mean(self, ts, T, *, want_mdot: bool = False, weights=None) -> Coefs:
-        """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, issue 6).
+        """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, docs/model.md §8.1).
 
         Evaluated in chunks of times so that memory stays bounded for large
         networks. With ``want_mdot`` the per-sample mass flows of the same
@@ -286,7 +286,7 @@ class CompiledNetwork:
         return Coefs(exchange, src, gas, mean(m), averaged=True, samples=samples)
 
     def _coefficients_mean(self, ts, T, want_mdot=False, weights=None) -> Coefs:
-        """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, issue 6).
+        """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, docs/model.md §8.1).
 
         Products that the templates form (h·A) and the split of a signed mass
         flow into its positive and negative parts are averaged as products, so

@@ -163,8 +163,9 @@ class LayoutCompiler:
         if self.gas is not None:
             g = self.cfg.get("gas")
             species = g["species"]
-            Rg = g.get("R_J_kgK") or (296.8 if species == "N2" else 287.0)
-            cv = g.get("cv_J_kgK") or (743.0 if species == "N2" else 718.0)
+            n2 = species == "N2"
+            Rg = g.get("R_J_kgK") or (cr.GAS_CONSTANT_NITROGEN if n2 else cr.GAS_CONSTANT_AIR)
+            cv = g.get("cv_J_kgK") or (cr.CV_NITROGEN if n2 else cr.CV_AIR)
             m = g["fill_pressure_Pa"] * float(self.gas.volume(0.0)) / (Rg * g["fill_temperature_K"])
             self.gas_props = (species, Rg, cv, m)
             net.add(Gas(self.gas.name, mass=m, cv=cv, R=Rg, volume=float(self.gas.volume(0.0)), volume_rate=0.0))

@@ -211,8 +211,8 @@ def _check_keys(where: str, d, allowed, required=(), *, named: str | None = None
 def scale_groups() -> tuple:
     """The groups of ``heat_transfer.scale`` (each multiplies the h of every path of one correlation group).
 
-    The one list of them in the configuration; the convection-method registry (issue 19) is meant to be its
-    source (each registered method names its scale group)."""
+    The one list of them in the configuration; the convection-method registry is meant to be its source
+    (each registered method names its scale group; docs/model.md §7)."""
     return ("internal", "disc", "external", "free", "gas_gap")
 
 

@@ -169,17 +169,6 @@ def _tables(cfg: DamperConfig):
     return [base] + extra
 
 
-def _material(cfg, name, where):
-    mats = dict(geo.MATERIALS)
-    for mname, d in (cfg.get("materials") or {}).items():
-        if not isinstance(d, dict):
-            raise ConfigError(f"materials.{mname} must be a table")
-        mats[mname] = geo.material_from_dict(mname, d)
-    if name not in mats:
-        raise ConfigError(f"{where} = {name!r}: unknown material; known: {', '.join(sorted(mats))}")
-    return mats[name]
-
-
 def _materials(cfg: DamperConfig) -> dict:
     mats = dict(geo.MATERIALS)
     for mname, d in (cfg.get("materials") or {}).items():
@@ -223,7 +212,7 @@ def gc_paused():
     """Python's cyclic garbage collector paused (and restored) around a bulk build.
 
     A refined build creates ~10^6 small acyclic objects (volumes, paths, signal entries, names); each collection of
-    the oldest generation walks all of them, which cost about a third of a 10^5-volume build (issue 13). Nothing in a
+    the oldest generation walks all of them, which cost about a third of a 10^5-volume build (benchmarks/README.md). Nothing in a
     build needs the cycle collector: reference counting frees what it drops, and a collection runs once it resumes."""
     was = gc.isenabled()
     gc.disable()

@@ -1,4 +1,4 @@
-"""Design studies on the damper model (issue 15): sweeps, uncertainty bands, temperature limits.
+"""Design studies on the damper model (README, "Design studies"): sweeps, uncertainty bands, temperature limits.
 
 * :mod:`fvthermal.studies.params` — ``KEY=SPEC`` parameters (lists, ranges,
   distributions), their designs (grid, Latin hypercube) and how a point's

@@ -1,6 +1,6 @@
 """A 100-point sweep's wall time: the local process pool against a Dask ``LocalCluster`` on the same cores.
 
-For ``benchmarks/run.py`` (issue 15): :func:`pool_vs_dask` runs the same sweep
+For ``benchmarks/run.py`` (benchmarks/README.md): :func:`pool_vs_dask` runs the same sweep
 (a grid over ``heat_transfer.fan_air_speed_m_s`` and ``oil.nu40_cSt``, the
 reference damper, the default periodic solver) three ways in this process and
 returns the wall times, the ratio to the pool, and whether the tables agree

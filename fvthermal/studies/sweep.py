@@ -1,4 +1,4 @@
-"""Parameter sweeps (``fvthermal sweep``, issue 15): one table of inputs and results.
+"""Parameter sweeps (``fvthermal sweep``; README, "Design studies"): one table of inputs and results.
 
 A sweep runs the configuration's test at every point of a design
 (:func:`fvthermal.studies.params.design_points`: a grid of lists and ranges, or

@@ -1,4 +1,4 @@
-"""Uncertainty bands (``fvthermal uncertainty``, issue 15): every probe's history as a mean and a 5–95 % band.
+"""Uncertainty bands (``fvthermal uncertainty``; README, "Design studies"): every probe's history as a mean and a 5–95 % band.
 
 Inputs are distributions (``KEY=normal(mu,sigma)`` or ``KEY=uniform(lo,hi)``,
 :mod:`fvthermal.studies.params`), assumed independent. Two methods:
