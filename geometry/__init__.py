@@ -4,21 +4,17 @@ A plain library (numpy only; trimesh for solids): it never imports fvthermal.
 """
 
 from .materials import MATERIALS, Material, material_from_dict
-from .subdivision import Edges, GeometryError, Graded, Subdivision, Uniform, parse_subdivision
-from .twintube import PARTS, Segments, TwinTubeGeometry, overlap
+from .subdivision import Edges, GeometryError, Graded, Segments, Subdivision, Uniform, parse_subdivision
 
 __all__ = [
     "MATERIALS",
-    "PARTS",
     "Edges",
     "GeometryError",
     "Graded",
     "Material",
     "Segments",
     "Subdivision",
-    "TwinTubeGeometry",
     "Uniform",
     "material_from_dict",
-    "overlap",
     "parse_subdivision",
 ]

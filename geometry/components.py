@@ -31,8 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .expressions import ExpressionError, affine, evaluate, names_used
-from .subdivision import GeometryError, parse_subdivision
-from .twintube import Segments
+from .subdivision import GeometryError, Segments, parse_subdivision
 
 __all__ = ["LayoutSpec", "ResolvedLayout", "ResolvedPart", "ResolvedFluid", "overlap_extrema", "layout_from_dict",
            "FLUID_KINDS", "SURFACES"]

@@ -25,7 +25,7 @@ from typing import Union
 
 import numpy as np
 
-__all__ = ["Uniform", "Graded", "Edges", "Subdivision", "parse_subdivision", "GeometryError"]
+__all__ = ["Uniform", "Graded", "Edges", "Subdivision", "Segments", "parse_subdivision", "GeometryError"]
 
 
 class GeometryError(ValueError):
@@ -178,3 +178,24 @@ def _parse_subdivision(value, field: str) -> Subdivision:
             return Edges(tuple(value["fractions"]))
         raise GeometryError(f"{field}: keys {sorted(keys)}, allowed: {{n}}, {{n, ratio}} or {{fractions}}")
     raise GeometryError(f"{field} = {value!r}, allowed: an integer >= 1, {{n, ratio}} or {{fractions}}")
+
+
+@dataclass(frozen=True)
+class Segments:
+    """The segments of one part: ``edges`` in the part's frame and the volume ``names``."""
+
+    part: str
+    edges: np.ndarray
+    names: tuple
+
+    @property
+    def n(self):
+        return len(self.names)
+
+    @property
+    def lengths(self):
+        return np.diff(self.edges)
+
+    @property
+    def centres(self):
+        return 0.5 * (self.edges[:-1] + self.edges[1:])

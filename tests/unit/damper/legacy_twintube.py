@@ -22,6 +22,7 @@ import numpy as np
 import clamping
 import correlations as cr
 import geometry as geo
+import legacy_geometry as lg
 
 from fvthermal.errors import ConfigError
 from fvthermal.network import (
@@ -337,7 +338,7 @@ class _Builder:
                     + self.Rc / (2 * math.pi * band_o)
                 self.slide.append((f"ptfe-{nm}", "ptfe", nm, 1.0 / Rl, ov))
             # fixed radial contacts: base valve, guide spigot
-            l_bv = float(geo.overlap(lo, hi, G.z_pt_lo, G.z_bv_hi))
+            l_bv = float(lg.overlap(lo, hi, G.z_pt_lo, G.z_bv_hi))
             if l_bv > 0:
                 R = (math.log(r_wm / r_wi) / (2 * math.pi * k) + 1 / (8 * math.pi * G.base_valve_material.k)
                      + self.Rc / (2 * math.pi * r_wi)) / l_bv
@@ -350,7 +351,7 @@ class _Builder:
         G, gl = self.G, self.segs["rod_guide"]
         r_gm = 0.5 * (G.rod_d / 2 + r_wi)
         for gnm, glo, ghi in zip(gl.names, gl.edges[:-1], gl.edges[1:]):
-            l = float(geo.overlap(lo, hi, max(glo, lo_limit), ghi))
+            l = float(lg.overlap(lo, hi, max(glo, lo_limit), ghi))
             if l > 0:
                 R = (math.log(r_wm / r_wi) / (2 * math.pi * k) + math.log(r_wi / r_gm) / (2 * math.pi * G.guide_material.k)
                      + self.Rc / (2 * math.pi * r_wi)) / l
@@ -596,7 +597,7 @@ class _Builder:
         off = np.where(self.ov_rod[rows], z, 0.0)
         ZL = np.where(fixed, self.ov_flo[rows], np.take(zl, zone, axis=1))
         ZH = np.where(fixed, self.ov_fhi[rows], np.take(zh, zone, axis=1))
-        ov = geo.overlap(self.ov_lo[rows] + off, self.ov_hi[rows] + off, ZL, ZH)
+        ov = lg.overlap(self.ov_lo[rows] + off, self.ov_hi[rows] + off, ZL, ZH)
         ov *= self.ov_mult[rows]
         return ov
 
@@ -744,10 +745,10 @@ def _material(cfg, name, where):
     return mats[name]
 
 
-def make_geometry(cfg) -> geo.TwinTubeGeometry:
+def make_geometry(cfg) -> lg.TwinTubeGeometry:
     g = cfg.get("geometry")
     try:
-        return geo.TwinTubeGeometry(
+        return lg.TwinTubeGeometry(
             rod_d=g["rod"]["d_m"], rod_length=g["rod"]["length_m"], rod_exposed_mid_stroke=g["rod"]["exposed_mid_stroke_m"],
             pt_d_in=g["pressure_tube"]["d_in_m"], pt_d_out=g["pressure_tube"]["d_out_m"], pt_length=g["pressure_tube"]["length_m"],
             rt_d_in=g["reserve_tube"]["d_in_m"], rt_d_out=g["reserve_tube"]["d_out_m"], rt_length=g["reserve_tube"]["length_m"],
@@ -788,7 +789,7 @@ def build_legacy_network(cfg, excitation=None):
     xmin, xmax = ex.x_range()
     try:
         G.check_wave(xmin, xmax, "test.segment (x(t))")
-        segs = {part: G.segments(part, cfg.get(f"subdivision.{part}", base)) for part, base in geo.PARTS.items()}
+        segs = {part: G.segments(part, cfg.get(f"subdivision.{part}", base)) for part, base in lg.PARTS.items()}
     except geo.GeometryError as exc:
         raise ConfigError(_config_message(str(exc))) from None
     T_amb = float(cfg.get("test.ambient_K"))

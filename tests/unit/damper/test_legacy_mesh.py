@@ -1,8 +1,6 @@
-"""geometry.mesh: watertight solids whose volumes and areas are the model's formulas up to the n-gon error."""
+"""legacy_mesh (the pre-layout twin-tube's meshes): watertight solids whose volumes and areas are the model's formulas up to the n-gon error."""
 
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -10,8 +8,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import clamping
-from geometry import Graded, TwinTubeGeometry
-from geometry.mesh import (
+from geometry import Graded
+from legacy_geometry import TwinTubeGeometry
+from legacy_mesh import (
     clamp_solids,
     cross_check,
     damper_fluids,
@@ -154,8 +153,3 @@ def test_bad_arguments_are_refused():
         damper_solids(G, segs, x=0.5)
     with pytest.raises(KeyError, match="not a solid"):
         solid_materials(G, ["rco"])
-
-
-def test_geometry_mesh_does_not_import_fvthermal():
-    code = "import sys, geometry.mesh; bad = [m for m in sys.modules if m.split('.')[0] in ('fvthermal', 'correlations', 'clamping')]; assert not bad, bad"
-    subprocess.run([sys.executable, "-c", code], check=True)

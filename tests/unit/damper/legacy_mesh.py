@@ -1,10 +1,11 @@
-"""Triangle-mesh solids of a twin-tube damper (trimesh), for pictures and cross-checks.
+"""Triangle-mesh solids of the pre-layout twin-tube (trimesh), for cross-checks (moved from ``geometry/mesh.py``;
+ParaView output meshes any layout, :func:`fvthermal.vtk.layout_meshes`).
 
 Every solid volume of the thermal model becomes one closed (watertight)
 prism: an annular cylinder for the tube and guide segments and the PTFE band,
 a solid cylinder for the rod segments, the piston, the base valve and the
 reserve tube's base. The axis is ``z``, in the body frame of
-:mod:`geometry.twintube` [m] (upward from the outer bottom of the reserve
+:mod:`legacy_geometry` [m] (upward from the outer bottom of the reserve
 tube's base); the rod and the piston are placed at rod extension ``x`` [m]
 (``x = 0``: mid-stroke). Circles are regular ``sections``-gons *inscribed* in
 the true circle, so a mesh's cross-section is smaller than the formula's by
@@ -39,7 +40,7 @@ import re
 import numpy as np
 import trimesh
 
-from .twintube import TwinTubeGeometry
+from legacy_geometry import TwinTubeGeometry
 
 __all__ = [
     "damper_solids",

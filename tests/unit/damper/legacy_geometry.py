@@ -1,4 +1,8 @@
-"""A twin-tube damper described by its dimensions: parts, moving lengths, zone overlaps.
+"""The pre-layout twin-tube (the test oracle only): a twin-tube damper described by its dimensions.
+
+Moved here from ``geometry/twintube.py``: the package builds every damper from a layout
+(``fvthermal/data/layouts/twintube.toml``); this hand-written geometry is the independent oracle the
+reproduction tests compare it with, to the bit (test_layout_reproduction.py).
 
 Frames (docs/model.md §3)
     *Body frame* ``z`` [m]: along the damper axis, upward, from the outer
@@ -33,8 +37,8 @@ from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
-from .materials import MATERIALS, Material
-from .subdivision import GeometryError, Subdivision, parse_subdivision
+from geometry.materials import MATERIALS, Material
+from geometry.subdivision import GeometryError, Segments, Subdivision, parse_subdivision
 
 __all__ = ["TwinTubeGeometry", "overlap", "PARTS", "Segments"]
 
@@ -51,27 +55,6 @@ def _pos(owner, name, v):
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
         raise GeometryError(f"{owner}.{name} = {v!r}, allowed: a finite number > 0 [m]")
     return float(v)
-
-
-@dataclass(frozen=True)
-class Segments:
-    """The segments of one part: ``edges`` in the part's frame and the volume ``names``."""
-
-    part: str
-    edges: np.ndarray
-    names: tuple
-
-    @property
-    def n(self):
-        return len(self.names)
-
-    @property
-    def lengths(self):
-        return np.diff(self.edges)
-
-    @property
-    def centres(self):
-        return 0.5 * (self.edges[:-1] + self.edges[1:])
 
 
 @dataclass(frozen=True)
