@@ -268,6 +268,9 @@ def estimate_config(cfg, solver: str, *, duration: float | None = None, dt: floa
     from ..damper.solver_table import get_solver
 
     e = get_solver(solver) if solver not in ("build", "equations") else None
+    if e is not None and e.needs_period and cfg.get("test.signal_csv"):  # run_model runs a recording windowed
+        e = get_solver("windowed")
+        solver = e.name
     dur = float(duration or cfg.get("test.duration_s") or 6000.0)
     ref = constants()["base"]["reference_samples"]
     if e is not None and e.name == "windowed":  # measured at 1000 samples per 1 s window: cost ~ samples per second
