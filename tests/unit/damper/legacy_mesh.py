@@ -19,7 +19,7 @@ and dimensions [m].
 
 This module imports numpy, trimesh and :mod:`geometry` only.
 
->>> from geometry import TwinTubeGeometry
+>>> from legacy_geometry import TwinTubeGeometry
 >>> g = TwinTubeGeometry()
 >>> segs = {p: g.segments(p) for p in ("rod", "pressure_tube", "reserve_tube", "rod_guide")}
 >>> solids = damper_solids(g, segs, sections=16)

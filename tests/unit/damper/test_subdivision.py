@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from damper_testlib import BASELINE, CHAMBERS, Dims, builder, oil_mass, path_overlaps
 
-import geometry as geo
+import legacy_geometry as geo  # the pre-layout twin-tube's parts and overlap (the oracle)
 from fvthermal import cli
 from fvthermal.damper.model import build_model
 from fvthermal.damper.run import run_model
