@@ -136,7 +136,7 @@ def _schema_kind(key: str, toks: list) -> tuple:
         if typ is bool:
             return "bool", None
         if typ is str:
-            return "text", (tuple(rng) if isinstance(rng, tuple) else None)
+            return "text", (tuple(rng) if rng is not None and not isinstance(rng, str) else None)  # the solver table too
         if typ is int or typ is object:  # object: a subdivision (a count here)
             return "integer", None
         if typ is dict:
