@@ -36,7 +36,7 @@ if str(_ROOT) not in sys.path:
 from fvthermal.commands import _sizing  # noqa: E402
 from fvthermal.damper.solver_table import get_solver, solver_names  # noqa: E402
 
-__all__ = ["measure", "fit", "section", "main"]
+__all__ = ["PLAN", "check", "fit", "main", "measure", "section", "startup", "write"]
 
 #: Runs per solver: (rod segments, duration [s], dt [s] or None). Two sizes fit the per-volume part; the
 #: averaged solvers get a second duration to fit the per-averaging part.
@@ -63,7 +63,7 @@ CHECK = {"full": 8000, "quick": 600}
 CHECK_DT = {"explicit": {"full": 1e-5, "quick": 5e-3}}
 
 
-def measure(solver: str, rod: int, duration: float, dt: float | None = None, *, signal: bool = False) -> dict:
+def measure(solver: str, rod: int, duration: float, dt: float | None = None) -> dict:
     """One ``fvthermal run`` in a fresh process: ``{"volumes", "wall_s", "peak_B", "steps"}``."""
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [sys.executable, "-m", "fvthermal.cli", "run", "--solver", solver, "--rod", str(rod), "--duration",
