@@ -2,11 +2,14 @@
 
 ``layout = "twintube"`` (the default), ``layout = "monotube"`` or
 ``layout = "path/to/file.toml"`` in a configuration selects one; the CLI's
-``--layout NAME|FILE`` does the same and ``fvthermal layouts`` lists them
-(:func:`fvthermal.damper.model.describe_layouts`: it builds each one, so it
-lives above this loader, which imports neither the configuration nor the
-model). The format is described in docs/model.md §11 and in the comments of
-``twintube.toml``.
+``--layout NAME|FILE`` does the same; ``fvthermal layouts`` lists the built-in
+ones and ``fvthermal layouts FILE`` describes any file
+(:func:`fvthermal.damper.model.describe_layouts`: it builds each one, so it lives above this loader, which
+imports neither the configuration nor the model).
+A relative path is relative to the current directory on the command line and
+to the configuration file's folder in a configuration's ``layout = "..."``. The
+format is described in docs/model.md §11 and in the comments of
+``twintube.toml``, ``monotube.toml`` and ``piggyback.toml``.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from geometry.components import layout_from_dict
 
 from ..errors import ConfigError
 
-__all__ = ["load_layout", "builtin_layouts", "DEFAULT_LAYOUT"]
+__all__ = ["load_layout", "builtin_layouts", "layout_file", "DEFAULT_LAYOUT"]
 
 DEFAULT_LAYOUT = "twintube"
 _CACHE: dict = {}
@@ -38,9 +41,32 @@ def _read(text: str, where: str):
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"layout {where}: not valid TOML: {exc}") from None
     try:
-        return layout_from_dict(tree, f"layout {where}")
+        spec = layout_from_dict(tree, f"layout {where}")
     except geo.GeometryError as exc:
         raise ConfigError(str(exc)) from None
+    _check_power(spec)
+    return spec
+
+
+_POWER_KEYS = {"stream", "shares", "kinetic", "friction", "gas_force_area", "gas"}
+
+
+def _check_power(spec) -> None:
+    """The ``[power]`` table's keys and the streams it names (docs/model.md §11.1: which entries are optional)."""
+    pw = spec.tree.get("power", {})
+    w = f"layout {spec.name!r}: power"
+    if not isinstance(pw, dict):
+        raise ConfigError(f"{w}: must be a table [power]")
+    bad = sorted(set(pw) - _POWER_KEYS)
+    if bad:
+        raise ConfigError(f"{w}.{bad[0]}: unknown key; allowed: {', '.join(sorted(_POWER_KEYS))}")
+    names = [s.get("name") for s in spec.tree.get("stream", []) if isinstance(s, dict)]
+    shares = pw.get("shares", {})
+    if not isinstance(shares, dict):
+        raise ConfigError(f"{w}.shares = {shares!r}: allowed: a table {{stream = expression}}")
+    for k, v in [("stream", pw.get("stream")), ("kinetic", pw.get("kinetic"))] + [(f"shares.{n}", n) for n in shares]:
+        if v is not None and v not in names:
+            raise ConfigError(f"{w}.{k}: {v!r} is not a stream; streams: {', '.join(map(str, names)) or 'none'}")
 
 
 def load_layout(ref: str | None = None):
@@ -62,3 +88,10 @@ def load_layout(ref: str | None = None):
     if key not in _CACHE:
         _CACHE[key] = _read(p.read_text(encoding="utf-8"), repr(str(p)))
     return _CACHE[key]
+
+
+def layout_file(ref: str) -> str:
+    """Where a layout's file is: the built-in's path inside the package, or the resolved path of a user's file."""
+    if ref in builtin_layouts():
+        return str(resources.files("fvthermal").joinpath(f"data/layouts/{ref}.toml"))
+    return str(Path(ref).resolve())

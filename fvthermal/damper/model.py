@@ -14,6 +14,7 @@ step, or once per period for the averaged solver (time vectorised).
 from __future__ import annotations
 
 import gc
+import math
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 
@@ -31,7 +32,7 @@ from .config import DamperConfig
 from .force import ForceModel, ForceTable
 from .layouts import load_layout
 
-__all__ = ["DamperModel", "build_model", "describe_layouts", "Probe", "resolve_layout"]
+__all__ = ["DamperModel", "build_model", "describe_layout", "describe_layouts", "Probe", "resolve_layout"]
 
 
 @dataclass(frozen=True)
@@ -275,16 +276,32 @@ def _build_model(cfg: DamperConfig, excitation=None) -> DamperModel:
     return model
 
 
-def describe_layouts() -> list:
-    """One dict per built-in layout: name, description, source, parts and the volumes at its default subdivision."""
+def describe_layout(ref: str) -> dict:
+    """A built-in layout (by name) or any layout file (by path): name, description, source, its file, the parts (with
+    their axis and volumes), the fluid spaces (kind, axis), the axes, the streams, the configuration defaults it sets
+    and the volumes at its default subdivision (the layout is compiled, so a bad file is refused here as in a run)."""
     from .config import load_config
+    from .layouts import layout_file
+
+    spec = load_layout(ref)
+    model = build_model(load_config().with_overrides(layout=ref))
+    R = model.geometry
+    own = {k: v for k, v in spec.defaults.items() if k not in ("geometry", "probe")}
+    return {"name": spec.name, "description": spec.description, "source": spec.source, "file": layout_file(ref),
+            "parts": spec.part_names(), "fluids": [f["name"] for f in spec.fluids],
+            "part_volumes": {n: list(p.names) for n, p in R.parts.items()},
+            "part_axes": {n: p.axis for n, p in R.parts.items()},
+            "fluid_kinds": {n: f.kind for n, f in R.fluids.items()},
+            "fluid_axes": {n: f.axis for n, f in R.fluids.items()},
+            "axes": {n: {"offset_m": math.hypot(*xy), "position_m": list(xy)} for n, xy in R.axes.items()},
+            "streams": [{"name": s.get("name"), "from": s.get("from"), "to": s.get("to"), "rate": s.get("rate")}
+                        for s in spec.tree.get("stream", [])],
+            "defaults": own, "title": model.config.get("title"),
+            "volumes": model.volume_names, "n_volumes": len(model.volume_names)}
+
+
+def describe_layouts(refs=None) -> list:
+    """One dict per layout (:func:`describe_layout`): the built-in ones, or the names and files ``refs``."""
     from .layouts import builtin_layouts
 
-    out = []
-    for name in builtin_layouts():
-        spec = load_layout(name)
-        model = build_model(load_config().with_overrides(layout=name))
-        out.append({"name": name, "description": spec.description, "source": spec.source,
-                    "parts": spec.part_names(), "fluids": [f["name"] for f in spec.fluids],
-                    "volumes": model.volume_names, "n_volumes": len(model.volume_names)})
-    return out
+    return [describe_layout(r) for r in (builtin_layouts() if not refs else refs)]
