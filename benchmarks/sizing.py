@@ -45,17 +45,17 @@ PLAN = {
         "explicit": [(200, 60.0, None), (20000, 0.2, 1e-5)],
         "implicit": [(200, 60.0, None), (20000, 60.0, None)],
         "bdf": [(200, 20.0, None), (5000, 20.0, None)],
-        "periodic": [(200, 6000.0, None), (10000, 6000.0, None), (200, 600.0, None)],
+        "periodic": [(200, 6000.0, None), (10000, 6000.0, None), (10000, 600.0, None)],
         "periodic-steady": [(200, 6000.0, None), (10000, 6000.0, None)],
-        "windowed": [(200, 600.0, None), (5000, 600.0, None), (200, 60.0, None)],
+        "windowed": [(200, 600.0, None), (5000, 600.0, None), (5000, 60.0, None)],
     },
-    "quick": {
+    "quick": {  # large enough second sizes that the work, not the interpreter's start-up, is what is fitted
         "explicit": [(50, 20.0, None), (2000, 2.0, 1e-3)],
-        "implicit": [(50, 20.0, None), (2000, 20.0, None)],
-        "bdf": [(50, 5.0, None), (500, 5.0, None)],
-        "periodic": [(50, 6000.0, None), (1000, 6000.0, None), (50, 600.0, None)],
-        "periodic-steady": [(50, 6000.0, None), (1000, 6000.0, None)],
-        "windowed": [(50, 120.0, None), (1000, 120.0, None), (50, 30.0, None)],
+        "implicit": [(50, 20.0, None), (5000, 5.0, None)],
+        "bdf": [(50, 5.0, None), (2000, 5.0, None)],
+        "periodic": [(50, 6000.0, None), (5000, 6000.0, None), (5000, 600.0, None)],
+        "periodic-steady": [(50, 6000.0, None), (10000, 6000.0, None)],
+        "windowed": [(50, 120.0, None), (3000, 120.0, None), (3000, 30.0, None)],
     },
 }
 CHECK = {"full": 8000, "quick": 600}
@@ -136,11 +136,11 @@ def fit(runs: dict, base: dict) -> dict:
             c.update(run_fixed_s=ra, run_per_volume_s=rb)
             if kind == "averaged":
                 c["reference_duration_s"] = rs[0]["duration_s"]
-                if len(rs) > 2:  # same size, another duration: wall ~ duration^p
+                if len(rs) > 2:  # the large size at another duration: wall ~ duration^p (the work, not the start-up)
                     import math
 
                     tc, _ = left(rs[2])
-                    p = math.log(ta / tc) / math.log(rs[0]["duration_s"] / rs[2]["duration_s"])
+                    p = math.log(tb / tc) / math.log(rs[1]["duration_s"] / rs[2]["duration_s"])
                     c["duration_exponent"] = min(max(p, 0.0), 1.0)
         out[solver] = c
     return out

@@ -334,9 +334,11 @@ def check_study(cfg, args, *, solver: str | None, configs=None, runs: int = 1, o
     else:
         ests = [estimate_config(c, solver or c.get("solver.name"), duration=dur) for c in configs]
     big = max(ests, key=lambda e: e["memory_B"])
+    up = constants()["base"]["startup_s"]
     at_once = max(1, min(parallel, n))
     total = {"volumes": max(e["volumes"] for e in ests), "memory_B": big["memory_B"] * at_once,
-             "time_s": sum(e["time_s"] for e in ests) / at_once, "build_s": sum(e["build_s"] for e in ests),
+             # the interpreter starts once (per worker), not once per run
+             "time_s": up + sum(e["time_s"] - up for e in ests) / at_once, "build_s": sum(e["build_s"] for e in ests),
              "steps": max(e["steps"] for e in ests), "outputs": big["outputs"]}
     what = f"{option} {n}: {n} runs" if option else f"{n} runs"
     what += f" ({_driving_options(args, cfg, solver or cfg.get('solver.name'))})"
