@@ -25,7 +25,7 @@ from typing import Union
 
 import numpy as np
 
-__all__ = ["Uniform", "Graded", "Edges", "Subdivision", "parse_subdivision", "GeometryError", "MIN_SEGMENT_M"]
+__all__ = ["Uniform", "Graded", "Edges", "Subdivision", "Segments", "parse_subdivision", "GeometryError", "MIN_SEGMENT_M"]
 
 #: The shortest segment a subdivision may make [m] (1 µm: below it a control volume is no longer a piece of a
 #: part, its conductances span ~10^10 orders with the rest of the network and the solvers' energy balance
@@ -223,3 +223,24 @@ def _parse_subdivision(value, field: str) -> Subdivision:
             return Edges(tuple(value["fractions"]))
         raise GeometryError(f"{field}: keys {sorted(keys)}, allowed: {{n}}, {{n, ratio}} or {{fractions}}")
     raise GeometryError(f"{field} = {value!r}, allowed: an integer >= 1, {{n, ratio}} or {{fractions}}")
+
+
+@dataclass(frozen=True)
+class Segments:
+    """The segments of one part: ``edges`` in the part's frame and the volume ``names``."""
+
+    part: str
+    edges: np.ndarray
+    names: tuple
+
+    @property
+    def n(self):
+        return len(self.names)
+
+    @property
+    def lengths(self):
+        return np.diff(self.edges)
+
+    @property
+    def centres(self):
+        return 0.5 * (self.edges[:-1] + self.edges[1:])

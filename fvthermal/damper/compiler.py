@@ -82,9 +82,7 @@ class LayoutCompiler:
     """Builds the network of one resolved layout (``R``) for one configuration; holds what the signal needs."""
 
     def __init__(self, R, cfg, ex, oil, force, T_amb, T_ini):
-        from .config import DamperConfig
-
-        cfg = DamperConfig(cfg.resolved(), cfg.source)  # every default filled in: none lives in this code
+        cfg = type(cfg)(cfg.resolved(), cfg.source)  # every default filled in: none lives in this code
         self.R, self.cfg, self.ex, self.oil, self.force = R, cfg, ex, oil, force
         self.T_amb, self.T_ini = T_amb, T_ini
         self.net = Network(cfg.get("title", "damper"))
@@ -175,8 +173,9 @@ class LayoutCompiler:
         if self.gas is not None:
             g = self.cfg.get("gas")
             species = g["species"]
-            Rg = g.get("R_J_kgK") or (296.8 if species == "N2" else 287.0)
-            cv = g.get("cv_J_kgK") or (743.0 if species == "N2" else 718.0)
+            n2 = species == "N2"
+            Rg = g.get("R_J_kgK") or (cr.GAS_CONSTANT_NITROGEN if n2 else cr.GAS_CONSTANT_AIR)
+            cv = g.get("cv_J_kgK") or (cr.CV_NITROGEN if n2 else cr.CV_AIR)
             m = g["fill_pressure_Pa"] * float(self.gas.volume(0.0)) / (Rg * g["fill_temperature_K"])
             self.gas_props = (species, Rg, cv, m)
             net.add(Gas(self.gas.name, mass=m, cv=cv, R=Rg, volume=float(self.gas.volume(0.0)), volume_rate=0.0))

@@ -3,7 +3,9 @@
 ``layout = "twintube"`` (the default), ``layout = "monotube"`` or
 ``layout = "path/to/file.toml"`` in a configuration selects one; the CLI's
 ``--layout NAME|FILE`` does the same; ``fvthermal layouts`` lists the built-in
-ones and ``fvthermal layouts FILE`` describes any file (:func:`describe_layouts`).
+ones and ``fvthermal layouts FILE`` describes any file
+(:func:`fvthermal.damper.model.describe_layouts`: it builds each one, so it lives above this loader, which
+imports neither the configuration nor the model).
 A relative path is relative to the current directory on the command line and
 to the configuration file's folder in a configuration's ``layout = "..."``. The
 format is described in docs/model.md §11 and in the comments of
@@ -12,7 +14,6 @@ format is described in docs/model.md §11 and in the comments of
 
 from __future__ import annotations
 
-import math
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -22,7 +23,7 @@ from geometry.components import layout_from_dict
 
 from ..errors import ConfigError
 
-__all__ = ["load_layout", "builtin_layouts", "describe_layouts", "describe_layout", "layout_file", "DEFAULT_LAYOUT"]
+__all__ = ["load_layout", "builtin_layouts", "layout_file", "DEFAULT_LAYOUT"]
 
 DEFAULT_LAYOUT = "twintube"
 _CACHE: dict = {}
@@ -97,32 +98,3 @@ def layout_file(ref: str) -> str:
     if ref in builtin_layouts():
         return str(resources.files("fvthermal").joinpath(f"data/layouts/{ref}.toml"))
     return str(Path(ref).resolve())
-
-
-def describe_layout(ref: str) -> dict:
-    """A built-in layout (by name) or any layout file (by path): name, description, source, its file, the parts (with
-    their axis and volumes), the fluid spaces (kind, axis), the axes, the streams, the configuration defaults it sets
-    and the volumes at its default subdivision (the layout is compiled, so a bad file is refused here as in a run)."""
-    from .config import load_config
-    from .model import build_model
-
-    spec = load_layout(ref)
-    model = build_model(load_config().with_overrides(layout=ref))
-    R = model.geometry
-    own = {k: v for k, v in spec.defaults.items() if k not in ("geometry", "probe")}
-    return {"name": spec.name, "description": spec.description, "source": spec.source, "file": layout_file(ref),
-            "parts": spec.part_names(), "fluids": [f["name"] for f in spec.fluids],
-            "part_volumes": {n: list(p.names) for n, p in R.parts.items()},
-            "part_axes": {n: p.axis for n, p in R.parts.items()},
-            "fluid_kinds": {n: f.kind for n, f in R.fluids.items()},
-            "fluid_axes": {n: f.axis for n, f in R.fluids.items()},
-            "axes": {n: {"offset_m": math.hypot(*xy), "position_m": list(xy)} for n, xy in R.axes.items()},
-            "streams": [{"name": s.get("name"), "from": s.get("from"), "to": s.get("to"), "rate": s.get("rate")}
-                        for s in spec.tree.get("stream", [])],
-            "defaults": own, "title": model.config.get("title"),
-            "volumes": model.volume_names, "n_volumes": len(model.volume_names)}
-
-
-def describe_layouts(refs=None) -> list:
-    """One dict per layout (:func:`describe_layout`): the built-in ones, or the names and files ``refs``."""
-    return [describe_layout(r) for r in (builtin_layouts() if not refs else refs)]

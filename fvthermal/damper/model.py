@@ -14,6 +14,7 @@ step, or once per period for the averaged solver (time vectorised).
 from __future__ import annotations
 
 import gc
+import math
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 
@@ -31,7 +32,7 @@ from .config import DamperConfig
 from .force import ForceModel, ForceTable
 from .layouts import load_layout
 
-__all__ = ["DamperModel", "build_model", "Probe", "resolve_layout"]
+__all__ = ["DamperModel", "build_model", "describe_layout", "describe_layouts", "Probe", "resolve_layout"]
 
 
 @dataclass(frozen=True)
@@ -171,17 +172,6 @@ def _tables(cfg: DamperConfig):
     return [base] + extra
 
 
-def _material(cfg, name, where):
-    mats = dict(geo.MATERIALS)
-    for mname, d in (cfg.get("materials") or {}).items():
-        if not isinstance(d, dict):
-            raise ConfigError(f"materials.{mname} must be a table")
-        mats[mname] = geo.material_from_dict(mname, d)
-    if name not in mats:
-        raise ConfigError(f"{where} = {name!r}: unknown material; known: {', '.join(sorted(mats))}")
-    return mats[name]
-
-
 def _materials(cfg: DamperConfig) -> dict:
     mats = dict(geo.MATERIALS)
     for mname, d in (cfg.get("materials") or {}).items():
@@ -226,7 +216,7 @@ def gc_paused():
     """Python's cyclic garbage collector paused (and restored) around a bulk build.
 
     A refined build creates ~10^6 small acyclic objects (volumes, paths, signal entries, names); each collection of
-    the oldest generation walks all of them, which cost about a third of a 10^5-volume build (issue 13). Nothing in a
+    the oldest generation walks all of them, which cost about a third of a 10^5-volume build (benchmarks/README.md). Nothing in a
     build needs the cycle collector: reference counting frees what it drops, and a collection runs once it resumes."""
     was = gc.isenabled()
     gc.disable()
@@ -293,7 +283,38 @@ def _build_model(cfg: DamperConfig, excitation=None) -> DamperModel:
                               f"[{float(e[0])!r}, {float(e[-1])!r}] m")
         model.probes.append(Probe(p["name"], p["part"], float(p["position_m"])))
     model.compiler = comp
-    from ..studies.limits import resolve_limits
+    from .limits import resolve_limits
 
     resolve_limits(model)  # a limit on a part that does not exist is refused here
     return model
+
+
+def describe_layout(ref: str) -> dict:
+    """A built-in layout (by name) or any layout file (by path): name, description, source, its file, the parts (with
+    their axis and volumes), the fluid spaces (kind, axis), the axes, the streams, the configuration defaults it sets
+    and the volumes at its default subdivision (the layout is compiled, so a bad file is refused here as in a run)."""
+    from .config import load_config
+    from .layouts import layout_file
+
+    spec = load_layout(ref)
+    model = build_model(load_config().with_overrides(layout=ref))
+    R = model.geometry
+    own = {k: v for k, v in spec.defaults.items() if k not in ("geometry", "probe")}
+    return {"name": spec.name, "description": spec.description, "source": spec.source, "file": layout_file(ref),
+            "parts": spec.part_names(), "fluids": [f["name"] for f in spec.fluids],
+            "part_volumes": {n: list(p.names) for n, p in R.parts.items()},
+            "part_axes": {n: p.axis for n, p in R.parts.items()},
+            "fluid_kinds": {n: f.kind for n, f in R.fluids.items()},
+            "fluid_axes": {n: f.axis for n, f in R.fluids.items()},
+            "axes": {n: {"offset_m": math.hypot(*xy), "position_m": list(xy)} for n, xy in R.axes.items()},
+            "streams": [{"name": s.get("name"), "from": s.get("from"), "to": s.get("to"), "rate": s.get("rate")}
+                        for s in spec.tree.get("stream", [])],
+            "defaults": own, "title": model.config.get("title"),
+            "volumes": model.volume_names, "n_volumes": len(model.volume_names)}
+
+
+def describe_layouts(refs=None) -> list:
+    """One dict per layout (:func:`describe_layout`): the built-in ones, or the names and files ``refs``."""
+    from .layouts import builtin_layouts
+
+    return [describe_layout(r) for r in (builtin_layouts() if not refs else refs)]

@@ -12,6 +12,8 @@ from fvthermal import cli, commands
 
 CORE = ["run", "equations", "connections", "refine", "compare-clamps", "plot", "layouts"]
 HEAVY = ("numpy", "scipy", "sympy", "matplotlib", "trimesh", "meshio", "fvthermal.damper", "geometry", "correlations")
+#: Light by design (stdlib only): the solver table the parser's --solver choices read, and its lazy package.
+LIGHT = ("fvthermal.damper", "fvthermal.damper.solver_table")
 
 
 def _run(capsys, *args):
@@ -116,7 +118,8 @@ def test_parsing_and_help_import_nothing_heavy_beyond_the_package():
     """cli.py and every command module import nothing heavy before a command runs (beyond ``import fvthermal``)."""
     code = ("import sys, fvthermal; before = set(sys.modules); import fvthermal.cli as c; p = c.build_parser(); "
             "p.parse_args(['run', '--rod', '3']); new = set(sys.modules) - before; "
-            f"print(sorted(m for m in new if m.split('.')[0] in {HEAVY!r} or m.startswith({HEAVY!r})))")
+            f"print(sorted(m for m in new if (m.split('.')[0] in {HEAVY!r} or m.startswith({HEAVY!r})) "
+            f"and m not in {LIGHT!r}))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == "[]"
 
@@ -170,11 +173,11 @@ def test_physics_choices_are_validated(capsys):
 
 # ------------------------------------------------------------------------------------------ layouts, --document
 def test_layouts_command_prints_the_catalogue(capsys, monkeypatch):
-    fake = types.ModuleType("fvthermal.damper.layouts")
+    fake = types.ModuleType("fvthermal.damper.model")
     fake.describe_layouts = lambda: [
         {"name": "twintube", "description": "Ramos 2005", "volumes": ["rco", "bco"], "parts": ["rod"], "source": "a.toml"},
         {"name": "monotube", "description": "floating piston", "volumes": ["c1"], "parts": ["rod", "fp"], "source": "b.toml"}]
-    monkeypatch.setitem(sys.modules, "fvthermal.damper.layouts", fake)
+    monkeypatch.setitem(sys.modules, "fvthermal.damper.model", fake)
     rc, out, err = _run(capsys, "layouts")
     assert rc == 0, err
     assert "twintube: Ramos 2005" in out and "monotube: floating piston" in out and "fp" in out
@@ -183,7 +186,7 @@ def test_layouts_command_prints_the_catalogue(capsys, monkeypatch):
 
 
 def test_layouts_command_without_a_catalogue_fails_clearly(capsys, monkeypatch):
-    monkeypatch.setitem(sys.modules, "fvthermal.damper.layouts", None)  # import fails
+    monkeypatch.setitem(sys.modules, "fvthermal.damper.model", None)  # import fails
     rc, out, err = _run(capsys, "layouts")
     assert rc == 2 and out == ""
     assert "describe_layouts" in _one_error_line(err)
