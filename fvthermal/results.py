@@ -8,6 +8,9 @@ A result folder holds
 ``solution.npz``          the full :class:`~fvthermal.solution.Solution`, binary, bit-exact
 ``history.csv``           ``time_s,<volume>_K,...``: every volume's temperature [K]
 ``probes.csv``            ``time_s,<probe>_K,...,<probe>_C,...`` (if the run has probes)
+``reservoir.csv``         ``time_s,oil_volume_m3,oil_level_m,...,gas_pressure_Pa,...``: the oil's volume m/rho(T), the
+                          free surface, the gas volume, pressure and force (if the damper has a gas space;
+                          :func:`fvthermal.damper.expansion.reservoir_state`)
 ``profiles.json``         axial profiles: ``{part: {"z_m": [...], "names": [...], "extent_m": ...}}`` (if given)
 ``ledger.json``           the energy ledger [J]
 ``solver.json``           the solver statistics
@@ -391,7 +394,7 @@ def _rename(src: Path, dst: Path) -> None:
 
 
 def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved: dict, probes: dict | None = None,
-                 profiles: dict | None = None, force: bool = False) -> Path:
+                 profiles: dict | None = None, force: bool = False, tables: dict | None = None) -> Path:
     """Write a result folder atomically (see the module's docstring for its files).
 
     Parameters
@@ -410,6 +413,8 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
         ``{part: {"z_m": [...], "names": [...], ...}}`` (see :func:`damper_profiles`).
     force : bool, optional
         Replace an existing result folder (only once the new one is complete).
+    tables : dict, optional
+        ``{file name: {column: values per output time}}``: further CSV files, with a leading ``time_s``.
 
     Returns
     -------
@@ -439,6 +444,9 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
             files.append(_write_probes_csv(tmp, solution, probes))
         if profiles:
             files.append(_write_profiles(tmp, profiles))
+        for name, cols in (tables or {}).items():
+            _write_csv(tmp / name, ["time_s", *cols], [np.asarray(solution.t, dtype=float), *cols.values()])
+            files.append(name)
         files.append(_write_ledger(tmp, solution))
         files.append(_write_solver(tmp, solution))
         _write_marker(tmp, files)
@@ -614,5 +622,8 @@ def write_damper_result(out_dir, result, *, force: bool = False) -> Path:
     """
     check_output_dir(out_dir, force)
     model = result.model
+    state = result.reservoir_history()
+    tables = {"reservoir.csv": state} if state else None
     return write_result(out_dir, solution=result.solution, summary=result.summary(), config_resolved=model.config.resolved(),
-                        probes=dict(result.probe_history_K) or None, profiles=damper_profiles(model), force=force)
+                        probes=dict(result.probe_history_K) or None, profiles=damper_profiles(model), force=force,
+                        tables=tables)

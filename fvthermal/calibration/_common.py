@@ -41,12 +41,12 @@ def _schema_kind(key: str) -> str:
     return "number"
 
 
-def numeric_key(key: str, option: str = "--param") -> None:
-    """Refuse a key that is not a numeric configuration value (ConfigError naming it and the option)."""
+def numeric_key(key: str, option: str = "--param", cfg=None) -> None:
+    """Refuse a key that is not a numeric configuration value of ``cfg`` (default: the reference damper)."""
     from ..studies.params import key_kind
 
     try:
-        kind, _ = key_kind(key)
+        kind, _ = key_kind(key, cfg)
     except ConfigError as exc:
         raise ConfigError(str(exc).replace("--param", option, 1)) from None
     except (ValueError, TypeError):  # a schema entry key_kind does not know: classify it by its type here
@@ -61,7 +61,7 @@ def parameter_value(cfg, key: str, option: str = "--param") -> float:
     """The current value of numeric key ``key`` (defaults filled in; scale groups and aliases default to 1)."""
     from ..studies.params import ALIASES
 
-    numeric_key(key, option)
+    numeric_key(key, option, cfg)
     if key in ALIASES:
         return 1.0
     if key.startswith("heat_transfer.scale."):

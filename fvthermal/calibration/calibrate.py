@@ -23,6 +23,18 @@ with m = n and no σ there is no residual to estimate the noise from, and
 the standard errors are reported as None. A fit that does not converge is
 reported as such, with its best point, and no calibrated file is written.
 
+Identification (issue 23): a positive coefficient (lower bound >= 0, start > 0)
+is fitted in u = log x (a step is a ratio; J and cov are in u, the standard
+error of x is x·σ_u, the delta method). A parameter at a bound, or with a
+relative standard error above 50 % (:data:`MAX_RELATIVE_STDERR`), is reported
+as not identified (``identified``: parameter -> bool), and then the fit is not
+called converged: a constant the data do not determine is no calibration.
+Each fitted value is also given as its ratio to the published correlation
+value (:data:`PUBLISHED`). A Gaussian prior ``NAME=normal(MU,SIGMA)`` adds
+the residual σ_noise·(x − MU)/SIGMA (σ_noise = ``--sigma``, 1 K when not
+given): a regularised fit whose standard error is bounded by SIGMA. Further
+configurations (``also``) add their residuals with the same parameters.
+
 Parameters are named as in ``--param`` of ``fvthermal sensitivity``: any
 continuous numeric configuration key (``heat_transfer.external_C``,
 ``heat_transfer.scale.internal``, ``geometry.reserve_oil_level_mid_m``...);
@@ -36,6 +48,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -44,7 +57,7 @@ import numpy as np
 from ..errors import ConfigError
 from ._common import initial_K, numeric_key, parameter_value, probe_run, set_parameters
 
-__all__ = ["FitParam", "Measured", "parse_fit", "read_measured", "calibrate", "write_calibrated", "format_report"]
+__all__ = ["FitParam", "Measured", "parse_fit", "read_measured", "select_probes", "PUBLISHED", "MAX_RELATIVE_STDERR", "calibrate", "write_calibrated", "format_report"]
 
 
 @dataclass(frozen=True)
@@ -55,6 +68,7 @@ class FitParam:
     lo: float
     hi: float
     given: bool = True  # False: the key's allowed range (an open end is moved just inside)
+    prior: tuple | None = None  # (mu, sigma) of a Gaussian prior, or None
 
 
 @dataclass(frozen=True)
@@ -94,20 +108,60 @@ def _number(text: str, spec: str) -> float:
     return v
 
 
-def parse_fit(text) -> list:
-    """``"NAME[=LO:HI],..."`` (a string or a list of them) -> [FitParam]; bad names and bounds refused."""
+_PRIOR = re.compile(r"^normal\(\s*([^,()]+?)\s*,\s*([^,()]+?)\s*\)$")
+
+
+def _split_top(text: str) -> list:
+    """Split on the commas outside parentheses (``normal(mu,sigma)`` holds one)."""
+    out, depth, cur = [], 0, []
+    for ch in text:
+        if ch == "(":
+            depth += 1
+        elif ch == ")":
+            depth -= 1
+        if ch == "," and depth == 0:
+            out.append("".join(cur))
+            cur = []
+        else:
+            cur.append(ch)
+    out.append("".join(cur))
+    return out
+
+
+def parse_fit(text, cfg=None) -> list:
+    """``"NAME[=LO:HI][=normal(MU,SIGMA)],..."`` (a string or a list of them) -> [FitParam]; bad names refused.
+
+    A Gaussian prior is written ``NAME=normal(MU,SIGMA)`` or, with bounds, ``NAME=LO:HI:normal(MU,SIGMA)``.
+
+    >>> parse_fit("heat_transfer.scale.external=normal(1,0.5)")[0].prior
+    (1.0, 0.5)
+    """
     specs = [text] if isinstance(text, str) else list(text)
     out, seen = [], set()
     for spec_all in specs:
-        for spec in (s.strip() for s in spec_all.split(",")):
+        for spec in (s.strip() for s in _split_top(spec_all)):
             if not spec:
                 raise ConfigError(f"--fit {spec_all!r}: an empty entry; allowed NAME[=LO:HI],...")
             key, _, bounds = spec.partition("=")
             key = key.strip()
-            numeric_key(key, "--fit")
+            numeric_key(key, "--fit", cfg)
             lo, hi = _schema_range(key)
-            given = bool(bounds)
+            given = False
+            prior = None
+            bounds = bounds.strip()
+            m = re.search(r"(?:^|:)\s*(normal\(.*\))\s*$", bounds)
+            if m or bounds.startswith("normal"):
+                ptxt = m.group(1) if m else bounds
+                pm = _PRIOR.match(ptxt)
+                if not pm:
+                    raise ConfigError(f"--fit {spec}: prior {ptxt!r}; allowed normal(MU,SIGMA)")
+                mu, sg = _number(pm.group(1), spec), _number(pm.group(2), spec)
+                if not sg > 0:
+                    raise ConfigError(f"--fit {spec}: prior sigma {sg!r}; allowed a number > 0")
+                prior = (mu, sg)
+                bounds = bounds[: m.start()] if m else ""
             if bounds:
+                given = True
                 parts = bounds.split(":")
                 if len(parts) != 2:
                     raise ConfigError(f"--fit {spec}: bounds {bounds!r}; allowed LO:HI")
@@ -117,7 +171,7 @@ def parse_fit(text) -> list:
             if key in seen:
                 raise ConfigError(f"--fit {key}: given twice")
             seen.add(key)
-            out.append(FitParam(key, lo, hi, given))
+            out.append(FitParam(key, lo, hi, given, prior))
     if not out:
         raise ConfigError("--fit: no parameter; allowed NAME[=LO:HI],...")
     return out
@@ -137,6 +191,16 @@ def read_measured(path, probes) -> Measured:
         raise ConfigError(f"--measured {path}: no measured temperature in any probe column "
                           f"(allowed columns: {', '.join(probes)}, as <probe>[_C] in °C or <probe>_K in K)")
     return Measured(str(path), np.asarray(t, float), T_K, final=len(t) == 1)
+
+
+def select_probes(measured: Measured, names) -> Measured:
+    """``measured`` restricted to the probes ``names`` (a list or ``"P,Q,..."``); each must be measured there."""
+    want = [n.strip() for n in (names.split(",") if isinstance(names, str) else names)]
+    missing = [n for n in want if n not in measured.T_K]
+    if not want or missing or any(not n for n in want):
+        raise ConfigError(f"--probes {','.join(want)}: {', '.join(missing) or 'an empty name'} not measured in "
+                          f"{measured.path}; allowed: {', '.join(measured.T_K)}")
+    return Measured(measured.path, measured.t, {n: measured.T_K[n] for n in want}, measured.final)
 
 
 def _allowed(cfg, key, v) -> bool:
@@ -160,20 +224,21 @@ def _inside(cfg, p: FitParam) -> FitParam:
     return FitParam(p.key, lo, hi, False)
 
 
-def _residual_function(cfg, params, measured: Measured, solver: str):
-    keys = [p.key for p in params]
-    names = [p for p in measured.T_K]
+def _targets(measured: Measured):
+    names = list(measured.T_K)
     if measured.final:
-        target = np.array([measured.T_K[p][0] for p in names])
-        labels = [(p, None) for p in names]
-    else:
-        labels, target = [], []
-        for p in names:
-            ok = np.isfinite(measured.T_K[p])
-            for k in np.nonzero(ok)[0]:
-                labels.append((p, float(measured.t[k])))
-                target.append(measured.T_K[p][k])
-        target = np.array(target)
+        return [(p, None) for p in names], np.array([measured.T_K[p][0] for p in names])
+    labels, target = [], []
+    for p in names:
+        ok = np.isfinite(measured.T_K[p])
+        for k in np.nonzero(ok)[0]:
+            labels.append((p, float(measured.t[k])))
+            target.append(measured.T_K[p][k])
+    return labels, np.array(target)
+
+
+def _model_function(cfg, keys, measured: Measured, labels, solver: str):
+    names = list(measured.T_K)
 
     def model_values(x):
         c = set_parameters(cfg, dict(zip(keys, (float(v) for v in x))))
@@ -183,82 +248,135 @@ def _residual_function(cfg, params, measured: Measured, solver: str):
         t, hist = probe_run(c, solver, history=True)
         return np.array([np.interp(tk, t, hist[p]) for p, tk in labels])
 
+    return model_values
+
+
+#: The published value of each correlation constant a fit may name (docs/model.md §7): the laminar flat plate
+#: (Nu = 0.664 Re^1/2 Pr^1/3, Incropera eq. 7.30) outside, Colburn (Nu = 0.023 Re^0.8 Pr^1/3) inside; a group's
+#: scale multiplies its published correlation, so its published value is 1.
+PUBLISHED = {"heat_transfer.external_C": 0.664, "heat_transfer.external_m": 0.5,
+             "heat_transfer.internal_C": 0.023, "heat_transfer.internal_m": 0.8,
+             **{f"heat_transfer.scale.{g}": 1.0 for g in ("internal", "disc", "external", "free", "gas_gap")}}
+
+#: A parameter whose relative standard error exceeds this is reported as not identified.
+MAX_RELATIVE_STDERR = 0.5
+
+
+def _check_config(cfg, params, measured, solver, x0, label=""):
+    where = f" ({label})" if label else ""
+    if not measured.final and solver == "periodic-steady":
+        raise ConfigError("calibrate: histories need a transient solver; periodic-steady gives final values only")
+    duration = float(cfg.get("test.duration_s"))
+    if not measured.final and (measured.t[-1] > duration * (1 + 1e-12) or measured.t[0] < 0):
+        raise ConfigError(f"--measured {measured.path}: times {measured.t[0]:g}..{measured.t[-1]:g} s are outside the test "
+                          f"(0..{duration:g} s, test.duration_s){where}")
+    for p, v in zip(params, x0):
+        if not p.lo <= v <= p.hi:
+            raise ConfigError(f"--fit {p.key}={p.lo:g}:{p.hi:g}: the start value {v:g} (the configuration's{where}) lies "
+                              f"outside the bounds; widen them or set the start in the configuration")
+        for bnd in (p.lo, p.hi):
+            if math.isfinite(bnd):
+                try:
+                    set_parameters(cfg, {p.key: bnd})
+                except ConfigError as exc:
+                    raise ConfigError(f"--fit {p.key}: bound {bnd:g} is not an allowed value ({exc})") from None
+
+
+def calibrate(cfg, params, measured: Measured, *, solver: str | None = None, sigma_K: float | None = None,
+              max_evaluations: int | None = None, also=(), log_space: bool = True) -> dict:
+    """Fit ``params`` (list of :class:`FitParam`) to ``measured``; the report (see the module docstring).
+
+    ``also``: further ``(label, cfg, measured)`` fitted at the same time with the same parameters (several
+    configurations of one damper: with and without clamps, two test waves); their residuals join the first's.
+    ``log_space``: fit a parameter whose lower bound is >= 0 and whose start is > 0 (a positive coefficient)
+    in log x, so that a step is a ratio and the fit cannot cross zero.
+
+    Returns
+    -------
+    dict
+        ``fitted``, ``start``, ``bounds``, ``stderr`` (None where undetermined), ``relative_stderr``,
+        ``identified`` (parameter -> bool: inside its bounds and relative standard error <= 50 %),
+        ``ratio_to_published`` (fitted / the published correlation value, None for other keys),
+        ``correlation``, ``residuals_K`` (probe -> model − measured [K]; for histories the RMS), ``converged``
+        (the optimiser stopped on a tolerance and every parameter is identified), ``status``, ``message``,
+        ``evaluations``, ``dof``, ``sigma_K``, ``mode``, ``at_bound``, ``log_space``, ``prior``, and for final
+        values ``relative_difference`` ((T_meas − T_model)/(T_meas − T_ini)) and ``model_K``; with ``also``
+        ``configurations`` (label -> the same per-configuration entries).
+    """
+    from scipy.optimize import least_squares
+
+    solver_arg = solver
+    solver = solver or ("periodic-steady" if measured.final else "periodic")
+    if sigma_K is not None and not (math.isfinite(sigma_K) and sigma_K > 0):
+        raise ConfigError(f"--sigma = {sigma_K!r} K: allowed a finite number > 0")
+    x0 = np.array([parameter_value(cfg, p.key, "--fit") for p in params])
+    params = [_inside(cfg, p) for p in params]
+    sets = [("", cfg, measured)] + [(lab, c, m) for lab, c, m in also]
+    runs = []
+    for lab, c, m in sets:
+        slv = solver_arg or ("periodic-steady" if m.final else "periodic")
+        _check_config(c, params, m, slv, x0 if lab == "" else np.array([parameter_value(c, p.key, "--fit") for p in params]), lab)
+        labels, target = _targets(m)
+        runs.append((lab, c, m, slv, labels, target, _model_function(c, [p.key for p in params], m, labels, slv)))
+    keys = [p.key for p in params]
+    n = len(params)
+    target = np.concatenate([r[5] for r in runs])
+    m_data = len(target)
+    priors = [(i, p.prior) for i, p in enumerate(params) if p.prior is not None]
+    if m_data + len(priors) < n or m_data == 0:
+        raise ConfigError(f"calibrate: {m_data} measured value(s) for {n} parameter(s); allowed: at least as many values "
+                          f"as parameters (or a prior on each parameter beyond them)")
+    lo = np.array([p.lo for p in params])
+    hi = np.array([p.hi for p in params])
+    use_log = np.array([bool(log_space and p.lo >= 0 and v > 0) for p, v in zip(params, x0)])
+    # the log-space bounds: a lower bound of 0 becomes 1e-6 of the start (a coefficient a millionth of its start)
+    lo_eff = np.where(use_log & (lo <= 0), x0 * 1e-6, lo)
+
+    def to_x(u):
+        return np.where(use_log, np.exp(np.where(use_log, u, 0.0)), u)
+
+    def to_u(x):
+        return np.where(use_log, np.log(np.where(use_log, x, 1.0)), x)
+
+    ulo, uhi = to_u(lo_eff), np.where(use_log & ~np.isfinite(hi), np.inf, to_u(np.where(np.isfinite(hi), hi, 1.0)))
+    uhi = np.where(np.isfinite(hi), uhi, np.inf)
+    ulo = np.where(np.isfinite(lo_eff), ulo, -np.inf)
+    s_noise = sigma_K if sigma_K is not None else 1.0  # the prior's weight: in units of the noise (1 K when not given)
     best = {"cost": math.inf, "x": None}
 
-    def fun(x):
+    def fun(u):
+        x = to_x(np.asarray(u, float))
         try:
-            r = model_values(x) - target
+            r = np.concatenate([mv(x) - tg for *_, tg, mv in runs])
         except ConfigError as exc:
             at = ", ".join(f"{k} = {float(v):.6g}" for k, v in zip(keys, x))
             so_far = ("" if best["x"] is None else "; best point so far: " + ", ".join(
-                f"{k} = {float(v):.6g}" for k, v in zip(keys, best["x"])) + f" (RMS {math.sqrt(best['cost'] / len(target)):.3g} K)")
+                f"{k} = {float(v):.6g}" for k, v in zip(keys, best["x"])) + f" (RMS {math.sqrt(best['cost'] / m_data):.3g} K)")
             raise ConfigError(f"calibrate: the fit tried {at}, where the model is refused ({exc}); narrow the --fit "
                               f"bounds{so_far}") from None
         c = float(r @ r)
         if c < best["cost"]:
             best["cost"], best["x"] = c, np.array(x, float)
+        if priors:
+            r = np.concatenate([r, [s_noise * (x[i] - mu) / sg for i, (mu, sg) in priors]])
         return r
 
-    return fun, labels, target, model_values
-
-
-def calibrate(cfg, params, measured: Measured, *, solver: str | None = None, sigma_K: float | None = None,
-              max_evaluations: int | None = None) -> dict:
-    """Fit ``params`` (list of :class:`FitParam`) to ``measured``; the report (see the module docstring).
-
-    Returns
-    -------
-    dict
-        ``fitted``, ``start``, ``bounds``, ``stderr`` (None where undetermined), ``correlation``,
-        ``residuals_K`` (probe -> model − measured [K]; for histories the RMS), ``converged``,
-        ``status``, ``message``, ``evaluations``, ``dof``, ``sigma_K``, ``mode``, ``at_bound``,
-        and for final values ``relative_difference`` ((T_meas − T_model)/(T_meas − T_ini)) and ``model_K``.
-    """
-    from scipy.optimize import least_squares
-
-    if solver is None:
-        solver = "periodic-steady" if measured.final else "periodic"
-    if not measured.final and solver == "periodic-steady":
-        raise ConfigError("calibrate: histories need a transient solver; periodic-steady gives final values only")
-    if sigma_K is not None and not (math.isfinite(sigma_K) and sigma_K > 0):
-        raise ConfigError(f"--sigma = {sigma_K!r} K: allowed a finite number > 0")
-    duration = float(cfg.get("test.duration_s"))
-    if not measured.final and (measured.t[-1] > duration * (1 + 1e-12) or measured.t[0] < 0):
-        raise ConfigError(f"--measured {measured.path}: times {measured.t[0]:g}..{measured.t[-1]:g} s are outside the test "
-                          f"(0..{duration:g} s, test.duration_s)")
-    x0 = np.array([parameter_value(cfg, p.key, "--fit") for p in params])
-    params = [_inside(cfg, p) for p in params]
-    lo = np.array([p.lo for p in params])
-    hi = np.array([p.hi for p in params])
-    for p, v in zip(params, x0):
-        if not p.lo <= v <= p.hi:
-            raise ConfigError(f"--fit {p.key}={p.lo:g}:{p.hi:g}: the start value {v:g} (the configuration's) lies outside "
-                              f"the bounds; widen them or set the start in the configuration")
-        for b in (p.lo, p.hi):
-            if math.isfinite(b):
-                try:
-                    set_parameters(cfg, {p.key: b})
-                except ConfigError as exc:
-                    raise ConfigError(f"--fit {p.key}: bound {b:g} is not an allowed value ({exc})") from None
-    fun, labels, target, model_values = _residual_function(cfg, params, measured, solver)
-    m, n = len(target), len(params)
-    if m < n:
-        raise ConfigError(f"calibrate: {m} measured value(s) for {n} parameter(s); allowed: at least as many values as parameters")
-    scale = np.where(np.abs(x0) > 0, np.abs(x0), 1.0)
-    x0f = np.clip(x0, lo, hi)
-    x0f = np.where(x0f == lo, x0f + 1e-9 * scale, x0f)
-    x0f = np.where(x0f == hi, x0f - 1e-9 * scale, x0f)
-    res = least_squares(fun, x0f, bounds=(lo, hi), x_scale=scale, diff_step=1e-4, method="trf",
+    u0 = to_u(x0)
+    span = np.where(np.isfinite(uhi - ulo), uhi - ulo, np.abs(u0) + 1.0)
+    u0 = np.clip(u0, ulo + 1e-9 * span, uhi - 1e-9 * span)
+    scale = np.where(use_log, 1.0, np.where(np.abs(x0) > 0, np.abs(x0), 1.0))
+    res = least_squares(fun, u0, bounds=(ulo, uhi), x_scale=scale, diff_step=1e-4, method="trf",
                         max_nfev=max_evaluations or 60 * n, xtol=1e-10, ftol=1e-10, gtol=1e-10)
-    r = np.asarray(res.fun, float)
+    rr = np.asarray(res.fun, float)
+    r = rr[:m_data]
     J = np.asarray(res.jac, float)
-    dof = m - n
+    dof = m_data + len(priors) - n
     ssr = float(r @ r)
-    keys = [p.key for p in params]
+    x = to_x(res.x)
     stderr = {k: None for k in keys}
     corr = {k: {k2: None for k2 in keys} for k in keys}
     note = None
-    s2 = sigma_K**2 if sigma_K is not None else (ssr / dof if dof > 0 else None)
+    s2 = sigma_K**2 if sigma_K is not None else (float(rr @ rr) / dof if dof > 0 else None)
     sv = np.linalg.svd(J, compute_uv=False) if J.size else np.zeros(0)
     identifiable = bool(sv.size == n and sv[-1] > 1e-10 * max(sv[0], 1e-300))
     if not identifiable:
@@ -269,15 +387,27 @@ def calibrate(cfg, params, measured: Measured, *, solver: str | None = None, sig
         note = "as many measured values as parameters: no residual to estimate the noise from; give --sigma"
     else:
         cov = s2 * np.linalg.inv(J.T @ J)
-        sd = np.sqrt(np.diag(cov))
+        sd_u = np.sqrt(np.diag(cov))
+        sd = np.where(use_log, x * sd_u, sd_u)  # the delta method: d x = x d(log x)
         stderr = dict(zip(keys, (float(v) for v in sd)))
-        ok = sd > 0  # a perfect fit (zero residual, no --sigma) has zero standard errors and no correlation
-        corr = {k: {k2: (float(cov[i, j] / (sd[i] * sd[j])) if ok[i] and ok[j] else None) for j, k2 in enumerate(keys)}
+        ok = sd_u > 0  # a perfect fit (zero residual, no --sigma) has zero standard errors and no correlation
+        corr = {k: {k2: (float(cov[i, j] / (sd_u[i] * sd_u[j])) if ok[i] and ok[j] else None) for j, k2 in enumerate(keys)}
                 for i, k in enumerate(keys)}
-    # a zero or singular Jacobian (e.g. a start where a max() floor hides the parameter) is no calibration
-    converged = bool(res.status > 0) and identifiable
-    fitted = dict(zip(keys, (float(v) for v in res.x)))
-    at_bound = [k for k, a in zip(keys, res.active_mask) if a != 0]
+    # at a bound: the optimiser's active set, or within 1e-6 of the span of a bound (the trust region stops short)
+    near = [(abs(res.x[i] - ulo[i]) <= 1e-6 * span[i]) or (abs(uhi[i] - res.x[i]) <= 1e-6 * span[i]) for i in range(n)]
+    at_bound = [k for i, (k, a) in enumerate(zip(keys, res.active_mask)) if a != 0 or near[i]]
+    rel_se = {k: (None if stderr[k] is None or x[i] == 0 else float(stderr[k] / abs(x[i]))) for i, k in enumerate(keys)}
+    identified = {k: bool(k not in at_bound and rel_se[k] is not None and rel_se[k] <= MAX_RELATIVE_STDERR
+                          and identifiable) for k in keys}
+    not_id = [k for k in keys if not identified[k]]
+    if not_id and note is None:
+        why = [f"{k} ({'at a bound' if k in at_bound else f'relative standard error {100 * rel_se[k]:.0f} %' if rel_se[k] is not None else 'no standard error'})"
+               for k in not_id]
+        note = ("not identified: " + ", ".join(why) + f" (allowed: inside the bounds and a relative standard error "
+                f"<= {100 * MAX_RELATIVE_STDERR:.0f} %); fix it, give it a prior (NAME=normal(MU,SIGMA)) or fit fewer parameters")
+    # a zero or singular Jacobian, a parameter at a bound or one the data do not determine: no calibration
+    converged = bool(res.status > 0) and identifiable and not not_id
+    fitted = dict(zip(keys, (float(v) for v in x)))
     report = {
         "mode": "final" if measured.final else "history",
         "solver": solver,
@@ -286,34 +416,54 @@ def calibrate(cfg, params, measured: Measured, *, solver: str | None = None, sig
         "start": dict(zip(keys, (float(v) for v in x0))),
         "bounds": {p.key: [p.lo, p.hi] for p in params},
         "stderr": stderr,
+        "relative_stderr": rel_se,
+        "identified": identified,
+        "ratio_to_published": {k: (fitted[k] / PUBLISHED[k] if k in PUBLISHED else None) for k in keys},
+        "stderr_ratio_to_published": {k: (stderr[k] / PUBLISHED[k] if k in PUBLISHED and stderr[k] is not None else None)
+                                      for k in keys},
+        "log_space": {k: bool(v) for k, v in zip(keys, use_log)},
+        "prior": {p.key: (None if p.prior is None else {"mu": p.prior[0], "sigma": p.prior[1]}) for p in params},
         "correlation": corr,
         "converged": converged,
         "status": int(res.status),
         "message": str(res.message),
         "evaluations": int(res.nfev),
-        "n_values": m,
+        "n_values": m_data,
         "dof": dof,
         "sigma_K": (float(sigma_K) if sigma_K is not None else (math.sqrt(s2) if s2 is not None else None)),
-        "rms_K": math.sqrt(ssr / m),
+        "rms_K": math.sqrt(ssr / m_data),
         "at_bound": at_bound,
         "note": note,
     }
+    parts, k0 = [], 0
+    for lab, c, m, slv, labels, tg, _ in runs:
+        parts.append((lab, c, m, labels, tg, r[k0:k0 + len(tg)]))
+        k0 += len(tg)
+    report.update(_per_configuration(*parts[0]))
+    if len(parts) > 1:
+        report["configurations"] = {(pt[0] or "main"): _per_configuration(*pt) for pt in parts}
+    return report
+
+
+def _per_configuration(label, cfg, measured, labels, target, r) -> dict:
+    out = {}
     if measured.final:
         T0 = initial_K(cfg)
         model = dict(zip((p for p, _ in labels), (float(v) for v in r + target)))
-        report["residuals_K"] = dict(zip((p for p, _ in labels), (float(v) for v in r)))
-        report["model_K"] = model
-        report["measured_K"] = dict(zip((p for p, _ in labels), (float(v) for v in target)))
-        report["relative_difference"] = {p: (report["measured_K"][p] - model[p]) / (report["measured_K"][p] - T0)
-                                         for p in model}
-        report["T_ini_K"] = T0
+        out["residuals_K"] = dict(zip((p for p, _ in labels), (float(v) for v in r)))
+        out["model_K"] = model
+        out["measured_K"] = dict(zip((p for p, _ in labels), (float(v) for v in target)))
+        out["relative_difference"] = {p: (out["measured_K"][p] - model[p]) / (out["measured_K"][p] - T0) for p in model}
+        out["T_ini_K"] = T0
     else:
         by = {}
         for (p, _), v in zip(labels, r):
             by.setdefault(p, []).append(v)
-        report["residuals_K"] = {p: float(np.sqrt(np.mean(np.square(v)))) for p, v in by.items()}
-        report["residuals_max_abs_K"] = {p: float(np.max(np.abs(v))) for p, v in by.items()}
-    return report
+        out["residuals_K"] = {p: float(np.sqrt(np.mean(np.square(v)))) for p, v in by.items()}
+        out["residuals_max_abs_K"] = {p: float(np.max(np.abs(v))) for p, v in by.items()}
+    out["mode"] = "final" if measured.final else "history"
+    out["measured"] = measured.path
+    return out
 
 
 def write_calibrated(cfg, report: dict, path, *, force: bool = False) -> Path:
@@ -329,13 +479,29 @@ def write_calibrated(cfg, report: dict, path, *, force: bool = False) -> Path:
     lines = [f"# calibrated by 'fvthermal calibrate' on {report['measured']} ({report['mode']} values, solver {report['solver']})"]
     for k, v in report["fitted"].items():
         e = report["stderr"].get(k)
-        lines.append(f"#   {k} = {v:.6g}" + (f" ± {e:.2g} (1 standard error)" if e is not None else " (standard error undetermined)"))
+        ratio = (report.get("ratio_to_published") or {}).get(k)
+        lines.append(f"#   {k} = {v:.6g}" + (f" ± {e:.2g} (1 standard error)" if e is not None else " (standard error undetermined)")
+                     + (f", {ratio:.4g} x the published value" if ratio is not None else ""))
     lines.append(f"#   RMS residual {report['rms_K']:.3g} K over {report['n_values']} value(s)")
     text = "\n".join(lines) + "\n" + toml_dumps(cal.resolved())
     tmp = p.with_name(p.name + f".tmp{os.getpid()}")
     tmp.write_text(text, encoding="utf-8")
     os.replace(tmp, p)
     return p
+
+
+def _probe_lines(rep: dict) -> list:
+    out = []
+    if rep["mode"] == "final":
+        out.append(f"{'probe':<8} {'measured [°C]':>14} {'model [°C]':>11} {'residual [K]':>13} {'rel. diff. of rise':>19}")
+        for p, r in rep["residuals_K"].items():
+            out.append(f"{p:<8} {rep['measured_K'][p] - 273.15:>14.2f} {rep['model_K'][p] - 273.15:>11.2f} {r:>13.2f} "
+                       f"{100 * rep['relative_difference'][p]:>18.1f}%")
+    else:
+        out.append(f"{'probe':<8} {'RMS residual [K]':>17} {'max |residual| [K]':>19}")
+        for p, r in rep["residuals_K"].items():
+            out.append(f"{p:<8} {r:>17.3f} {rep['residuals_max_abs_K'][p]:>19.3f}")
+    return out
 
 
 def format_report(report: dict) -> str:
@@ -345,24 +511,36 @@ def format_report(report: dict) -> str:
     out.append(f"calibration on {report['measured']} ({report['mode']} values, {report['n_values']} value(s), "
                f"solver {report['solver']}): {state}")
     out.append(f"  {report['message']} after {report['evaluations']} model evaluations")
-    out.append(f"{'parameter':<40} {'start':>10} {'fitted':>12} {'std. error':>11}")
+    out.append(f"{'parameter':<40} {'start':>10} {'fitted':>12} {'std. error':>11} {'rel.':>6} {'/ published':>12}  identified")
+    ident = report.get("identified", {})
     for k, v in report["fitted"].items():
         e = report["stderr"][k]
-        out.append(f"{k:<40} {report['start'][k]:>10.5g} {v:>12.6g} {('—' if e is None else f'{e:.3g}'):>11}"
-                   + ("  (at a bound)" if k in report["at_bound"] else ""))
+        rel = report.get("relative_stderr", {}).get(k)
+        ratio = report.get("ratio_to_published", {}).get(k)
+        prior = (report.get("prior") or {}).get(k)
+        out.append(f"{k:<40} {report['start'][k]:>10.5g} {v:>12.6g} {('—' if e is None else f'{e:.3g}'):>11} "
+                   f"{('—' if rel is None else f'{100 * rel:.0f}%'):>6} {('—' if ratio is None else f'{ratio:.4g}'):>12}  "
+                   f"{'yes' if ident.get(k) else 'NO'}"
+                   + ("  (at a bound)" if k in report["at_bound"] else "")
+                   + (f"  prior normal({prior['mu']:g}, {prior['sigma']:g})" if prior else ""))
     keys = list(report["fitted"])
-    if len(keys) > 1 and report["correlation"][keys[0]][keys[1]] is not None:
-        out.append("correlation: " + ", ".join(f"{a} ~ {b}: {report['correlation'][a][b]:+.3f}"
-                                               for i, a in enumerate(keys) for b in keys[i + 1:]))
+    if len(keys) > 1 and any(report["correlation"][a][b] is not None for a in keys for b in keys):
+        w = max(len(k) for k in keys)
+        out.append("correlation matrix:")
+        out.append(" " * (w + 4) + " ".join(f"{'p' + str(j + 1):>7}" for j in range(len(keys))))
+        for i, a in enumerate(keys):
+            cells = " ".join(("      —" if report["correlation"][a][b] is None else f"{report['correlation'][a][b]:+7.3f}")
+                             for b in keys)
+            out.append(f"p{i + 1} {a:<{w}} {cells}")
+    if report.get("discretisation"):
+        d = report["discretisation"]
+        out.append(f"discretisation: {d['text']}")
     if report.get("note"):
         out.append(f"note: {report['note']}")
-    if report["mode"] == "final":
-        out.append(f"{'probe':<8} {'measured [°C]':>14} {'model [°C]':>11} {'residual [K]':>13} {'rel. diff. of rise':>19}")
-        for p, r in report["residuals_K"].items():
-            out.append(f"{p:<8} {report['measured_K'][p] - 273.15:>14.2f} {report['model_K'][p] - 273.15:>11.2f} {r:>13.2f} "
-                       f"{100 * report['relative_difference'][p]:>18.1f}%")
+    if "configurations" in report:
+        for lab, rep in report["configurations"].items():
+            out.append(f"-- configuration {lab} ({rep['measured']}):")
+            out.extend(_probe_lines(rep))
     else:
-        out.append(f"{'probe':<8} {'RMS residual [K]':>17} {'max |residual| [K]':>19}")
-        for p, r in report["residuals_K"].items():
-            out.append(f"{p:<8} {r:>17.3f} {report['residuals_max_abs_K'][p]:>19.3f}")
+        out.extend(_probe_lines(report))
     return "\n".join(out)

@@ -1,29 +1,26 @@
-"""docs/validation.md: damper A of Ramos et al. (2005) Table 1 against this model and the paper's.
+"""docs/validation.md: damper A of Ramos et al. (2005) Table 1 against this model and the paper's, side by side.
 
-Regenerate with one command (writes ``validation.md`` and its plots into the folder)::
+Regenerate with one command (writes ``validation.md`` and its plots into the folder; a few minutes)::
 
     python -m fvthermal.calibration.validation [--out docs]
 
-What it computes (docs/model.md §1, §7):
+Four configurations (docs/model.md §1, §7; issue 23), each with the four probes' relative differences
+(T_exp − T_model)/(T_exp − T_ini), its fit (values, standard errors, ratio to the published correlation value,
+identified or not) and the paper's sensitivity study (each correlation group ×2):
 
-1. the **paper** physics (``physics = "paper"`` when the configuration has
-   presets; until then the paper's choices as overrides: no fan, the
-   moving-tube external law, no clamps), at damper A's initial temperature
-   (27 °C), with the reference damper's values as they stand;
-2. the same, **calibrated** on damper A's three reserve-tube rises
-   (``fvthermal calibrate``): (a) the external C and m, the issue's
-   prescription; (b) the external C (m = 0.5, the laminar flat-plate form)
-   and the internal C, the two correlations the paper itself fitted;
-3. the **recommended** physics, when the configuration has it, calibrated on the
-   external C and the internal group's scale (``heat_transfer.scale.internal``:
-   any internal correlation);
-4. the paper's group-doubling sensitivity study at the calibrated point (b).
+1. **paper, 17 volumes**: the ``paper`` preset as the paper ran it (17 volumes, no clamps), with its shipped
+   constants, and their refit (external C, internal C) on A's three reserve-tube probes;
+2. **paper, converged mesh**: the same physics and constants on the converged subdivision (the ``recommended``
+   preset's), and the same refit;
+3. **rig, published**: ``examples/damperA_rig.toml`` (the damper clamped in the test machine, still air, the
+   recommended physics, converged) with every correlation constant at its published value, no fit;
+4. **rig, calibrated**: the same, fitted on A's three reserve-tube probes (:data:`RIG_FIT`) from the published
+   constants.
 
-Each is listed as the temperature rise above T_ini and the paper's relative
-difference (T_exp − T_model)/(T_exp − T_ini), next to the experiment and the
-paper's own model. The reference damper is not damper A (its dimensions, wave
-and force curve are assumptions, docs/model.md §1.1): the calibration makes its
-reserve tube *behave* like A's, nothing more.
+Plus the refinement study behind the ``recommended`` preset's subdivision (every probe within 0.2 K of the
+Richardson-extrapolated value), the rig's fit refitted one refinement level finer and from another start (the
+issue's "Done when"), and the reserve tube's axial profile with the oil level and the probe positions.
+The reference damper is not damper A (its dimensions, wave and force curve are assumptions, docs/model.md §1.1).
 """
 
 from __future__ import annotations
@@ -37,20 +34,27 @@ from pathlib import Path
 
 from ..errors import ConfigError
 
-__all__ = ["TABLE1_PROBES", "RESERVE_TUBE", "FIT_CM", "FIT_PAPER", "FIT_RECOMMENDED", "load_table1", "paper_config", "recommended_config",
-           "relative_difference", "damper_a_measured_csv", "compute", "render", "plots", "main", "START"]
+__all__ = ["TABLE1_PROBES", "RESERVE_TUBE", "FIT_CM", "FIT_PAPER", "FIT_RECOMMENDED", "RIG_FIT", "RIG_FILE", "load_table1",
+           "paper_config", "recommended_config", "rig_config", "relative_difference", "damper_a_measured_csv", "paper_case",
+           "compute", "render", "plots", "main", "START", "refinement_table", "LEVELS"]
 
 TABLE1_PROBES = ("T_top", "T_int", "T_low", "T_rod")
 RESERVE_TUBE = ("T_top", "T_int", "T_low")
-#: (a) the issue's prescription: the external law's C and m.
+#: The external law's C and m (one test wave cannot separate them).
 FIT_CM = "heat_transfer.external_C=0.01:100,heat_transfer.external_m=0.1:1.5"
-#: (b) the two correlations Ramos et al. fitted: the external C (m = 0.5) and the internal C.
+#: The two correlations Ramos et al. fitted: the external C (m = 0.5) and the internal C.
 FIT_PAPER = "heat_transfer.external_C=0.01:100,heat_transfer.internal_C=0.001:100"
-#: (c) the recommended physics: the external C and the internal group's scale (any internal correlation).
+#: The recommended physics: the external C and the internal group's scale (any internal correlation).
 FIT_RECOMMENDED = "heat_transfer.external_C=0.01:100,heat_transfer.scale.internal=0.05:100"
-#: The start of the external law for the fits: C = 8 lies where the moving-tube law, not its free-convection
-#: floor, sets h (at the reference's C = 0.664 the floor hides C and m: the Jacobian is zero).
+#: The rig's fit (examples/damperA_rig.toml): the external group's scale (its ratio to the published law).
+RIG_FIT = "heat_transfer.scale.external=0.1:20"
+#: The rig as tested, shipped with the repository (examples/, next to the package).
+RIG_FILE = Path(__file__).resolve().parents[2] / "examples" / "damperA_rig.toml"
+#: The start of the paper physics' fits: the shipped preset's constants.
 START = {"heat_transfer.external_C": 8.0, "heat_transfer.external_m": 0.5}
+#: The refinement study's levels: the recommended subdivision times these factors (rod, pressure tube, reserve tube,
+#: guide = 48, 64, 48, 16 at 1).
+LEVELS = (0.25, 0.5, 1.0, 2.0)
 
 
 def load_table1() -> dict:
@@ -103,47 +107,148 @@ def damper_a_measured_csv(path, table=None) -> Path:
     return p
 
 
+def converged_subdivision() -> dict:
+    """The ``recommended`` preset's subdivision (the converged mesh of the reference damper)."""
+    from ..damper.config import physics_preset
+
+    return dict(physics_preset("recommended").get("subdivision", {}))
+
+
+def _with_subdivision(cfg, sub: dict, factor: float = 1.0):
+    return cfg.with_overrides(**{f"subdivision.{k}": max(1 if k != "rod_guide" else 2, int(round(v * factor)))
+                                 for k, v in sub.items()})
+
+
+def rig_config(T_ini_C: float | None = None):
+    """examples/damperA_rig.toml (the rig as tested), or None when the examples are not next to the package."""
+    from ..damper.config import load_config
+
+    if not RIG_FILE.is_file():
+        return None
+    cfg = load_config(RIG_FILE)
+    return cfg if T_ini_C is None else cfg.with_overrides(**{"test.ambient_K": T_ini_C + 273.15})
+
+
 def _row(probes_K: dict, T_ini_C: float, exp: dict) -> dict:
     T = {p: probes_K[p] - 273.15 for p in TABLE1_PROBES}
     return {"T_C": T, "rise_K": {p: T[p] - T_ini_C for p in T},
             "rel": {p: relative_difference(exp[p], T[p], T_ini_C) for p in T}}
 
 
-def compute(cfg=None, *, workdir=None, history: bool = True) -> dict:
-    """Every number of docs/validation.md (see the module docstring)."""
+def _fit(c0, spec, measured, max_evaluations=60):
+    from . import calibrate as cal
+
+    return cal.calibrate(c0, cal.parse_fit(spec, c0), measured, max_evaluations=max_evaluations)
+
+
+def paper_case(cfg=None, *, workdir=None, table=None, sub: dict | None = None, fit: str = FIT_PAPER,
+               max_evaluations: int = 60) -> dict:
+    """The paper's configuration (17 volumes, or ``sub``), its shipped constants and their refit on A's reserve tube."""
     import tempfile
 
     from ..damper.config import load_config
     from . import calibrate as cal
     from ._common import probe_run, set_parameters
+
+    table = table or load_table1()
+    A = table["A"]
+    tmp = Path(workdir or tempfile.mkdtemp(prefix="fvthermal-validation-"))
+    measured = cal.read_measured(damper_a_measured_csv(tmp / "damperA.csv", table), TABLE1_PROBES)
+    c = paper_config(cfg or load_config(), A["T_ini"])
+    if sub:
+        c = _with_subdivision(c, sub)
+    row = _row(probe_run(c), A["T_ini"], A["experiment"])
+    rep = _fit(c, fit, measured, max_evaluations)
+    fitted = set_parameters(c, rep["fitted"])
+    return {"config": c, "row": row, "fit": rep, "fitted_config": fitted,
+            "fitted_row": _row(probe_run(fitted), A["T_ini"], A["experiment"])}
+
+
+def refinement_table(cfg, factors=LEVELS, sub: dict | None = None) -> dict:
+    """Probes [K] at the converged subdivision times each factor; Richardson extrapolation of the three finest."""
+    from ..damper.model import build_model
+    from ..damper.run import run_model
+    from ..refinement import convergence
+
+    sub = sub or converged_subdivision()
+    levels = []
+    for f in factors:
+        c = _with_subdivision(cfg, sub, f)
+        m = build_model(c)
+        levels.append({"factor": f, "subdivision": {k: c.get(f"subdivision.{k}") for k in sub},
+                       "volumes": len(m.volume_names), "probes_K": dict(run_model(m, "periodic-steady").probes_K)})
+    sizes = [1.0 / f for f in factors]
+    T0 = float(cfg.get("test.initial_K") or cfg.get("test.ambient_K"))
+    ext, order = {}, {}
+    for p in levels[0]["probes_K"]:
+        conv = convergence([lv["probes_K"][p] for lv in levels], sizes, reference=T0)
+        ext[p], order[p] = conv.extrapolated, conv.observed_order
+        if ext[p] is None:  # an oscillating sequence: the finest level stands for the value
+            ext[p] = levels[-1]["probes_K"][p]
+    for lv in levels:
+        lv["difference_K"] = {p: lv["probes_K"][p] - ext[p] for p in ext}
+    return {"levels": levels, "extrapolated_K": ext, "observed_order": order}
+
+
+def compute(cfg=None, *, workdir=None, history: bool = True, quick: bool = False) -> dict:
+    """Every number of docs/validation.md (see the module docstring); ``quick``: the 17-volume case only."""
+    import tempfile
+
+    from ..damper.config import load_config
+    from . import calibrate as cal
+    from ._common import probe_run, set_parameters
+    from .discretisation import discretisation_error
     from .sensitivity import group_study
 
     cfg = cfg or load_config()
     table = load_table1()
     A = table["A"]
-    T_ini = A["T_ini"]
-    exp = A["experiment"]
+    T_ini, exp = A["T_ini"], A["experiment"]
     tmp = Path(workdir or tempfile.mkdtemp(prefix="fvthermal-validation-"))
-    meas_file = damper_a_measured_csv(tmp / "damperA.csv", table)
-    out = {"table1": table, "T_ini_C": T_ini, "has_physics": _has_physics(), "rows": {}, "fits": {}}
-    paper = paper_config(cfg, T_ini)
-    out["rows"]["paper, as configured"] = _row(probe_run(paper), T_ini, exp)
-    probes = list(out["rows"]["paper, as configured"]["T_C"])
-    measured = cal.read_measured(meas_file, probes)
-    start = set_parameters(paper, START)
-    fits = {"paper, calibrated C, m": (start, FIT_CM), "paper, calibrated C_ext, C_int": (start, FIT_PAPER)}
+    measured = cal.read_measured(damper_a_measured_csv(tmp / "damperA.csv", table), TABLE1_PROBES)
+    out = {"table1": table, "T_ini_C": T_ini, "cases": {}, "sensitivity": {}}
+    sub = converged_subdivision()
+    p17 = paper_case(cfg, workdir=tmp, table=table)
+    out["cases"]["paper, 17 volumes"] = p17
+    out["discretisation_17"] = discretisation_error(p17["config"])
+    if quick:
+        return out
+    pconv = paper_case(cfg, workdir=tmp, table=table, sub=sub)
+    out["cases"]["paper, converged mesh"] = pconv
+    rig = rig_config(T_ini)
+    if rig is not None:
+        row = _row(probe_run(rig), T_ini, exp)
+        rep = _fit(rig, RIG_FIT, measured)
+        fitted = set_parameters(rig, rep["fitted"])
+        out["cases"]["rig, published constants"] = {"config": rig, "row": row, "fit": None, "fitted_config": rig}
+        out["cases"]["rig, calibrated"] = {"config": rig, "row": _row(probe_run(fitted), T_ini, exp), "fit": rep,
+                                           "fitted_config": fitted}
+        # the issue's "Done when": one refinement level finer, and another start, reach the same fit
+        finer = _with_subdivision(rig, sub, 2.0)
+        out["rig_finer_fit"] = _fit(finer, RIG_FIT, measured)
+        other = set_parameters(rig, {"heat_transfer.scale.external": 5.0})
+        out["rig_other_start_fit"] = _fit(other, RIG_FIT, measured)
+        out["rig_discretisation"] = discretisation_error(fitted)
+        from ..damper.expansion import reservoir_state
+        from ..damper.model import build_model
+        from ..damper.run import run_model
+
+        m = build_model(fitted)
+        res = run_model(m, "periodic-steady")
+        Tfin = res.solution.T[-1]
+        out["rig_profile"] = {part: m.part_profile(part, Tfin) for part in ("reserve_tube", "pressure_tube")}
+        out["rig_reservoir"] = {k: float(v[0]) for k, v in reservoir_state(m, Tfin).items()}
+        out["rig_probe_positions"] = {p.name: p.position for p in m.probes}
+        out["rig_fluids"] = {n: float(Tfin[m.volume_names.index(n)]) for n in ("rco", "bco", "reco", "air")}
+        out["rig_energy"] = None
     rec = recommended_config(cfg, T_ini)
-    if rec is not None:
-        fits["recommended, calibrated C_ext, internal scale"] = (set_parameters(rec, START), FIT_RECOMMENDED)
-    for label, (c0, spec) in fits.items():
-        rep = cal.calibrate(c0, cal.parse_fit(spec), measured, max_evaluations=200)
-        out["fits"][label] = rep
-        out["rows"][label] = _row(probe_run(set_parameters(c0, rep["fitted"])), T_ini, exp)
-    best = fits["paper, calibrated C_ext, C_int"][0]
-    best = set_parameters(best, out["fits"]["paper, calibrated C_ext, C_int"]["fitted"])
-    out["sensitivity"] = group_study(best, 2.0)
-    if history:
-        t, h = probe_run(best, "periodic", history=True)
+    out["refinement"] = refinement_table(rec, sub=sub)
+    if rig is not None:
+        out["refinement_rig"] = refinement_table(set_parameters(rig, out["cases"]["rig, calibrated"]["fit"]["fitted"]), sub=sub)
+    for label, case in out["cases"].items():
+        out["sensitivity"][label] = group_study(case["fitted_config"], 2.0)
+    if history and rig is not None:
+        t, h = probe_run(out["cases"]["rig, calibrated"]["fitted_config"], "periodic", history=True)
         out["history"] = {"t": t, "T_K": h}
     return out
 
@@ -152,92 +257,196 @@ def _pct(x: float) -> str:
     return f"{100 * x:+.0f} %"
 
 
+def _pct1(x: float) -> str:
+    return f"{100 * x:+.1f} %"
+
+
+def _fit_table(rep: dict) -> list:
+    from .calibrate import PUBLISHED
+
+    L = ["| parameter | start | fitted | standard error | rel. SE | published | fitted / published | identified |",
+         "|---|---|---|---|---|---|---|---|"]
+    for k, v in rep["fitted"].items():
+        e, rel, ratio = rep["stderr"][k], rep["relative_stderr"][k], rep["ratio_to_published"][k]
+        L.append(f"| `{k}` | {rep['start'][k]:.4g} | {v:.4g}{' (at its bound)' if k in rep['at_bound'] else ''} | "
+                 f"{'—' if e is None else f'{e:.2g}'} | {'—' if rel is None else f'{100 * rel:.0f} %'} | "
+                 f"{PUBLISHED.get(k, '—')} | {'—' if ratio is None else f'{ratio:.3g}'} | "
+                 f"{'yes' if rep['identified'][k] else '**no**'} |")
+    keys = list(rep["fitted"])
+    if len(keys) == 2 and rep["correlation"][keys[0]][keys[1]] is not None:
+        L.append(f"\nCorrelation of the two: {rep['correlation'][keys[0]][keys[1]]:+.3f}.")
+    state = "converged" if rep["converged"] else "**not converged**"
+    L.append(f"\nFit: {state}, {rep['evaluations']} model runs, RMS residual {rep['rms_K']:.2f} K over "
+             f"{rep['n_values']} probes{'; ' + rep['note'] if rep.get('note') else ''}.")
+    return L
+
+
 def render(res: dict) -> str:
     """docs/validation.md as text."""
     T_ini = res["T_ini_C"]
     A = res["table1"]["A"]
     exp, mod = A["experiment"], A["model"]
+    cases = res["cases"]
     L = []
     L.append("# Validation: damper A of Ramos et al. (2005), Table 1\n")
     L.append("*This page is generated by `python -m fvthermal.calibration.validation --out docs`; do not edit it by hand.*\n")
     L.append("The reference damper is not damper A: the paper publishes no dimensions, waves or force curves "
-             "(docs/model.md §1.1). What can be checked is whether, with the paper's physics and the correlations the "
-             "paper itself fitted, calibrated on A's reserve-tube temperatures the way the paper did "
-             "(docs/model.md §7), the model reaches the paper's own criterion: each reserve-tube rise within 15 % "
-             "of the measurement. The metric is the paper's, (T_exp − T_model)/(T_exp − T_ini), "
-             f"with T_ini = {T_ini:g} °C, which is also the ambient temperature of every run here.\n")
-    phys = ("the `paper` preset" if res["has_physics"] else
-            "the paper's choices as overrides (no fan, the moving-tube external law, no radiation, no clamps); the "
-            "`physics` presets are not in the configuration yet")
-    L.append(f"Physics: {phys}. Solver: periodic-steady (the stabilisation temperatures).\n")
-    L.append("## Temperature rises above T_ini [K] and relative differences\n")
-    cols = ["experiment", "paper's model"] + list(res["rows"])
+             "(docs/model.md §1.1). The metric is the paper's, (T_exp − T_model)/(T_exp − T_ini), "
+             f"with T_ini = {T_ini:g} °C, the ambient of every run here. Solver: periodic-steady (the stabilisation "
+             "temperatures). The paper's criterion: each reserve-tube rise within 15 %.\n")
+    L.append("The four configurations, side by side:\n")
+    L.append("1. **paper, 17 volumes**: the `paper` preset as the paper ran it (17 volumes, no clamps), its shipped "
+             "constants (fitted on this mesh);")
+    L.append("2. **paper, converged mesh**: the same physics and constants on the converged subdivision (rod 48, "
+             "pressure tube 64, reserve tube 48, guide 16: the `recommended` preset's, below);")
+    L.append("3. **rig, published constants**: `examples/damperA_rig.toml`, the damper clamped in the test machine at its "
+             "rod end and its base, the tube moving in still air, no fan, the `recommended` physics on its converged "
+             "mesh, every correlation constant at its published value (laminar flat plate outside, the regime "
+             "correlations inside); no fit;")
+    L.append(f"4. **rig, calibrated**: the same, fitted on A's three reserve-tube probes (`--fit {RIG_FIT}`), "
+             "starting from the published constants.\n")
+    L.append("## Relative differences of the rises, (T_exp − T_model)/(T_exp − T_ini)\n")
+    cols = ["experiment [°C]", "paper's model"]
+    for lab, c in cases.items():
+        cols.append(lab + (", shipped constants" if lab.startswith("paper") else ""))
+        if c.get("fit") is not None and lab.startswith("paper"):
+            cols.append(lab + ", refitted C_ext, C_int")
     L.append("| probe | " + " | ".join(cols) + " |")
     L.append("|---|" + "---|" * len(cols))
     for p in TABLE1_PROBES:
-        cells = [f"{exp[p] - T_ini:.0f}", f"{mod[p] - T_ini:.0f} ({_pct(relative_difference(exp[p], mod[p], T_ini))})"]
-        for row in res["rows"].values():
-            cells.append(f"{row['rise_K'][p]:.1f} ({_pct(row['rel'][p])})")
+        cells = [f"{exp[p]:g}", f"{mod[p]:g} ({_pct(relative_difference(exp[p], mod[p], T_ini))})"]
+        for lab, c in cases.items():
+            cells.append(f"{c['row']['T_C'][p]:.1f} ({_pct1(c['row']['rel'][p])})")
+            if c.get("fit") is not None and lab.startswith("paper"):
+                cells.append(f"{c['fitted_row']['T_C'][p]:.1f} ({_pct1(c['fitted_row']['rel'][p])})")
         L.append(f"| {p} | " + " | ".join(cells) + " |")
-    L.append("")
-    L.append("Stabilisation temperatures [°C]:\n")
-    L.append("| probe | experiment | paper's model | " + " | ".join(res["rows"]) + " |")
-    L.append("|---|---|---|" + "---|" * len(res["rows"]))
-    for p in TABLE1_PROBES:
-        L.append(f"| {p} | {exp[p]:g} | {mod[p]:g} | " + " | ".join(f"{r['T_C'][p]:.1f}" for r in res["rows"].values()) + " |")
-    L.append("")
+    L.append("\nTemperatures in °C, the relative difference in brackets. T_rod is not in any fit (the paper fitted on "
+             "the reserve tube only).\n")
     L.append("![Damper A: rises of the experiment, the paper's model and this model](validation-damperA.png)\n")
-    L.append("## The calibrations\n")
-    for label, rep in res["fits"].items():
-        ok = all(abs(res["rows"][label]["rel"][p]) <= 0.15 for p in RESERVE_TUBE)
-        L.append(f"**{label}** ({'converged' if rep['converged'] else 'did NOT converge'}; "
-                 f"{rep['evaluations']} model runs; each reserve-tube rise within 15 %: **{'yes' if ok else 'no'}**)\n")
-        L.append("| parameter | start | fitted | standard error |")
-        L.append("|---|---|---|---|")
-        for k, v in rep["fitted"].items():
-            e = rep["stderr"][k]
-            L.append(f"| `{k}` | {rep['start'][k]:g} | {v:.4g}{' (at its bound)' if k in rep['at_bound'] else ''} | "
-                     f"{'—' if e is None else f'{e:.2g}'} |")
-        keys = list(rep["fitted"])
-        if len(keys) == 2 and rep["correlation"][keys[0]][keys[1]] is not None:
-            L.append(f"\nCorrelation of the two: {rep['correlation'][keys[0]][keys[1]]:+.3f}.")
-        if rep.get("note"):
-            L.append(f"\nNote: {rep['note']}.")
+    d17 = res.get("discretisation_17")
+    if d17:
+        L.append(f"The 17-volume mesh: {d17['text']}. Its shipped constants were fitted on it, so they carry that "
+                 "error: on the converged mesh the same constants give the second column.\n")
+    L.append("## The fits\n")
+    for lab, c in cases.items():
+        if c.get("fit") is None:
+            continue
+        L.append(f"**{lab}**\n")
+        L.extend(_fit_table(c["fit"]))
         L.append("")
-    L.append("What the fits show:\n")
-    L.append("- **C and m of the external law alone cannot reach the criterion.** From one test wave, C and m are "
-             "not separately identifiable: their correlation is close to −1, so along that ridge only the "
-             "period-mean external h at the test's speeds is fixed. That single number sets the level of all "
-             "three reserve-tube probes, not their differences. In this model the middle of the reserve tube "
-             "(T_int) faces the gas and the cool reserve oil, so it stays well below the top and the bottom, "
-             "whereas damper A measured T_int ≈ T_top.")
-    L.append("- **The paper fitted both the internal and the external correlation** (its §5). The internal "
-             "coefficient couples the chamber oil to the tubes and the reserve oil, and so sets how warm the "
-             "middle of the tube gets. With the external C (m = 0.5) and the internal C fitted, every "
-             "reserve-tube rise lands within the paper's 15 %. The fitted internal C lies far above Colburn's "
-             "0.023, with a large standard error: the fit wants the oil-to-wall coupling strong, and any "
-             "value above some threshold serves. Read it as \"the oil is well mixed with its walls\", not as a "
-             "measured Nusselt number.")
-    L.append("- T_rod is not in the fit (the paper fitted on the reserve tube only). Its difference is in the table above.\n")
-    s = res["sensitivity"]
-    L.append("## The paper's sensitivity study at the calibrated point\n")
-    L.append("Each group's coefficient doubled in turn (`fvthermal sensitivity`, at the calibrated C_ext, C_int point). "
-             "The relative change of each probe's rise:\n")
-    L.append("| group | " + " | ".join(TABLE1_PROBES) + " |")
-    L.append("|---|" + "---|" * len(TABLE1_PROBES))
-    for g in s["ranking"]:
-        L.append(f"| {g} | " + " | ".join(f"{100 * s['groups'][g]['relative_change'][p]:+.1f} %" for p in TABLE1_PROBES) + " |")
-    L.append("\nThe paper reports ≈ 20 % for the external air flow, ≈ 10 % for the internal oil flow and < 3 % for the rest. "
-             "Here the internal group is saturated at the calibrated point: a large C_int makes its doubling harmless.\n")
+    if "rig_finer_fit" in res:
+        base = cases["rig, calibrated"]["fit"]
+        L.append("### The rig's fit: refinement and start (issue 23, \"Done when\")\n")
+        L.append("| fit | " + " | ".join(f"`{k}`" for k in base["fitted"]) + " | converged | identified |")
+        L.append("|---|" + "---|" * (len(base["fitted"]) + 2))
+        for name, rep in (("converged mesh, published start", base),
+                          ("one refinement level finer (every part's segments ×2)", res["rig_finer_fit"]),
+                          ("another start (scale 5)", res["rig_other_start_fit"])):
+            L.append(f"| {name} | " + " | ".join(f"{rep['fitted'][k]:.4g} ± {rep['stderr'][k]:.2g}" if rep['stderr'][k] is not None
+                                                 else f"{rep['fitted'][k]:.4g}" for k in base["fitted"])
+                     + f" | {'yes' if rep['converged'] else 'no'} | {'yes' if all(rep['identified'].values()) else 'no'} |")
+        moved = {k: abs(res["rig_finer_fit"]["fitted"][k] - base["fitted"][k]) for k in base["fitted"]}
+        ok = all(base["stderr"][k] is not None and moved[k] < base["stderr"][k] for k in moved)
+        within = all(abs(cases["rig, calibrated"]["row"]["rel"][p]) <= 0.10 for p in RESERVE_TUBE)
+        L.append(f"\nRefining moves every fitted value by less than its standard error: **{'yes' if ok else 'no'}** "
+                 "(" + ", ".join(f"{k}: {moved[k]:.3g}" for k in moved) + "). Each reserve-tube rise within 10 %: "
+                 f"**{'yes' if within else 'no'}** (" + ", ".join(f"{p} {_pct1(cases['rig, calibrated']['row']['rel'][p])}"
+                                                                   for p in RESERVE_TUBE) + ").")
+        if res.get("rig_discretisation"):
+            L.append(f"\nThe calibrated rig's mesh: {res['rig_discretisation']['text']}.\n")
+    L.extend(_render_notes(res))
+    L.append("## The refinement study behind `physics = \"recommended\"`\n")
+    for key, title in (("refinement", "the reference damper, `recommended` preset (no clamps)"),
+                       ("refinement_rig", "the rig, calibrated")):
+        if key not in res:
+            continue
+        ref = res[key]
+        L.append(f"**{title}**: the recommended subdivision times a factor; probe − extrapolated value [K] "
+                 "(Richardson from the three finest levels, Celik et al. 2008):\n")
+        L.append("| factor | rod, pressure tube, reserve tube, guide | volumes | " + " | ".join(TABLE1_PROBES) + " |")
+        L.append("|---|---|---|" + "---|" * len(TABLE1_PROBES))
+        for lv in ref["levels"]:
+            sd = lv["subdivision"]
+            L.append(f"| {lv['factor']:g} | {', '.join(str(sd[k]) for k in sd)} | {lv['volumes']} | "
+                     + " | ".join(f"{lv['difference_K'][p]:+.2f}" for p in TABLE1_PROBES) + " |")
+        L.append("| extrapolated [°C] | | | " + " | ".join(f"{ref['extrapolated_K'][p] - 273.15:.2f}" for p in TABLE1_PROBES) + " |")
+        L.append("| observed order | | | " + " | ".join("—" if ref['observed_order'][p] is None else f"{ref['observed_order'][p]:.2g}"
+                                                      for p in TABLE1_PROBES) + " |\n")
+    L.append("The pressure tube needs the finest segments: the piston band (where half the friction heat goes with "
+             "`friction_deposit = \"solids\"`) slides along it, and a coarse tube smears that source over a segment "
+             "longer than the band. At factor 1 every probe lies within 0.2 K of the extrapolated value.\n")
+    L.append("## The paper's sensitivity study (each group ×2)\n")
+    L.append("The relative change of each probe's rise when one correlation group's coefficient is doubled "
+             "(`fvthermal sensitivity`), at each configuration's (fitted) constants:\n")
+    L.append("| configuration | group | " + " | ".join(TABLE1_PROBES) + " |")
+    L.append("|---|---|" + "---|" * len(TABLE1_PROBES))
+    for lab, s in res["sensitivity"].items():
+        for g in s["ranking"]:
+            L.append(f"| {lab} | {g} | " + " | ".join(f"{100 * s['groups'][g]['relative_change'][p]:+.1f} %" for p in TABLE1_PROBES) + " |")
+    L.append("\nThe paper reports ≈ 20 % for the external air flow, ≈ 10 % for the internal oil flow and < 3 % for "
+             "the rest.\n")
     if "history" in res:
-        L.append("![Probe temperatures of the calibrated run over the test, with damper A's measured end values]"
+        L.append("![Probe temperatures of the calibrated rig over the test, with damper A's measured end values]"
                  "(validation-damperA-history.png)\n")
-    L.append("## How to reproduce one calibration\n")
-    L.append("```bash\nprintf 'time_s,T_top_C,T_int_C,T_low_C\\n6000,78,76,74\\n' > damperA.csv\n"
-             "cat > damperA.toml <<'EOF'\n[heat_transfer]\nfan_air_speed_m_s = 0.0\nexternal_C = 8.0\nexternal_m = 0.5\n"
-             "[test]\nambient_K = 300.15\nEOF\n"
-             f"fvthermal calibrate damperA.toml --measured damperA.csv --fit {FIT_PAPER} --out damperA-calibrated.toml\n```\n")
+    L.append("## How to reproduce the rig's calibration\n")
+    L.append("```bash\nfvthermal calibrate examples/damperA_rig.toml --measured examples/damperA_measured.csv "
+             f"--probes T_top,T_int,T_low --fit {RIG_FIT}\n```\n")
     return "\n".join(L)
+
+
+def _render_notes(res: dict) -> list:
+    """What the fits and the profile show (the uncalibrated run's differences with the reasons; the axial profile)."""
+    L = []
+    cases = res["cases"]
+    if "rig, published constants" not in cases:
+        return L
+    r0 = cases["rig, published constants"]["row"]
+    rc = cases["rig, calibrated"]
+    L.append("## What the configurations show\n")
+    p17 = cases["paper, 17 volumes"]["fit"]
+    L.append(f"- **The paper's constants absorb the coarse mesh.** On 17 volumes the paper preset's refit gives "
+             f"C_ext = {p17['fitted']['heat_transfer.external_C']:.3g} "
+             f"({p17['ratio_to_published']['heat_transfer.external_C']:.3g}× the laminar flat plate) and an internal C "
+             f"{'not identified' if not p17['identified']['heat_transfer.internal_C'] else 'identified'} "
+             f"({p17['fitted']['heat_transfer.internal_C']:.3g}, {p17['ratio_to_published']['heat_transfer.internal_C']:.3g}× "
+             "Colburn): doubling the internal group moves the probes by < 1 % (the sensitivity table), so the data "
+             "cannot fix it. The same constants on the converged mesh are warmer by several kelvin (the first two "
+             "columns): the 17-volume answer is too cold because the whole gas-zone wall is one or two volumes that "
+             "touch the oil through the moving level.")
+    L.append("- **Uncalibrated, the rig with every constant at its published value** lands at "
+             + ", ".join(f"{p} {_pct1(r0['rel'][p])}" for p in TABLE1_PROBES)
+             + ". Why: (a) the laminar flat plate over the tube length (0.38 m) for a tube that strokes ±35 mm "
+             "underestimates the outside h: the boundary layer restarts each stroke, so the relevant length is the "
+             "stroke, not the tube; the fit's external scale "
+             f"({rc['fit']['fitted']['heat_transfer.scale.external']:.3g} ± {rc['fit']['stderr']['heat_transfer.scale.external'] or float('nan'):.2g}) "
+             "is that missing factor; (b) the clamps take a large share of the heat (the rig's energy balance), which "
+             "the paper's configuration does not have and its fitted constants make up for.")
+    prof = res.get("rig_profile", {}).get("reserve_tube")
+    lev = res.get("rig_reservoir", {})
+    pos = res.get("rig_probe_positions", {})
+    if prof is not None and lev:
+        import numpy as np
+
+        z, T, _ = prof
+        zl, zh = lev.get("oil_level_m"), lev.get("oil_level_max_m")
+        i_max = int(np.argmax(T))
+        L.append(f"- **The reserve tube's axial profile** (calibrated rig): the wall is hottest at z = {z[i_max]:.3f} m "
+                 f"({T[i_max] - 273.15:.1f} °C), inside the wetted band; the oil level lies at z = {zl:.3f} m at mid-"
+                 f"stroke and reaches {zh:.3f} m with the rod in (the expanded oil, docs/model.md §3); above it the "
+                 f"wall faces the gas, which insulates it from the pressure tube, and it cools to "
+                 f"{min(T[(z > zh) & (z < 0.33)]) - 273.15 if np.any((z > zh) & (z < 0.33)) else float('nan'):.1f} °C before the guide "
+                 f"warms it again. The probes: " + ", ".join(f"{p} at z = {v:.3f} m" for p, v in pos.items() if p != "T_rod")
+                 + ". So T_int sits on the level's fringe, wetted only for part of each stroke, and T_top on the gas-zone "
+                 "wall next to the guide, heated only by the guide's conduction; T_low is in the wetted band. The "
+                 "paper's own model has the same shape (T_low 77 > T_top 76 > T_int 72 °C, Table 1): it is the "
+                 "hypotheses both models share (a quiescent gas layer, a level below the middle probe, no oil film "
+                 "or splash on the wall above the level), not a discretisation or a coding error. The measured shape "
+                 "(T_top hottest) needs heat at the top that neither model has: a higher oil level in damper A, "
+                 "the oil film the stroking rod and the foaming reserve oil leave on the upper wall, or more of the "
+                 "seal friction in the guide. The fits here do not change the model's shape; a level fit "
+                 "(`geometry.reserve_oil_level_mid_m`) reaches T_int but goes to the gas-free limit (not identified).")
+    L.append("")
+    return L
 
 
 def plots(res: dict, out: Path) -> list:

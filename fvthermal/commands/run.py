@@ -45,6 +45,10 @@ def add_arguments(parser) -> None:
     parser.add_argument("--error-estimate", action="store_true",
                         help="periodic solver only: measure the averaging error against a resolved run of two periods "
                              "(per probe and the volume of the largest error)")
+    parser.add_argument("--mesh-error", action="store_true",
+                        help="also solve the stabilisation temperatures on a mesh one level finer (every refinable part's "
+                             "segments doubled) and state the estimated discretisation error of this mesh when it exceeds "
+                             "0.2 K (two periodic-steady runs; summary key 'discretisation')")
     _sizing.add_size_arguments(parser)
 
 
@@ -118,6 +122,15 @@ def summary_text(result) -> str:
         lines.append(f"Limit {name} ({r['part']}): peak {r['T_K'] - 273.15:.1f} °C, limit {r['max_K'] - 273.15:.1f} °C, "
                      f"margin {r['margin_K']:.2f} K"
                      + (f", first crossed at {r['first_crossed_s']:.0f} s" if r.get("first_crossed_s") is not None else ""))
+    rv = (s.get("reservoir") or {}).get("final")
+    if rv and "oil_level_m" in rv:
+        lines.append(f"Reservoir (end, mean stroke): oil level {1e3 * rv['oil_level_m']:.1f} mm (up to "
+                     f"{1e3 * rv['oil_level_max_m']:.1f} mm), gas {1e6 * rv['gas_volume_m3']:.1f} cm3 at "
+                     f"{rv['gas_pressure_Pa'] / 1e5:.2f} bar (up to {rv['gas_pressure_max_Pa'] / 1e5:.2f}), gas force "
+                     f"{rv['gas_force_N']:.0f} N")
+    d = s.get("discretisation")
+    if d:
+        lines.append(f"Discretisation: {d['text']}")
     out = sorted(((k, v) for k, v in (s.get("validity_outside_fraction") or {}).items() if v > 0), key=lambda kv: -kv[1])
     if out:
         lines.append(f"Correlations outside their validity range ({len(out)} paths; worst): "
@@ -143,6 +156,10 @@ def run(args) -> int:
     model = build_model(cfg)
     res = run_model(model, args.solver, dt=args.dt, duration=args.duration, progress=progress(args),
                     error_estimate=args.error_estimate)
+    if args.mesh_error:
+        from ..calibration.discretisation import discretisation_error
+
+        res.extra["discretisation"] = discretisation_error(cfg)
     path = results.write_damper_result(out, res, force=args.force)
     extra_files = []
     if args.plot:

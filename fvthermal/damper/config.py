@@ -309,7 +309,10 @@ def _with_layout_defaults(tree: dict) -> dict:
     for i, p in enumerate(tree.get("probe", [])):
         if isinstance(p, dict) and p.get("part") not in allowed:
             raise ConfigError(f"probe[{i}].part = {p.get('part')!r}: not a part of layout {spec.name!r}; allowed: {', '.join(allowed)}")
-    out = merge(physics_preset(tree.get("physics", "paper")), tree)
+    preset = physics_preset(tree.get("physics", "paper"))
+    if "subdivision" in preset:  # a preset's subdivision names the parts of the layouts it was studied on: keep this one's
+        preset["subdivision"] = {k: v for k, v in preset["subdivision"].items() if k in parts}
+    out = merge(preset, tree)
     out["geometry"] = merge(d.get("geometry", {}), geo_user)
     if "probe" not in out:
         out["probe"] = copy.deepcopy(d.get("probe", []))

@@ -10,9 +10,12 @@ are evaluated (a slow, temperature-dependent offset of bounds that are otherwise
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..errors import ConfigError
 
-__all__ = ["expansion_setup", "zone_shift", "part_shift", "widen"]
+__all__ = ["expansion_setup", "zone_shift", "part_shift", "widen", "reservoir_state", "reservoir_summary",
+           "RESERVOIR_COLUMNS"]
 
 
 def expansion_setup(R, cfg, liquids):
@@ -65,3 +68,83 @@ def widen(e, lo_shift, hi_shift, s_shift=0.0) -> tuple:
     """The largest excursion applied to a row's bounds, for the exact overlap extrema over the stroke."""
     d = e["dmax"] if e else 0.0
     return d * abs(lo_shift), d * abs(hi_shift), d * abs(s_shift)
+
+
+#: The columns of ``reservoir.csv`` (fvthermal run's result folder) and of the summary's ``reservoir``: at the mean
+#: extension of the test wave (period mean of x), and the extreme over the stroke at the same temperatures.
+RESERVOIR_COLUMNS = ("oil_volume_m3", "oil_level_m", "oil_level_max_m", "gas_volume_m3", "gas_volume_min_m3",
+                     "gas_pressure_Pa", "gas_pressure_max_Pa", "gas_force_N", "gas_force_max_N")
+
+
+def _stroke_x(model) -> tuple:
+    """(mean, min, max) of the extension x over one cycle of the test (or over the whole run)."""
+    ex = model.excitation
+    P = float(getattr(ex, "period", 0.0) or model.duration)
+    t = np.linspace(0.0, P, 4097)[:-1]
+    x = np.asarray(ex.x(t), dtype=float)
+    return float(x.mean()), float(x.min()), float(x.max())
+
+
+def reservoir_state(model, T) -> dict | None:
+    """The oil's volume, the free surface, the gas volume, pressure and force over time (docs/model.md §3).
+
+    ``T``: temperatures [K], (n_volumes,) or (n_times, n_volumes). The oil's mass is fixed; each chamber's volume
+    follows m_i/rho(T_i) with m_i = rho(T_ini) V_i(x) (as the expansion itself, :func:`expansion_setup`), so the
+    free surface lies at its kinematic height plus dV_th / A_res when ``oil.thermal_expansion`` is on (it stays at the
+    kinematic height otherwise: the paper's fixed level). The gas (ideal, its fill mass) has the volume the surface
+    leaves, V = V_geom(x) - A dV_th/A_res, and the pressure p = m R T_gas / V; the gas force is (p - p_atm) A_r on the
+    rod (the layout's ``power.gas_force_area``). Arrays of shape (n_times,), or None when the layout has no gas.
+    ``*_max``/``*_min``: the extreme over the stroke of the test (the rod in: the highest level, the least gas).
+    """
+    from .signal import P_ATM
+
+    comp = getattr(model, "compiler", None)
+    if comp is None or comp.gas is None:
+        return None
+    T = np.atleast_2d(np.asarray(T, dtype=float))
+    idx = {n: i for i, n in enumerate(model.volume_names)}
+    Tch = T[:, [idx[f.name] for f in comp.liquids]]
+    Tg = T[:, idx[comp.gas.name]]
+    oil = model.oil
+    rho0 = float(oil.density(comp.T_ini, check=False))
+    rho = oil.density(Tch, check=False)
+    xm, xlo, xhi = _stroke_x(model)
+    _, R, _, m_gas = comp.gas_props
+    ex = comp.R.rules.get("expansion") or {}
+    res = comp.R.fluids.get(ex.get("reservoir"))
+    e = comp.expansion
+    area_force = 0.0
+    pw = comp.R.rules.get("power") or {}
+    if pw.get("gas_force_area"):
+        area_force = float(comp.ev(pw["gas_force_area"], "power.gas_force_area"))
+
+    def at(x):
+        V_i = np.array([float(f.volume(x)) for f in comp.liquids])
+        vol = (V_i * rho0 / rho).sum(axis=1)  # m / rho(T), chamber by chamber
+        delta = ((V_i * (rho0 / rho - 1.0)).sum(axis=1) / e["area"]) if e is not None else np.zeros(len(T))
+        V_gas = float(comp.gas.volume(x)) - comp.gas.area * delta
+        level = None
+        if res is not None:
+            up = res.hi if (e is None or e["sign"] > 0) else res.lo
+            level = up[0] + up[1] * x + (e["sign"] if e is not None else 0.0) * delta
+        p = m_gas * R * Tg / V_gas
+        return vol, level, V_gas, p, (p - P_ATM) * area_force
+
+    vol, level, V, p, F = at(xm)
+    # the least gas: the extreme of the stroke where the gas space is smallest
+    x_small = xlo if comp.gas.dV_dx > 0 else xhi
+    _, level_x, V_min, p_max, F_max = at(x_small)
+    out = {"oil_volume_m3": vol, "gas_volume_m3": V, "gas_volume_min_m3": V_min, "gas_pressure_Pa": p,
+           "gas_pressure_max_Pa": p_max, "gas_force_N": F, "gas_force_max_N": F_max}
+    if level is not None:
+        out["oil_level_m"] = level
+        out["oil_level_max_m"] = np.maximum(level, level_x)
+    return {k: out[k] for k in RESERVOIR_COLUMNS if k in out}
+
+
+def reservoir_summary(state: dict) -> dict:
+    """``{"final": {column: value}, "peak": {column: value}}`` of :func:`reservoir_state` (peak: the largest
+    value over the run; for a volume the smallest gas volume)."""
+    final = {k: float(v[-1]) for k, v in state.items()}
+    peak = {k: float(np.min(v) if k.startswith("gas_volume") else np.max(v)) for k, v in state.items()}
+    return {"final": final, "peak": peak}

@@ -60,9 +60,24 @@ class DamperResult:
             "solver": {"name": self.solver, "steps": int(sol.stats.steps), "wall_s": float(sol.stats.wall_s),
                        **{k: v for k, v in sol.stats.as_dict().items() if k not in ("name", "steps", "wall_s")}},
             "t_end_s": float(sol.t[-1]),
+            **self._reservoir(),
             **self._limits(),
             **self.extra,
         }
+
+    def reservoir_history(self) -> dict | None:
+        """The oil volume, level, gas volume, pressure and force at the output times
+        (:func:`fvthermal.damper.expansion.reservoir_state`), or None without a gas space."""
+        from .expansion import reservoir_state
+
+        return reservoir_state(self.model, self.solution.T)
+
+    def _reservoir(self) -> dict:
+        """``reservoir``: the final and peak oil volume, level, gas volume, pressure and force."""
+        from .expansion import reservoir_summary
+
+        st = self.reservoir_history()
+        return {"reservoir": reservoir_summary(st)} if st else {}
 
     def _limits(self) -> dict:
         """``limits``: each ``[limits.NAME]``'s margin [K] and the time it is first crossed (fvthermal.studies.limits)."""

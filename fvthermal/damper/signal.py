@@ -268,6 +268,8 @@ class DamperSignal:
                 F = c.force.force(v, np.where(reb, Tch[self.p_up], Tch[self.p_down]))
             if self.includes_gas:  # the gas pushes the rod out: hydraulic = measured + (p - p_atm) A_r (docs/model.md §5)
                 V = c.gas.volume(x)
+                if c.expansion is not None and c.expansion["gas"] == c.gas.name:
+                    V = V - c.gas.area * delta  # the expanded oil's level rise shrinks the gas (docs/model.md §3)
                 F = F + (m_gas * R * Tg / V - P_ATM) * self.gas_force_area
             F_h = F
             fr = c.force.friction if c.friction_targets else 0.0

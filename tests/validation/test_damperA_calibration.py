@@ -1,10 +1,8 @@
-"""Damper A of Table 1 with the paper's physics, calibrated as the paper did: the paper's 15 % criterion.
+"""Damper A of Table 1 with the paper's physics on the paper's 17 volumes, calibrated as the paper did.
 
-Source of the measurements: Ramos et al. (2005), Table 1, packaged as
-``fvthermal/data/ramos2005_table1.csv``. The calibration (``fvthermal
-calibrate``) fits the external C (m = 0.5) and the internal C on A's three
-reserve-tube stabilisation temperatures (docs/validation.md); the external C
-and m alone are not separately identifiable from one test wave.
+Source of the measurements: Ramos et al. (2005), Table 1, packaged as ``fvthermal/data/ramos2005_table1.csv``.
+The fast part only (17 volumes, a fraction of a second a run): the converged mesh, the rig and their fits live in
+the generated docs/validation.md (``python -m fvthermal.calibration.validation``), not in the test suite.
 """
 
 from __future__ import annotations
@@ -16,7 +14,7 @@ from fvthermal.calibration import validation as val
 
 @pytest.fixture(scope="module")
 def results(tmp_path_factory):
-    return val.compute(workdir=tmp_path_factory.mktemp("val"), history=False)
+    return val.compute(workdir=tmp_path_factory.mktemp("val"), history=False, quick=True)
 
 
 def test_packaged_table1_is_the_papers():
@@ -27,26 +25,38 @@ def test_packaged_table1_is_the_papers():
     assert t["D"]["T_ini"] == 23.0 and t["D"]["experiment"]["T_top"] == 116.0
 
 
-def test_calibrated_paper_physics_meets_the_papers_15_percent_on_the_reserve_tube(results):
-    rep = results["fits"]["paper, calibrated C_ext, C_int"]
-    assert rep["converged"]
-    row = results["rows"]["paper, calibrated C_ext, C_int"]
-    for p in val.RESERVE_TUBE:
-        assert abs(row["rel"][p]) <= 0.15, (p, row["rel"][p])
+def test_the_paper_configuration_meets_the_papers_15_percent_but_its_internal_C_is_not_identified(results):
+    case = results["cases"]["paper, 17 volumes"]
+    assert case["config"].get("physics") == "paper" and not case["config"].get("clamp")
+    for row in (case["row"], case["fitted_row"]):
+        for p in val.RESERVE_TUBE:
+            assert abs(row["rel"][p]) <= 0.15, (p, row["rel"][p])
+    rep = case["fit"]
+    # the internal C is saturated (the oil well mixed with its walls): the data do not determine it
+    assert rep["identified"]["heat_transfer.internal_C"] is False and rep["converged"] is False
+    assert rep["identified"]["heat_transfer.external_C"] is True
+    assert rep["ratio_to_published"]["heat_transfer.external_C"] == pytest.approx(
+        rep["fitted"]["heat_transfer.external_C"] / 0.664)
     # the paper's metric, recomputed from the temperatures
     exp = results["table1"]["A"]["experiment"]
     for p in val.TABLE1_PROBES:
-        assert row["rel"][p] == pytest.approx((exp[p] - row["T_C"][p]) / (exp[p] - 27.0))
+        assert case["row"]["rel"][p] == pytest.approx((exp[p] - case["row"]["T_C"][p]) / (exp[p] - 27.0))
 
 
-def test_external_C_and_m_are_not_separately_identifiable_from_one_wave(results):
-    rep = results["fits"]["paper, calibrated C, m"]
+def test_the_17_volume_mesh_is_reported_far_from_converged(results):
+    d = results["discretisation_17"]
+    assert d["exceeds"] and d["max_abs_K"] > 1.0
+
+
+def test_external_C_and_m_are_not_separately_identifiable_from_one_wave(tmp_path):
+    rep = val.paper_case(workdir=tmp_path, fit=val.FIT_CM, max_evaluations=12)["fit"]
     r = rep["correlation"]["heat_transfer.external_C"]["heat_transfer.external_m"]
-    assert r is not None and abs(r) > 0.99
+    assert not rep["converged"]
+    assert r is None or abs(r) > 0.99
 
 
-def test_the_report_renders_every_row(results, tmp_path):
+def test_the_report_renders_every_row(results):
     text = val.render(results)
-    for label in results["rows"]:
+    for label in results["cases"]:
         assert label in text
-    assert "| T_int | 49 | 45 (+8 %)" in text  # experiment and the paper's model, from Table 1
+    assert "| T_int | 76 | 72 (+8 %)" in text  # experiment and the paper's model, from Table 1

@@ -187,3 +187,106 @@ def test_a_trial_point_the_model_refuses_stops_the_fit_with_the_point_named(base
     f = _csv(tmp_path / "m.csv", ["time_s", "T_top", "T_int"], [[6000.0, 20.0, 300.0]])
     with pytest.raises(ConfigError, match=r"the fit tried .*geometry.reserve_oil_level_mid_m = .* narrow the --fit bounds"):
         cal.calibrate(base, cal.parse_fit("geometry.reserve_oil_level_mid_m=0.1:0.4"), cal.read_measured(f, PROBES))
+
+
+# ---------------------------------------------------------------- issue 23: identification, priors, log space, several configurations
+def test_a_parameter_at_a_bound_is_never_converged_or_identified(base, truth, tmp_path):
+    # the truth has external_C = 8: bounds that stop the fit at 4 leave it at its upper bound
+    f = _csv(tmp_path / "m.csv", ["time_s"] + [f"{p}_K" for p in PROBES], [[6000.0] + [truth[p] for p in PROBES]])
+    start = base.with_overrides(**{"heat_transfer.external_C": 2.0})
+    rep = cal.calibrate(start, cal.parse_fit("heat_transfer.external_C=0.5:4"), cal.read_measured(f, PROBES))
+    assert rep["fitted"]["heat_transfer.external_C"] == pytest.approx(4.0, rel=1e-6)
+    assert rep["at_bound"] == ["heat_transfer.external_C"]
+    assert rep["identified"] == {"heat_transfer.external_C": False}
+    assert rep["converged"] is False and "at a bound" in rep["note"]
+    with pytest.raises(ConfigError, match="did not converge"):
+        cal.write_calibrated(start, rep, tmp_path / "out.toml")
+
+
+def test_positive_coefficients_are_fitted_in_log_space_with_the_ratio_to_published(base, truth, tmp_path):
+    f = _csv(tmp_path / "m.csv", ["time_s"] + [f"{p}_K" for p in PROBES], [[6000.0] + [truth[p] for p in PROBES]])
+    start = base.with_overrides(**{"heat_transfer.external_C": 2.0})
+    measured = cal.read_measured(f, PROBES)
+    rep = cal.calibrate(start, cal.parse_fit("heat_transfer.external_C,heat_transfer.scale.internal=0.1:10"), measured)
+    assert rep["log_space"] == {"heat_transfer.external_C": True, "heat_transfer.scale.internal": True}
+    assert rep["converged"] and all(rep["identified"].values())
+    C = rep["fitted"]["heat_transfer.external_C"]
+    assert C == pytest.approx(8.0, rel=1e-3)
+    # the published laminar flat plate is 0.664; a group's scale is its own ratio
+    assert rep["ratio_to_published"]["heat_transfer.external_C"] == pytest.approx(C / 0.664)
+    assert rep["ratio_to_published"]["heat_transfer.scale.internal"] == pytest.approx(rep["fitted"]["heat_transfer.scale.internal"])
+    # a linear-space fit reaches the same point
+    lin = cal.calibrate(start, cal.parse_fit("heat_transfer.external_C,heat_transfer.scale.internal=0.1:10"), measured,
+                        log_space=False)
+    assert lin["log_space"]["heat_transfer.external_C"] is False
+    assert lin["fitted"]["heat_transfer.external_C"] == pytest.approx(C, rel=1e-3)
+
+
+def test_a_large_relative_standard_error_is_not_identified(base, truth, tmp_path):
+    # the disc group barely moves the probes: fitted with the external C on noisy data it is not determined
+    f = _csv(tmp_path / "m.csv", ["time_s"] + [f"{p}_K" for p in PROBES], [[6000.0] + [truth[p] + d for p, d in
+                                                                                       zip(PROBES, (0.4, -0.3, 0.2, -0.4))]])
+    rep = cal.calibrate(base.with_overrides(**{"heat_transfer.external_C": 6.0}),
+                        cal.parse_fit("heat_transfer.external_C=0.5:50,heat_transfer.scale.disc=0.01:100"),
+                        cal.read_measured(f, PROBES), sigma_K=0.5)
+    rel = rep["relative_stderr"]["heat_transfer.scale.disc"]
+    assert (rel is None or rel > 0.5 or "heat_transfer.scale.disc" in rep["at_bound"])
+    assert rep["identified"]["heat_transfer.scale.disc"] is False and rep["converged"] is False
+
+
+def test_a_gaussian_prior_pulls_an_undetermined_parameter_to_its_mean(base, tmp_path):
+    # data made with the disc group at 1; it barely moves the probes, so a tight prior at 2 holds it there
+    t = probe_run(set_parameters(base, {"heat_transfer.external_C": 8.0}))
+    spec = cal.parse_fit("heat_transfer.external_C=0.5:50,heat_transfer.scale.disc=0.01:100:normal(2,0.1)")
+    assert spec[1].prior == (2.0, 0.1) and (spec[1].lo, spec[1].hi) == (0.01, 100.0)
+    f = _csv(tmp_path / "m.csv", ["time_s"] + [f"{p}_K" for p in PROBES], [[6000.0] + [t[p] for p in PROBES]])
+    rep = cal.calibrate(base.with_overrides(**{"heat_transfer.external_C": 6.0}), spec, cal.read_measured(f, PROBES),
+                        sigma_K=0.3)
+    assert rep["prior"]["heat_transfer.scale.disc"] == {"mu": 2.0, "sigma": 0.1}
+    assert rep["fitted"]["heat_transfer.scale.disc"] == pytest.approx(2.0, abs=0.1)
+    assert rep["fitted"]["heat_transfer.external_C"] == pytest.approx(8.0, rel=2e-2)
+    # the prior's standard deviation bounds the posterior's
+    assert rep["stderr"]["heat_transfer.scale.disc"] <= 0.1 * 1.0001
+
+
+@pytest.mark.parametrize("spec, match", [
+    ("heat_transfer.external_C=normal(1)", "allowed normal"),
+    ("heat_transfer.external_C=normal(1,0)", "sigma"),
+    ("heat_transfer.external_C=1:2:normal(a,1)", "not a number"),
+])
+def test_bad_priors_are_refused(spec, match):
+    with pytest.raises(ConfigError, match=match):
+        cal.parse_fit(spec)
+
+
+def test_several_configurations_fitted_at_once(base, tmp_path):
+    # two configurations of one damper (with and without a fan) share the external C: both sets of probes join the fit
+    fan = base.with_overrides(**{"heat_transfer.fan_air_speed_m_s": 2.0})
+    t1 = probe_run(set_parameters(base, {"heat_transfer.external_C": 8.0}))
+    t2 = probe_run(set_parameters(fan, {"heat_transfer.external_C": 8.0}))
+    f1 = _csv(tmp_path / "a.csv", ["time_s", "T_top_K", "T_low_K"], [[6000.0, t1["T_top"], t1["T_low"]]])
+    f2 = _csv(tmp_path / "b.csv", ["time_s", "T_int_K"], [[6000.0, t2["T_int"]]])
+    start = {"heat_transfer.external_C": 5.0}
+    rep = cal.calibrate(set_parameters(base, start), cal.parse_fit("heat_transfer.external_C=0.5:50"),
+                        cal.read_measured(f1, PROBES), also=[("fan", set_parameters(fan, start), cal.read_measured(f2, PROBES))])
+    assert rep["n_values"] == 3 and set(rep["configurations"]) == {"main", "fan"}
+    assert rep["fitted"]["heat_transfer.external_C"] == pytest.approx(8.0, rel=1e-3)
+    assert set(rep["configurations"]["fan"]["residuals_K"]) == {"T_int"}
+    assert "-- configuration fan" in cal.format_report(rep)
+
+
+def test_select_probes_keeps_only_the_named_ones(tmp_path):
+    f = _csv(tmp_path / "m.csv", ["time_s", "T_top", "T_rod"], [[6000.0, 80.0, 60.0]])
+    m = cal.select_probes(cal.read_measured(f, PROBES), "T_top")
+    assert list(m.T_K) == ["T_top"]
+    with pytest.raises(ConfigError, match="--probes T_low: T_low not measured"):
+        cal.select_probes(cal.read_measured(f, PROBES), "T_low")
+
+
+def test_the_report_prints_the_correlation_matrix_and_identification(base, truth, tmp_path):
+    f = _csv(tmp_path / "m.csv", ["time_s"] + [f"{p}_K" for p in PROBES], [[6000.0] + [truth[p] for p in PROBES]])
+    rep = cal.calibrate(base, cal.parse_fit("heat_transfer.external_C=0.5:50,heat_transfer.scale.internal=0.1:10"),
+                        cal.read_measured(f, PROBES), sigma_K=0.2)
+    text = cal.format_report(rep)
+    assert "correlation matrix:" in text and "p2 heat_transfer.scale.internal" in text
+    assert "identified" in text and "/ published" in text

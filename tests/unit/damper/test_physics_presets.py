@@ -127,7 +127,8 @@ def test_validity_fractions_name_the_paths_outside_their_range(short_cfg):
 
     paper = build_model(short_cfg(600.0, 60.0))
     f_paper = validity_fractions(paper, run_model(paper).solution, rows=3, samples=128)
-    rec = build_model(short_cfg(600.0, 60.0, physics="recommended"))
+    rec = build_model(short_cfg(600.0, 60.0, physics="recommended", **{"subdivision.rod": 3, "subdivision.pressure_tube": 1,
+                                                                        "subdivision.reserve_tube": 3, "subdivision.rod_guide": 2}))
     f_rec = validity_fractions(rec, run_model(rec).solution, rows=3, samples=128)
     # oil flows in a damper are laminar or transitional (Re < 1e4): the fitted Colburn form is always outside its
     # range where it sets h; the regime-aware correlation covers them

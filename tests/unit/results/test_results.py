@@ -79,7 +79,7 @@ def test_round_trip_is_exact(damper_run, tmp_path):
 def test_files_and_marker(saved_result):
     names = {p.name for p in saved_result.iterdir()}
     assert names == {"config.toml", "summary.json", "solution.npz", "history.csv", "probes.csv", "profiles.json",
-                     "ledger.json", "solver.json", "COMPLETE"}
+                     "ledger.json", "solver.json", "reservoir.csv", "COMPLETE"}
     marker = json.loads((saved_result / "COMPLETE").read_text())
     assert marker["format"] == R.FORMAT and marker["version"] == fvthermal.__version__
     assert set(marker["files"]) == names - {"COMPLETE"}
