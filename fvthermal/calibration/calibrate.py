@@ -274,8 +274,11 @@ def _check_config(cfg, params, measured, solver, x0, label=""):
         if not p.lo <= v <= p.hi:
             raise ConfigError(f"--fit {p.key}={p.lo:g}:{p.hi:g}: the start value {v:g} (the configuration's{where}) lies "
                               f"outside the bounds; widen them or set the start in the configuration")
+        rlo, rhi = _schema_range(p.key)
         for bnd in (p.lo, p.hi):
             if math.isfinite(bnd):
+                if not rlo <= bnd <= rhi:  # a scale group is checked only when the model is built: refuse it here
+                    raise ConfigError(f"--fit {p.key}: bound {bnd:g} is not an allowed value (allowed {rlo:g}..{rhi:g})")
                 try:
                     set_parameters(cfg, {p.key: bnd})
                 except ConfigError as exc:

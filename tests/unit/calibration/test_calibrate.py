@@ -290,3 +290,9 @@ def test_the_report_prints_the_correlation_matrix_and_identification(base, truth
     text = cal.format_report(rep)
     assert "correlation matrix:" in text and "p2 heat_transfer.scale.internal" in text
     assert "identified" in text and "/ published" in text
+
+
+def test_a_scale_bound_outside_its_range_is_refused_before_the_fit(base, truth, tmp_path):
+    f = _csv(tmp_path / "m.csv", ["time_s", "T_top_K"], [[6000.0, truth["T_top"]]])
+    with pytest.raises(ConfigError, match=r"bound 1000 is not an allowed value \(allowed 0..100\)"):
+        cal.calibrate(base, cal.parse_fit("heat_transfer.scale.gas_gap=0.1:1000"), cal.read_measured(f, PROBES))
