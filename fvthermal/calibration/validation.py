@@ -115,8 +115,8 @@ def converged_subdivision() -> dict:
 
 
 def _with_subdivision(cfg, sub: dict, factor: float = 1.0):
-    return cfg.with_overrides(**{f"subdivision.{k}": max(1 if k != "rod_guide" else 2, int(round(v * factor)))
-                                 for k, v in sub.items()})
+    least = {"rod_guide": 2, "reserve_tube": 3}  # the parts' natural divisions (the twin-tube layout)
+    return cfg.with_overrides(**{f"subdivision.{k}": max(least.get(k, 1), int(round(v * factor))) for k, v in sub.items()})
 
 
 def rig_config(T_ini_C: float | None = None):
@@ -248,8 +248,13 @@ def compute(cfg=None, *, workdir=None, history: bool = True, quick: bool = False
     for label, case in out["cases"].items():
         out["sensitivity"][label] = group_study(case["fitted_config"], 2.0)
     if history and rig is not None:
-        t, h = probe_run(out["cases"]["rig, calibrated"]["fitted_config"], "periodic", history=True)
-        out["history"] = {"t": t, "T_K": h}
+        from ..damper.model import build_model
+        from ..damper.run import run_model
+
+        r = run_model(build_model(out["cases"]["rig, calibrated"]["fitted_config"]), "periodic")
+        out["history"] = {"t": r.solution.t, "T_K": dict(r.probe_history_K)}
+        led = r.solution.ledger
+        out["rig_energy"] = {"input_J": float(led.input_J), "boundaries_J": {k: float(v) for k, v in led.boundaries_J.items()}}
     return out
 
 
@@ -372,9 +377,13 @@ def render(res: dict) -> str:
         L.append("| extrapolated [°C] | | | " + " | ".join(f"{ref['extrapolated_K'][p] - 273.15:.2f}" for p in TABLE1_PROBES) + " |")
         L.append("| observed order | | | " + " | ".join("—" if ref['observed_order'][p] is None else f"{ref['observed_order'][p]:.2g}"
                                                       for p in TABLE1_PROBES) + " |\n")
-    L.append("The pressure tube needs the finest segments: the piston band (where half the friction heat goes with "
-             "`friction_deposit = \"solids\"`) slides along it, and a coarse tube smears that source over a segment "
-             "longer than the band. At factor 1 every probe lies within 0.2 K of the extrapolated value.\n")
+    if "refinement" in res:
+        lv1 = next(lv for lv in res["refinement"]["levels"] if lv["factor"] == 1.0)
+        worst = max(abs(v) for v in lv1["difference_K"].values())
+        L.append("The pressure tube needs the finest segments: the piston band (where half the friction heat goes with "
+                 "`friction_deposit = \"solids\"`) slides along it, and a coarse tube smears that source over a segment "
+                 f"longer than the band. At factor 1 the largest |probe − extrapolated| is {worst:.2f} K "
+                 f"({'within' if worst <= 0.2 else 'NOT within'} the 0.2 K tolerance).\n")
     L.append("## The paper's sensitivity study (each group ×2)\n")
     L.append("The relative change of each probe's rise when one correlation group's coefficient is doubled "
              "(`fvthermal sensitivity`), at each configuration's (fitted) constants:\n")
@@ -404,23 +413,31 @@ def _render_notes(res: dict) -> list:
     rc = cases["rig, calibrated"]
     L.append("## What the configurations show\n")
     p17 = cases["paper, 17 volumes"]["fit"]
+    d12 = {p: cases["paper, converged mesh"]["row"]["T_C"][p] - cases["paper, 17 volumes"]["row"]["T_C"][p]
+           for p in TABLE1_PROBES} if "paper, converged mesh" in cases else {}
     L.append(f"- **The paper's constants absorb the coarse mesh.** On 17 volumes the paper preset's refit gives "
              f"C_ext = {p17['fitted']['heat_transfer.external_C']:.3g} "
              f"({p17['ratio_to_published']['heat_transfer.external_C']:.3g}× the laminar flat plate) and an internal C "
              f"{'not identified' if not p17['identified']['heat_transfer.internal_C'] else 'identified'} "
              f"({p17['fitted']['heat_transfer.internal_C']:.3g}, {p17['ratio_to_published']['heat_transfer.internal_C']:.3g}× "
-             "Colburn): doubling the internal group moves the probes by < 1 % (the sensitivity table), so the data "
-             "cannot fix it. The same constants on the converged mesh are warmer by several kelvin (the first two "
-             "columns): the 17-volume answer is too cold because the whole gas-zone wall is one or two volumes that "
-             "touch the oil through the moving level.")
+             "Colburn): doubling the internal group hardly moves the probes (the sensitivity table), so the data "
+             "cannot fix it. The same constants on the converged mesh change the probes by "
+             + ", ".join(f"{p} {v:+.1f} K" for p, v in d12.items())
+             + ": on 17 volumes the whole gas-zone wall is one or two volumes that touch the oil through the moving "
+             "level, and the constants fitted there carry that error.")
     L.append("- **Uncalibrated, the rig with every constant at its published value** lands at "
              + ", ".join(f"{p} {_pct1(r0['rel'][p])}" for p in TABLE1_PROBES)
              + ". Why: (a) the laminar flat plate over the tube length (0.38 m) for a tube that strokes ±35 mm "
              "underestimates the outside h: the boundary layer restarts each stroke, so the relevant length is the "
              "stroke, not the tube; the fit's external scale "
              f"({rc['fit']['fitted']['heat_transfer.scale.external']:.3g} ± {rc['fit']['stderr']['heat_transfer.scale.external'] or float('nan'):.2g}) "
-             "is that missing factor; (b) the clamps take a large share of the heat (the rig's energy balance), which "
-             "the paper's configuration does not have and its fitted constants make up for.")
+             "is of the size of that missing factor; (b) the clamps take a share of the heat"
+             + (" (" + ", ".join(f"{k} {100 * v / res['rig_energy']['input_J']:.0f} %" for k, v in
+                                 res["rig_energy"]["boundaries_J"].items()) + " of the heat input over the calibrated rig's "
+                "6000 s test)" if res.get("rig_energy") else "")
+             + ", which the paper's configuration does not have and its fitted constants make up for. The methods "
+             "helper's smooth forced/free combination and stroke-based length scale (issue 23) are not in this "
+             "page's runs yet.")
     prof = res.get("rig_profile", {}).get("reserve_tube")
     lev = res.get("rig_reservoir", {})
     pos = res.get("rig_probe_positions", {})
@@ -464,7 +481,7 @@ def plots(res: dict, out: Path) -> list:
     A = res["table1"]["A"]
     series = {"experiment": {p: A["experiment"][p] - T_ini for p in TABLE1_PROBES},
               "paper's model": {p: A["model"][p] - T_ini for p in TABLE1_PROBES}}
-    series.update({k: v["rise_K"] for k, v in res["rows"].items()})
+    series.update({k: v["row"]["rise_K"] for k, v in res["cases"].items()})
     fig, ax = plt.subplots(figsize=(9, 4.5), dpi=110)
     x = np.arange(len(TABLE1_PROBES))
     w = 0.8 / len(series)
@@ -491,7 +508,7 @@ def plots(res: dict, out: Path) -> list:
             ax.plot([t[-1]], [A["experiment"][p]], "o", color=line.get_color(), label=f"{p} measured (end)")
         ax.set_xlabel("time [s]")
         ax.set_ylabel("temperature [°C]")
-        ax.set_title("Calibrated (C_ext, C_int), paper physics: the thermal stability test")
+        ax.set_title("The rig as tested, calibrated: the thermal stability test")
         ax.legend(fontsize=7, ncol=2)
         fig.tight_layout()
         files.append(out / "validation-damperA-history.png")
@@ -506,6 +523,8 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default="docs", help="folder to write validation.md and the PNGs into (must exist)")
     ap.add_argument("--config", help="a configuration file instead of the reference damper")
     ap.add_argument("--no-history", action="store_true", help="skip the 6000 s periodic run and its plot")
+    ap.add_argument("--save", metavar="FILE.pkl", help="also keep the computed numbers (pickle) to re-render with --load")
+    ap.add_argument("--load", metavar="FILE.pkl", help="render from numbers kept with --save instead of computing")
     a = ap.parse_args(argv)
     out = Path(a.out)
     if not out.is_dir():
@@ -514,7 +533,16 @@ def main(argv=None) -> int:
     try:
         from ..damper.config import load_config
 
-        res = compute(load_config(a.config) if a.config else None, history=not a.no_history)
+        import pickle
+
+        if a.load:
+            with open(a.load, "rb") as f:
+                res = pickle.load(f)
+        else:
+            res = compute(load_config(a.config) if a.config else None, history=not a.no_history)
+        if a.save:
+            with open(a.save, "wb") as f:
+                pickle.dump(res, f)
     except ConfigError as exc:
         print(f"validation: error: {exc}", file=sys.stderr)
         return 2

@@ -296,3 +296,26 @@ def test_a_scale_bound_outside_its_range_is_refused_before_the_fit(base, truth, 
     f = _csv(tmp_path / "m.csv", ["time_s", "T_top_K"], [[6000.0, truth["T_top"]]])
     with pytest.raises(ConfigError, match=r"bound 1000 is not an allowed value \(allowed 0..100\)"):
         cal.calibrate(base, cal.parse_fit("heat_transfer.scale.gas_gap=0.1:1000"), cal.read_measured(f, PROBES))
+
+
+def test_cli_also_probes_and_the_mesh_error(base, tmp_path, capsys):
+    t1 = probe_run(set_parameters(base, {"heat_transfer.external_C": 8.0}))
+    fan = base.with_overrides(**{"heat_transfer.fan_air_speed_m_s": 2.0})
+    t2 = probe_run(set_parameters(fan, {"heat_transfer.external_C": 8.0}))
+    a = tmp_path / "a.toml"
+    a.write_text("[heat_transfer]\nfan_air_speed_m_s = 0.0\nexternal_C = 5.0\nexternal_m = 0.5\ninternal_C = 0.023\n")
+    b = tmp_path / "b.toml"
+    b.write_text("[heat_transfer]\nfan_air_speed_m_s = 2.0\nexternal_C = 5.0\nexternal_m = 0.5\ninternal_C = 0.023\n")
+    fa = _csv(tmp_path / "a.csv", ["time_s", "T_top_K", "T_rod_K"], [[6000.0, t1["T_top"], t1["T_rod"]]])
+    fb = _csv(tmp_path / "b.csv", ["time_s", "T_top_K"], [[6000.0, t2["T_top"]]])
+    rc = _cli([str(a), "--measured", str(fa), "--probes", "T_top", "--also", f"{b}={fb}",
+               "--fit", "heat_transfer.external_C=0.5:50", "--json"])
+    rep = json.loads(capsys.readouterr().out)
+    assert rc == 0 and rep["converged"] and rep["identified"] == {"heat_transfer.external_C": True}
+    assert rep["n_values"] == 2 and set(rep["configurations"]) == {"main", str(b)}
+    assert rep["fitted"]["heat_transfer.external_C"] == pytest.approx(8.0, rel=1e-3)
+    # the 17-volume mesh: one level finer says how far from converged it is
+    d = rep["discretisation"]
+    assert d["volumes"] == 17 and d["exceeds"] and set(d["error_K"]) == {"T_top"}
+    with pytest.raises(ConfigError, match="--also"):
+        _cli([str(a), "--measured", str(fa), "--also", "nofile", "--fit", "heat_transfer.external_C"])
