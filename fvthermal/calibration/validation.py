@@ -53,7 +53,7 @@ RIG_FILE = Path(__file__).resolve().parents[2] / "examples" / "damperA_rig.toml"
 #: The start of the paper physics' fits: the shipped preset's constants.
 START = {"heat_transfer.external_C": 8.0, "heat_transfer.external_m": 0.5}
 #: The refinement study's levels: the recommended subdivision times these factors (rod, pressure tube, reserve tube,
-#: guide = 48, 64, 48, 16 at 1).
+#: guide = 64, 64, 96, 32 at 1).
 LEVELS = (0.25, 0.5, 1.0, 2.0)
 
 
@@ -183,8 +183,9 @@ def refinement_table(cfg, factors=LEVELS, sub: dict | None = None) -> dict:
     for p in levels[0]["probes_K"]:
         conv = convergence([lv["probes_K"][p] for lv in levels], sizes, reference=T0)
         ext[p], order[p] = conv.extrapolated, conv.observed_order
-        if ext[p] is None:  # an oscillating sequence: the finest level stands for the value
-            ext[p] = levels[-1]["probes_K"][p]
+        if ext[p] is None or not conv.monotone or order[p] is None or order[p] < 0.5:
+            # oscillating or stagnant at round-off (no asymptotic range): the finest level stands for the value
+            ext[p], order[p] = levels[-1]["probes_K"][p], None
     for lv in levels:
         lv["difference_K"] = {p: lv["probes_K"][p] - ext[p] for p in ext}
     return {"levels": levels, "extrapolated_K": ext, "observed_order": order}
@@ -302,8 +303,8 @@ def render(res: dict) -> str:
     L.append("The four configurations, side by side:\n")
     L.append("1. **paper, 17 volumes**: the `paper` preset as the paper ran it (17 volumes, no clamps), its shipped "
              "constants (fitted on this mesh);")
-    L.append("2. **paper, converged mesh**: the same physics and constants on the converged subdivision (rod 48, "
-             "pressure tube 64, reserve tube 48, guide 16: the `recommended` preset's, below);")
+    L.append("2. **paper, converged mesh**: the same physics and constants on the converged subdivision (rod 64, "
+             "pressure tube 64, reserve tube 96, guide 32: the `recommended` preset's, below);")
     L.append("3. **rig, published constants**: `examples/damperA_rig.toml`, the damper clamped in the test machine at its "
              "rod end and its base, the tube moving in still air, no fan, the `recommended` physics on its converged "
              "mesh, every correlation constant at its published value (laminar flat plate outside, the regime "
