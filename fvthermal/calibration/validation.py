@@ -332,7 +332,7 @@ def render(res: dict) -> str:
     d17 = res.get("discretisation_17")
     if d17:
         L.append(f"The 17-volume mesh: {d17['text']}. Its shipped constants were fitted on it, so they carry that "
-                 "error: on the converged mesh the same constants give the second column.\n")
+                 "error: on the converged mesh the same constants give the column \"paper, converged mesh, shipped constants\".\n")
     L.append("## The fits\n")
     for lab, c in cases.items():
         if c.get("fit") is None:
@@ -432,7 +432,8 @@ def _render_notes(res: dict) -> list:
              "underestimates the outside h: the boundary layer restarts each stroke, so the relevant length is the "
              "stroke, not the tube; the fit's external scale "
              f"({rc['fit']['fitted']['heat_transfer.scale.external']:.3g} ± {rc['fit']['stderr']['heat_transfer.scale.external'] or float('nan'):.2g}) "
-             "is of the size of that missing factor; (b) the clamps take a share of the heat"
+             "is of the size of that missing factor (a laminar boundary layer over the stroke's 76 mm peak-to-peak "
+             "travel instead of the 0.38 m tube has an h larger by √(0.38/0.076) ≈ 2.2); (b) the clamps take a share of the heat"
              + (" (" + ", ".join(f"{k} {100 * v / res['rig_energy']['input_J']:.0f} %" for k, v in
                                  res["rig_energy"]["boundaries_J"].items()) + " of the heat input over the calibrated rig's "
                 "6000 s test)" if res.get("rig_energy") else "")
