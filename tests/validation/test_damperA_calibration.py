@@ -60,3 +60,21 @@ def test_the_report_renders_every_row(results):
     for label in results["cases"]:
         assert label in text
     assert "| T_int | 76 | 72 (+8 %)" in text  # experiment and the paper's model, from Table 1
+
+
+def test_the_rig_file_is_damper_A_as_tested_and_its_measurements_are_table_1():
+    from fvthermal.calibration import calibrate as cal
+    from fvthermal.commands import calibrate as cmd
+    from fvthermal.damper.config import load_config
+
+    rig = load_config(val.RIG_FILE)
+    assert rig.get("physics") == "recommended" and rig.get("heat_transfer.fan_air_speed_m_s") == 0.0
+    assert rig.get("test.ambient_K") == pytest.approx(27.0 + 273.15)
+    assert {c["name"]: c["target"] for c in rig.get("clamp")} == {"rod_top": "rod", "base": "base"}
+    assert rig.get("heat_transfer.external_C") == 0.664  # the published laminar flat plate, not a fitted constant
+    csv = val.RIG_FILE.parent / "damperA_measured.csv"
+    m = cal.read_measured(csv, list(val.TABLE1_PROBES))
+    exp = val.load_table1()["A"]["experiment"]
+    assert m.final and {p: v[0] - 273.15 for p, v in m.T_K.items()} == pytest.approx(exp)
+    # the --help example names the shipped files
+    assert "examples/damperA_rig.toml" in cmd.DESCRIPTION and "examples/damperA_measured.csv" in cmd.DESCRIPTION
