@@ -191,6 +191,26 @@ def refinement_table(cfg, factors=LEVELS, sub: dict | None = None) -> dict:
     return {"levels": levels, "extrapolated_K": ext, "observed_order": order}
 
 
+#: What moves the reserve tube's axial shape (the investigation of issue 23): one change at a time at the calibrated
+#: rig. The gas-gap group stands for a gas zone that is not a quiescent gas layer (oil film, splash, emulsion).
+SHAPE_CHANGES = (("gas-gap group ×10", {"heat_transfer.scale.gas_gap": 10.0}),
+                 ("gas-gap group ×100", {"heat_transfer.scale.gas_gap": 100.0}),
+                 ("oil level at mid-stroke 0.20 m (from 0.16)", {"geometry.reserve_oil_level_mid_m": 0.20}),
+                 ("seal and band friction 100 N (from 50)", {"force.friction_N": 100.0}),
+                 ("internal group ×5", {"heat_transfer.scale.internal": 5.0}),
+                 ("base clamp contact 10 000 W/m²K (from 3000)", {"clamp[1].contact_conductance_W_m2K": 10000.0}))
+
+
+def shape_study(cfg) -> dict:
+    """Probes [K] of ``cfg`` and of each :data:`SHAPE_CHANGES` entry (periodic-steady)."""
+    from ._common import probe_run, set_parameters
+
+    out = {"base": probe_run(cfg)}
+    for label, change in SHAPE_CHANGES:
+        out[label] = probe_run(set_parameters(cfg, change))
+    return out
+
+
 def compute(cfg=None, *, workdir=None, history: bool = True, quick: bool = False) -> dict:
     """Every number of docs/validation.md (see the module docstring); ``quick``: the 17-volume case only."""
     import tempfile
@@ -242,6 +262,7 @@ def compute(cfg=None, *, workdir=None, history: bool = True, quick: bool = False
         out["rig_probe_positions"] = {p.name: p.position for p in m.probes}
         out["rig_fluids"] = {n: float(Tfin[m.volume_names.index(n)]) for n in ("rco", "bco", "reco", "air")}
         out["rig_energy"] = None
+        out["shape"] = shape_study(fitted)
     rec = recommended_config(cfg, T_ini)
     out["refinement"] = refinement_table(rec, sub=sub)
     if rig is not None:
@@ -464,6 +485,23 @@ def _render_notes(res: dict) -> list:
                  "the oil film the stroking rod and the foaming reserve oil leave on the upper wall, or more of the "
                  "seal friction in the guide. The fits here do not change the model's shape; a level fit "
                  "(`geometry.reserve_oil_level_mid_m`) reaches T_int but goes to the gas-free limit (not identified).")
+    sh = res.get("shape")
+    if sh:
+        L.append("\nWhat moves the shape (one change at a time at the calibrated rig; °C):\n")
+        L.append("| change | " + " | ".join(RESERVE_TUBE) + " | T_top − T_low [K] |")
+        L.append("|---|" + "---|" * (len(RESERVE_TUBE) + 1))
+        exp = res["table1"]["A"]["experiment"]
+        L.append("| measured (damper A) | " + " | ".join(f"{exp[p]:g}" for p in RESERVE_TUBE)
+                 + f" | {exp['T_top'] - exp['T_low']:+.1f} |")
+        for label, T in sh.items():
+            L.append(f"| {'calibrated rig' if label == 'base' else label} | "
+                     + " | ".join(f"{T[p] - 273.15:.1f}" for p in RESERVE_TUBE) + f" | {T['T_top'] - T['T_low']:+.1f} |")
+        L.append("\nA gas zone coupled far more strongly than a quiescent gas layer (the gas-gap group ×100) or a "
+                 "higher level lifts T_int to or past T_top and lowers T_low (a stronger internal coupling lifts T_int "
+                 "too); none of the changes makes T_top the hottest, the measured shape. Fitted "
+                 "as a second parameter, each goes to its bound (the level to the gas-free limit, the gas-gap scale to "
+                 "its range limit 100): the data want physics the model does not have, and the fit says so instead of "
+                 "absorbing it.")
     L.append("")
     return L
 
