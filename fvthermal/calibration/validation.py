@@ -36,7 +36,8 @@ from ..errors import ConfigError
 
 __all__ = ["TABLE1_PROBES", "RESERVE_TUBE", "FIT_CM", "FIT_PAPER", "FIT_RECOMMENDED", "RIG_FIT", "RIG_FILE", "load_table1",
            "paper_config", "recommended_config", "rig_config", "relative_difference", "damper_a_measured_csv", "paper_case",
-           "compute", "render", "plots", "main", "START", "refinement_table", "LEVELS"]
+           "compute", "render", "plots", "main", "START", "refinement_table", "LEVELS", "SHAPE_CHANGES", "shape_study",
+           "converged_subdivision"]
 
 TABLE1_PROBES = ("T_top", "T_int", "T_low", "T_rod")
 RESERVE_TUBE = ("T_top", "T_int", "T_low")
