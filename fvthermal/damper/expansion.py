@@ -94,7 +94,9 @@ def reservoir_state(model, T) -> dict | None:
     kinematic height otherwise: the paper's fixed level). The gas (ideal, its fill mass) has the volume the surface
     leaves, V = V_geom(x) - A dV_th/A_res, and the pressure p = m R T_gas / V; the gas force is (p - p_atm) A_r on the
     rod (the layout's ``power.gas_force_area``). Arrays of shape (n_times,), or None when the layout has no gas.
-    ``*_max``/``*_min``: the extreme over the stroke of the test (the rod in: the highest level, the least gas).
+    ``*_max``/``*_min``: at the extreme of the stroke where the gas is smallest (a twin-tube's rod in: the highest
+    level, the least gas, the highest pressure). ``oil_level_m`` is the reservoir's bound that faces the gas: a
+    twin-tube's free surface, a monotube's floating piston (body frame z [m]).
     """
     from .signal import P_ATM
 
@@ -118,6 +120,11 @@ def reservoir_state(model, T) -> dict | None:
     if pw.get("gas_force_area"):
         area_force = float(comp.ev(pw["gas_force_area"], "power.gas_force_area"))
 
+    sign = 1.0
+    if res is not None:  # which bound of the reservoir faces the gas (as expansion_setup, also with the option off)
+        same = lambda a, b: all(abs(u - w) <= 1e-12 for u, w in zip(a, b))  # noqa: E731
+        sign = 1.0 if same(res.hi, comp.gas.lo) else -1.0
+
     def at(x):
         V_i = np.array([float(f.volume(x)) for f in comp.liquids])
         vol = (V_i * rho0 / rho).sum(axis=1)  # m / rho(T), chamber by chamber
@@ -125,8 +132,8 @@ def reservoir_state(model, T) -> dict | None:
         V_gas = float(comp.gas.volume(x)) - comp.gas.area * delta
         level = None
         if res is not None:
-            up = res.hi if (e is None or e["sign"] > 0) else res.lo
-            level = up[0] + up[1] * x + (e["sign"] if e is not None else 0.0) * delta
+            up = res.hi if sign > 0 else res.lo  # the bound that faces the gas: the free surface or the floating piston
+            level = up[0] + up[1] * x + (sign if e is not None else 0.0) * delta
         p = m_gas * R * Tg / V_gas
         return vol, level, V_gas, p, (p - P_ATM) * area_force
 
@@ -138,7 +145,7 @@ def reservoir_state(model, T) -> dict | None:
            "gas_pressure_max_Pa": p_max, "gas_force_N": F, "gas_force_max_N": F_max}
     if level is not None:
         out["oil_level_m"] = level
-        out["oil_level_max_m"] = np.maximum(level, level_x)
+        out["oil_level_max_m"] = level_x  # where the surface stands when the gas is smallest (twin-tube: the highest)
     return {k: out[k] for k in RESERVOIR_COLUMNS if k in out}
 
 

@@ -83,3 +83,13 @@ def test_the_result_folder_has_the_reservoir_history_and_the_summary(short_cfg, 
     assert s["peak"]["gas_volume_min_m3"] == pytest.approx(float(np.min(hist["gas_volume_min_m3"])))
     # heating: the level ends above where it started
     assert hist["oil_level_m"][-1] > hist["oil_level_m"][0]
+
+
+def test_a_monotube_reports_its_floating_piston_moving_down(ref_cfg):
+    m = build_model(ref_cfg.with_overrides(layout="monotube", **{"oil.thermal_expansion": True, "subdivision.rod": 3}))
+    c = m.compiler
+    a, b = reservoir_state(m, _uniform(m, c.T_ini)), reservoir_state(m, _uniform(m, c.T_ini + 60.0))
+    dV = b["oil_volume_m3"][0] - a["oil_volume_m3"][0]
+    assert c.expansion["sign"] < 0  # the oil lies above the gas, behind the floating piston
+    assert b["oil_level_m"][0] - a["oil_level_m"][0] == pytest.approx(-dV / c.expansion["area"], rel=1e-9)
+    assert a["gas_volume_m3"][0] - b["gas_volume_m3"][0] == pytest.approx(dV * c.gas.area / c.expansion["area"], rel=1e-9)
