@@ -450,12 +450,13 @@ def _render_notes(res: dict) -> list:
              "level, and the constants fitted there carry that error.")
     L.append("- **Uncalibrated, the rig with every constant at its published value** lands at "
              + ", ".join(f"{p} {_pct1(r0['rel'][p])}" for p in TABLE1_PROBES)
-             + ". Why: (a) the laminar flat plate over the tube length (0.38 m) for a tube that strokes ±35 mm "
-             "underestimates the outside h: the boundary layer restarts each stroke, so the relevant length is the "
-             "stroke, not the tube; the fit's external scale "
-             f"({rc['fit']['fitted']['heat_transfer.scale.external']:.3g} ± {rc['fit']['stderr']['heat_transfer.scale.external'] or float('nan'):.2g}) "
-             "is of the size of that missing factor (a laminar boundary layer over the stroke's 76 mm peak-to-peak "
-             "travel instead of the 0.38 m tube has an h larger by √(0.38/0.076) ≈ 2.2); (b) the clamps take a share of the heat"
+             + ". Why: (a) the outside h is too low: the fit wants the external group "
+             f"{rc['fit']['fitted']['heat_transfer.scale.external']:.3g} ± {rc['fit']['stderr']['heat_transfer.scale.external'] or float('nan'):.2g} "
+             "times the published law (the laminar flat plate over the 0.38 m tube, or free convection where that is "
+             "larger). Part of it is the law's form: the boundary layer of a tube that strokes ±35 mm restarts each "
+             "stroke (a 76 mm length instead of 0.38 m raises the forced h by √(0.38/0.076) ≈ 2.2), and forced and free "
+             "convection add rather than the larger one winning; but at these speeds free convection carries most of "
+             "the outside heat, so the forced law's length alone does not close the gap; (b) the clamps take a share of the heat"
              + (" (" + ", ".join(f"{k} {100 * v / res['rig_energy']['input_J']:.0f} %" for k, v in
                                  res["rig_energy"]["boundaries_J"].items()) + " of the heat input over the calibrated rig's "
                 "6000 s test)" if res.get("rig_energy") else "")
