@@ -94,7 +94,8 @@ def format_discretisation(d: dict) -> str:
     """One line for people: the mesh's estimated error per probe, and whether it exceeds the tolerance."""
     cells = ", ".join(f"{p} {v:+.2f} K" for p, v in d["error_K"].items())
     if d["exceeds"]:
-        return (f"the mesh ({d['volumes']} volumes) is not converged: estimated discretisation error of the stabilisation temperatures (T_mesh − T_exact, "
+        return (f"the mesh ({d['volumes']} volumes) is not converged: estimated discretisation error of the "
+                f"stabilisation temperatures (T_mesh − T_exact, "
                 f"from one level finer, {d['volumes_fine']} volumes, order {d['order']:g}) {cells}; largest "
                 f"{d['max_abs_K']:.2f} K > {d['tolerance_K']:g} K: refine (--rod/--pt/--tube/--guide; physics = "
                 f"\"recommended\" comes converged) before fitting constants to these temperatures")
