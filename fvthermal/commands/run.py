@@ -131,10 +131,11 @@ def summary_text(result) -> str:
     d = s.get("discretisation")
     if d:
         lines.append(f"Discretisation: {d['text']}")
-    out = sorted(((k, v) for k, v in (s.get("validity_outside_fraction") or {}).items() if v > 0), key=lambda kv: -kv[1])
-    if out:
-        lines.append(f"Correlations outside their validity range ({len(out)} paths; worst): "
-                     + ", ".join(f"{k} {100 * v:.0f} %" for k, v in out[:4]))
+    from ..damper.report import validity_message
+
+    msg = validity_message(s.get("validity_outside_fraction"), result.model.config.get("physics"))
+    if msg:
+        lines.append(msg)
     return "\n".join(lines)
 
 

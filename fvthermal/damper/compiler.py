@@ -10,8 +10,8 @@ any particular damper:
   contact resistance R''_c/A; docs/model.md §5, eq. 24);
 * ``wets`` rules: one convection path per (fluid, surface segment) pair that
   can ever overlap over the stroke, area = perimeter × overlap(x) (exact,
-  piecewise linear in x) or a fixed face area; h from the named method of
-  :mod:`fvthermal.damper.heat`; with ``emissivity``, a radiation path beside it;
+  piecewise linear in x) or a fixed face area; h from the named convection method (any registered in
+  :mod:`fvthermal.damper.methods`); with ``emissivity``, a radiation path beside it;
 * ``contact`` rules: radial contacts (outer ~ inner where the radii meet) with
   per-length resistance half_a + half_b + R''_c/(2π r) and conductance
   G = overlap/R' (sliding when the frames differ); axial contacts between two
@@ -43,10 +43,13 @@ from ..network import (Advection, Boundary, Conduction, Convection, Gas, Liquid,
 from .clamps import add_clamps
 from .expansion import expansion_setup, part_shift, widen, zone_shift
 from .heat import ConvectionClasses
+from .methods import MethodParams, get_method, method_names, method_params
+from .methods.base import RULE_KEYS
+from .record import layout_record
 from .rows import Rows
 from .signal import DamperSignal
 
-__all__ = ["LayoutCompiler", "LAYOUT_FUNCTIONS", "METHOD_PARAMS"]
+__all__ = ["LayoutCompiler", "LAYOUT_FUNCTIONS", "METHOD_PARAMS", "wets_keys"]
 
 #: Functions a layout expression may call (resolved in ``correlations`` by name).
 LAYOUT_FUNCTIONS = {
@@ -54,19 +57,17 @@ LAYOUT_FUNCTIONS = {
     "laminar_tube": lambda: float(cr.nusselt_laminar_tube_constant_wall_temperature()),
     "concentric_cylinders": lambda e1, e2, d1, d2: float(cr.exchange_factor_concentric_cylinders(e1, e2, d1, d2, check=False)),
 }
-#: Parameters of each convection method written in a layout (the rest are filled in by the compiler).
-METHOD_PARAMS = {
-    "internal": {"D": None, "vfac": 1.0, "floor": None, "L": 0.0},  # L: wetted length (default: the fluid's at x = 0)
-    "disc": {"D": None, "vfac": 1.0},
-    "free_air": {"L": None},
-    "free_gas": {"L": None},
-    "tube_ext": {"L": None, "D": None},
-    "rod_ext": {"L": None, "D": None},
-    "gap": {"Lc": None, "D_i": None, "D_o": None, "D": None, "lnr": None},
-}
-_WETS_KEYS = {"fluid", "surface", "method", "z", "at", "area", "perimeter", "emissivity", *{k for p in METHOD_PARAMS.values() for k in p}}
+
+
+#: Parameters of each convection method written in a layout (the rest are filled in by the compiler): a live view
+#: of the registry (:mod:`fvthermal.damper.methods`).
+METHOD_PARAMS = MethodParams()
 _EPS = 1e-15
-_WALL_METHODS = ("disc", "free_air", "free_gas", "tube_ext", "rod_ext", "gap")  # their h reads the wall's temperature
+
+
+def wets_keys() -> set:
+    """The keys a ``wets`` rule may hold: the rule's own and every registered method's parameters."""
+    return {*RULE_KEYS, *{k for p in method_params().values() for k in p}}
 
 
 def _radial_half(ri, ro, k, side) -> float:
@@ -151,6 +152,15 @@ class LayoutCompiler:
         _, omax = overlap_extrema(lo - ds, hi + ds, o1, a0 - dl, a1, b0 + dh, b1, *self.R.stroke)
         return np.flatnonzero(omax > _EPS), lo, hi
 
+    def _same_axis(self, a, b, where, what="wets"):
+        """A fluid wets, and two parts touch radially or radiate, only on one axis (the ambient meets every axis)."""
+        ax_a, ax_b = getattr(a, "axis", None), getattr(b, "axis", None)
+        if ax_a is None or ax_b is None or ax_a == ax_b:
+            return
+        raise ConfigError(f"layout {self.R.name!r}: {where}: {what} {a.name!r} (axis {ax_a!r}) and {b.name!r} (axis {ax_b!r}) "
+                          f"lie on two axes; allowed: one axis (parts on two axes meet only by an axial contact with an "
+                          f"area, their oil only by a stream)")
+
     def _k(self, vol):
         return self._kmap[vol]
 
@@ -191,7 +201,9 @@ class LayoutCompiler:
         self._streams()
         self.clamps = add_clamps(self.net, R, self.cfg.get("clamp") or [], self.amb.name, self.T_amb)
         R.validate(self.used)
-        sig = DamperSignal(self)
+        self.classes = self._classes()
+        self.record = layout_record(self)  # what the signal reads: never the live compiler
+        sig = DamperSignal(self.record)
         self.signal = sig
         group = SignalGroup("damper", sig, sig.size, vectorized_time=True, time_part=sig.time_part, combine=sig.combine,
                             averager=sig.averager, step_grid=sig.step_grid)
@@ -223,30 +235,33 @@ class LayoutCompiler:
                                    b=names[1:], G=(1.0 / (r1 + r2 + r3)).tolist()))
 
     def _wets(self, rule, where):
-        bad = sorted(set(rule) - _WETS_KEYS)
-        if bad:
-            raise ConfigError(f"layout {self.R.name!r}: {where}: unknown key {bad[0]!r}; allowed: {', '.join(sorted(_WETS_KEYS))}")
         fname = rule.get("fluid")
         if fname not in self.R.fluids:
             raise ConfigError(f"layout {self.R.name!r}: {where}: fluid {fname!r} does not exist; fluids: {', '.join(self.R.fluids)}")
         fluid = self.R.fluids[fname]
         method = rule.get("method")
-        if method not in METHOD_PARAMS:
-            raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r}, allowed: {', '.join(METHOD_PARAMS)}")
+        if not isinstance(method, str) or method not in method_names():
+            raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r}, allowed: {', '.join(method_names())} "
+                              f"(or one registered with fvthermal.damper.methods.register_method)")
+        meth = get_method(method)
+        keys = wets_keys()
+        bad = sorted(set(rule) - keys)
+        if bad:
+            raise ConfigError(f"layout {self.R.name!r}: {where}: unknown key {bad[0]!r}; allowed: {', '.join(sorted(keys))}")
         prm = {}
-        for k, default in METHOD_PARAMS[method].items():
+        for k, default in meth.params.items():
             if k not in rule and default is None:
                 raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r} needs {k!r}")
             prm[k] = self.ev(rule.get(k, default), f"{where}.{k}")
-        if method == "internal" and "L" not in rule:
-            prm["L"] = float(fluid.length(0.0))
-        if method in ("internal", "disc"):
+        prm = meth.complete(prm, rule, fluid, self)
+        if meth.fluid == "oil":
             if fluid.kind != "oil":
                 raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r} needs an oil space, {fname!r} is {fluid.kind}")
             prm["chamber"] = [f.name for f in self.liquids].index(fname)
-        if method in ("free_gas", "gap") and fluid.kind != "gas":
+        if meth.fluid == "gas" and fluid.kind != "gas":
             raise ConfigError(f"layout {self.R.name!r}: {where}: method {method!r} needs the gas space, {fname!r} is {fluid.kind}")
         obj, side = self._part_or_fluid(rule.get("surface"), where)
+        self._same_axis(fluid, obj, where)
         eps = self.ev(rule["emissivity"], where + ".emissivity") if "emissivity" in rule else 0.0
         idx = self.net.index_of
         if side in ("outer", "inner"):
@@ -268,7 +283,7 @@ class LayoutCompiler:
             else:  # a fluid's free surface
                 wall, area = obj.name, self.ev(rule["area"], where + ".area")
             prm = dict(prm, up=up)
-            if method == "disc":
+            if getattr(meth, "reads_fluid", False):
                 prm["fluid"] = idx(fname)
             self._add_convs(fluid, [wall], method, prm, (0.0, 1.0, 0.0, -1e3, 0.0, 1e3, 0.0, area, 0.0, 0.0, 0.0), eps)
 
@@ -277,7 +292,7 @@ class LayoutCompiler:
         or arrays over the walls), and with ``eps`` > 0 towards the ambient a radiation path beside each."""
         n = len(walls)
         rows = self.rows.add_block(*cols)
-        if method in _WALL_METHODS:
+        if get_method(method).reads_wall:
             idx = self._vol_index
             prms = [dict(prm, wall=idx[w]) for w in walls]
         else:
@@ -308,6 +323,7 @@ class LayoutCompiler:
         if not (hasattr(pa, "segments") and hasattr(pb, "segments")):
             raise ConfigError(f"layout {self.R.name!r}: {where}: a contact joins two parts")
         if {sa, sb} == {"outer", "inner"}:
+            self._same_axis(pa, pb, where, "radial contact of")
             return self._radial(pa, sa, pb, sb, rule, where)
         if {sa, sb} <= {"top", "bottom"} and sa != sb:
             i, j = self._face_index(pa, sa, rule.get("a_at"), where), self._face_index(pb, sb, rule.get("b_at"), where)
@@ -381,6 +397,9 @@ class LayoutCompiler:
         pa, sa = self._part_or_fluid(rule.get("a"), where)
         pb, sb = self._part_or_fluid(rule.get("b"), where)
         fluid = self.R.fluids.get(rule.get("through"))
+        self._same_axis(pa, pb, where, "radiation between")
+        if fluid is not None:
+            self._same_axis(fluid, pa, where, "radiation through")
         if fluid is None or pa.frame[1] != pb.frame[1]:
             raise ConfigError(f"layout {self.R.name!r}: {where}: radiation needs 'through' = a fluid space and two parts of one frame")
         F = self.ev(rule["exchange"], where + ".exchange")
@@ -424,7 +443,10 @@ class LayoutCompiler:
             self.net.add(Advection(s[0], names[s[1]], names[s[2]], mdot=0.0))
         for f in self.liquids:
             self.net.add(Source(f"power:{f.name}", f.name, Q=0.0))
-        pw = self.R.rules.get("power", {})
+        pw = self.R.rules.get("power", {})  # its keys and stream names were checked at load (damper/layouts.py)
+        if self.gas is not None and self.cfg.get("force.includes_gas_force") and pw.get("stream") and "gas_force_area" not in pw:
+            raise ConfigError(f"force.includes_gas_force = true: layout {self.R.name!r}: power.gas_force_area (the area the gas "
+                              f"pushes the rod out by) is not given")
         self.friction_targets = []
         f = self.cfg.get("force")
         if f["friction_deposit"] == "solids" and self.force.friction > 0:
@@ -456,7 +478,6 @@ class LayoutCompiler:
 
     def _attach(self, group, sig):
         net = self.net
-        self.classes = self._classes()
         nc, ns, nr = len(self.conv), len(self.slide), len(self.rad)
         cols = lambda rows: ([r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows])  # noqa: E731
         name, a, b = cols(self.conv)

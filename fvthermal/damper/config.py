@@ -79,6 +79,8 @@ SCHEMA: dict = {
         "external_C": (_NUM, 0.664, (0, 100), "Nu = C Re^m Pr^(1/3), moving reserve tube in air (fitted)"),
         "external_m": (_NUM, 0.5, (0, 2), ""),
         "fan_air_speed_m_s": (_NUM, 0.0, (0, 50), "cooling fan cross-flow on the damper (0: none)"),
+        "external_length": (str, "tube", ("tube", "stroke"), "method tube_mixed: forced law's length, the tube (paper) or the stroke's restart length"),
+        "external_mixed_n": (_NUM, 3.0, (1, 10), "method tube_mixed: Churchill-Usagi exponent, Nu^n = Nu_F^n + Nu_N^n"),
         "radiation": (bool, False, None, "radiation to the surroundings and across the gas gap (paper: off)"),
         "emissivity_reserve_tube": (_NUM, 0.9, (0, 1), "painted"),
         "emissivity_rod": (_NUM, 0.08, (0, 1), "hard chrome"),
@@ -309,10 +311,12 @@ def _with_layout_defaults(tree: dict) -> dict:
     for i, p in enumerate(tree.get("probe", [])):
         if isinstance(p, dict) and p.get("part") not in allowed:
             raise ConfigError(f"probe[{i}].part = {p.get('part')!r}: not a part of layout {spec.name!r}; allowed: {', '.join(allowed)}")
+    own = {k: v for k, v in d.items() if k not in ("geometry", "probe")}  # the layout's own title, gas fill, ... (§11)
+    _validate(own, SCHEMA, f"layout {spec.name!r}: [defaults]: ")
     preset = physics_preset(tree.get("physics", "paper"))
     if "subdivision" in preset:  # a preset's subdivision names the parts of the layouts it was studied on: keep this one's
         preset["subdivision"] = {k: v for k, v in preset["subdivision"].items() if k in parts}
-    out = merge(preset, tree)
+    out = merge(preset, merge(own, tree))
     out["geometry"] = merge(d.get("geometry", {}), geo_user)
     if "probe" not in out:
         out["probe"] = copy.deepcopy(d.get("probe", []))

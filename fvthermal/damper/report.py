@@ -13,7 +13,11 @@ from __future__ import annotations
 
 from ..network import Gas, Liquid, Solid
 
-__all__ = ["latex_document", "path_rules", "METHOD_LATEX"]
+__all__ = ["latex_document", "path_rules", "METHOD_LATEX", "EQUATION_WIDTH_PT", "validity_message"]
+
+#: The width [pt] the energy equations are packed to (fvthermal.symbolic.Equations.latex_lines): 80 % of the
+#: document's text width, the margin of the width estimate.
+EQUATION_WIDTH_PT = 0.8 * 678.0
 
 #: The h of each convection method (fvthermal/damper/heat.py), as LaTeX.
 METHOD_LATEX = {
@@ -28,6 +32,33 @@ METHOD_LATEX = {
     "rod_ext": r"h = \max(h_{free}, h_{fan})\quad\text{(vertical cylinder, Popiel--Churchill; fan cross-flow)}",
     "gap": r"h = \frac{2 k\,(k_{eff}/k)}{D \ln(r_2/r_1)}\quad\text{(gas gap: conduction, or Raithby--Hollands)}",
 }
+
+
+def validity_message(fractions: dict, physics: str | None = None, worst: int = 4) -> str:
+    """The lines a run prints about its correlations' validity ranges: what the numbers mean and what to do.
+
+    ``fractions``: {path: fraction of the run outside the range of the correlation that sets its h}
+    (:func:`fvthermal.damper.validity.validity_fractions`); ``physics``: the configuration's preset. Empty when
+    no path left its range.
+    """
+    out = sorted(((k, v) for k, v in (fractions or {}).items() if v > 0), key=lambda kv: -kv[1])
+    if not out:
+        return ""
+    always = sum(1 for _, v in out if v >= 0.995)
+    head = (f"Correlations outside their validity range: {len(out)} of {len(fractions)} convection paths "
+            f"({always} of them all the time); worst: " + ", ".join(f"{k} {100 * v:.0f} %" for k, v in out[:worst]))
+    lines = [head,
+             "  Meaning: the Nusselt correlation that sets h on these paths is used beyond the Reynolds/Rayleigh "
+             "range it was published for (docs/model.md §7), so their h, and the temperatures, carry an "
+             "uncertainty the run cannot bound; the energy balance is unaffected."]
+    if (physics or "paper") == "paper":
+        lines.append("  What to do: nothing, to reproduce the paper (its choice); for a design number run with "
+                     "--physics recommended (regime-aware correlations) and compare, or calibrate against a "
+                     "measurement (fvthermal calibrate). Every path's fraction: --json, validity_outside_fraction.")
+    else:
+        lines.append("  What to do: compare with a measurement (fvthermal calibrate) or bound the effect with "
+                     "fvthermal uncertainty; every path's fraction: --json, validity_outside_fraction.")
+    return "\n".join(lines)
 
 
 def _tt(name: str) -> str:
@@ -94,7 +125,7 @@ def latex_document(model) -> str:
         rule = (_tt(r["method"]) + "; " if r["method"] else "") + _tt(r["rule"])
         lines.append(f"{_tt(r['name'])} & {r['type']} & {_tt(r['a'])} & {_tt(r['b'])} & {rule} \\\\")
     lines += [r"\end{longtable}", r"\subsection*{Energy equations}"]
-    for v in eq.volumes:
-        lines += [f"% {v}", r"\begin{multline*}", eq.latex(v), r"\end{multline*}"]
+    for v in eq.volumes:  # broken between terms to fit the page (landscape letter, 2 cm margins: 678 pt)
+        lines += [f"% {v}", r"\begin{align*}", eq.latex_aligned(v, EQUATION_WIDTH_PT), r"\end{align*}"]
     lines.append(r"\end{document}")
     return "\n".join(lines) + "\n"
