@@ -37,6 +37,7 @@ from ..errors import ConfigError
 __all__ = ["TABLE1_PROBES", "RESERVE_TUBE", "FIT_CM", "FIT_PAPER", "FIT_RECOMMENDED", "RIG_FIT", "RIG_FILE", "load_table1",
            "paper_config", "recommended_config", "rig_config", "relative_difference", "damper_a_measured_csv", "paper_case",
            "compute", "render", "plots", "main", "START", "refinement_table", "LEVELS", "SHAPE_CHANGES", "shape_study",
+           "smooth_rig", "smooth_cases",
            "converged_subdivision"]
 
 TABLE1_PROBES = ("T_top", "T_int", "T_low", "T_rod")
@@ -202,6 +203,37 @@ SHAPE_CHANGES = (("gas-gap group ×10", {"heat_transfer.scale.gas_gap": 10.0}),
                  ("base clamp contact 10 000 W/m²K (from 3000)", {"clamp[1].contact_conductance_W_m2K": 10000.0}))
 
 
+def smooth_rig(rig, workdir):
+    """The rig with the methods registry's ``tube_mixed`` outside (Churchill–Usagi forced + free, the forced law over
+    the stroke's restart length, ``heat_transfer.external_length = "stroke"``; docs/model.md §7.1): the twin-tube
+    layout with that one method changed, written to ``workdir``. None when the layout or the method is not there."""
+    from ..damper.methods import method_names
+
+    if "tube_mixed" not in method_names():
+        return None
+    text = resources.files("fvthermal").joinpath("data/layouts/twintube.toml").read_text(encoding="utf-8")
+    if text.count('method = "tube_ext"') != 1:
+        return None
+    f = Path(workdir) / "twintube_tube_mixed.toml"
+    f.write_text(text.replace('method = "tube_ext"', 'method = "tube_mixed"'), encoding="utf-8")
+    return rig.with_overrides(layout=str(f), **{"heat_transfer.external_length": "stroke"})
+
+
+def smooth_cases(rig, measured, workdir, T_ini, exp) -> dict:
+    """``{"rig, smooth law, published constants": case, "rig, smooth law, calibrated": case}`` (see :func:`smooth_rig`)."""
+    from ._common import probe_run, set_parameters
+
+    c = smooth_rig(rig, workdir)
+    if c is None:
+        return {}
+    rep = _fit(c, RIG_FIT, measured)
+    fitted = set_parameters(c, rep["fitted"])
+    return {"rig, smooth law, published constants": {"config": c, "row": _row(probe_run(c), T_ini, exp), "fit": None,
+                                                     "fitted_config": c},
+            "rig, smooth law, calibrated": {"config": c, "row": _row(probe_run(fitted), T_ini, exp), "fit": rep,
+                                            "fitted_config": fitted}}
+
+
 def shape_study(cfg) -> dict:
     """Probes [K] of ``cfg`` and of each :data:`SHAPE_CHANGES` entry (periodic-steady)."""
     from ._common import probe_run, set_parameters
@@ -264,6 +296,7 @@ def compute(cfg=None, *, workdir=None, history: bool = True, quick: bool = False
         out["rig_fluids"] = {n: float(Tfin[m.volume_names.index(n)]) for n in ("rco", "bco", "reco", "air")}
         out["rig_energy"] = None
         out["shape"] = shape_study(fitted)
+        out["cases"].update(smooth_cases(rig, measured, tmp, T_ini, exp))
     rec = recommended_config(cfg, T_ini)
     out["refinement"] = refinement_table(rec, sub=sub)
     if rig is not None:
@@ -332,7 +365,10 @@ def render(res: dict) -> str:
              "mesh, every correlation constant at its published value (laminar flat plate outside, the regime "
              "correlations inside); no fit;")
     L.append(f"4. **rig, calibrated**: the same, fitted on A's three reserve-tube probes (`--fit {RIG_FIT}`), "
-             "starting from the published constants.\n")
+             "starting from the published constants;")
+    L.append("5. **rig, smooth law** (published constants, and calibrated the same way): the rig with the methods "
+             "registry's `tube_mixed` outside (forced and free convection combined by Churchill–Usagi, the forced law "
+             "over the stroke's restart length, `heat_transfer.external_length = \"stroke\"`).\n")
     L.append("## Relative differences of the rises, (T_exp − T_model)/(T_exp − T_ini)\n")
     cols = ["experiment [°C]", "paper's model"]
     for lab, c in cases.items():
@@ -460,9 +496,21 @@ def _render_notes(res: dict) -> list:
              + (" (" + ", ".join(f"{k} {100 * v / res['rig_energy']['input_J']:.0f} %" for k, v in
                                  res["rig_energy"]["boundaries_J"].items()) + " of the heat input over the calibrated rig's "
                 "6000 s test)" if res.get("rig_energy") else "")
-             + ", which the paper's configuration does not have and its fitted constants make up for. The methods "
-             "helper's smooth forced/free combination and stroke-based length scale (issue 23) are not in this "
-             "page's runs yet.")
+             + ", which the paper's configuration does not have and its fitted constants make up for; the smooth "
+             "external law is the next bullet.")
+    sm = cases.get("rig, smooth law, calibrated")
+    if sm:
+        r1 = cases["rig, smooth law, published constants"]["row"]
+        L.append("- **With the smooth external law** (the methods registry's `tube_mixed`: forced and free convection "
+                 "combined by Churchill–Usagi, n = 3, the forced law over the stroke's restart length; the twin-tube "
+                 "layout with that one method changed) the published-constant rig lands at "
+                 + ", ".join(f"{p} {_pct1(r1['rel'][p])}" for p in TABLE1_PROBES)
+                 + f", and the fitted external scale drops from {rc['fit']['fitted']['heat_transfer.scale.external']:.3g} "
+                 f"to {sm['fit']['fitted']['heat_transfer.scale.external']:.3g} ± "
+                 f"{sm['fit']['stderr']['heat_transfer.scale.external'] or float('nan'):.2g} "
+                 f"({'identified' if sm['fit']['identified']['heat_transfer.scale.external'] else 'not identified'}), "
+                 "with the same residual shape (" + ", ".join(f"{p} {_pct1(sm['row']['rel'][p])}" for p in RESERVE_TUBE)
+                 + "): the law's form explains part of the missing outside conductance, not the profile.")
     prof = res.get("rig_profile", {}).get("reserve_tube")
     lev = res.get("rig_reservoir", {})
     pos = res.get("rig_probe_positions", {})
