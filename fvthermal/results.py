@@ -8,6 +8,9 @@ A result folder holds
 ``solution.npz``          the full :class:`~fvthermal.solution.Solution`, binary, bit-exact
 ``history.csv``           ``time_s,<volume>_K,...``: every volume's temperature [K] (see below)
 ``probes.csv``            ``time_s,<probe>_K,...,<probe>_C,...`` (if the run has probes)
+``reservoir.csv``         ``time_s,oil_volume_m3,oil_level_m,...,gas_pressure_Pa,...``: the oil's volume m/rho(T), the
+                          free surface, the gas volume, pressure and force (if the damper has a gas space;
+                          :func:`fvthermal.damper.expansion.reservoir_state`)
 ``profiles.json``         axial profiles: ``{part: {"z_m": [...], "names": [...], "extent_m": ...}}`` (if given)
 ``ledger.json``           the energy ledger [J]
 ``solver.json``           the solver statistics
@@ -539,7 +542,8 @@ def history_note(solution: Solution, full_history: bool | None) -> str:
 
 def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved: dict, probes: dict | None = None,
                  profiles: dict | None = None, force: bool = False, failed: str | None = None,
-                 before_marker=None, full_history: bool | None = None) -> Path:
+                 before_marker=None, full_history: bool | None = None,
+                 tables: dict | None = None) -> Path:
     """Write a result folder atomically (see the module's docstring for its files).
 
     Parameters
@@ -568,6 +572,8 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
     full_history : bool, optional
         Write ``history.csv`` and the path heat rates (True), or not (False); default (None): when the history
         holds at most :data:`HISTORY_AUTO_VALUES` temperatures (module docstring).
+    tables : dict, optional
+        ``{file name: {column: values per output time}}``: further CSV files, with a leading ``time_s``.
 
     Returns
     -------
@@ -612,6 +618,9 @@ def write_result(out_dir, *, solution: Solution, summary: dict, config_resolved:
             files.append(_write_probes_csv(tmp, solution, probes))
         if profiles:
             files.append(_write_profiles(tmp, profiles))
+        for name, cols in (tables or {}).items():
+            _write_csv(tmp / name, ["time_s", *cols], [np.asarray(solution.t, dtype=float), *cols.values()])
+            files.append(name)
         files.append(_write_ledger(tmp, solution))
         files.append(_write_solver(tmp, solution))
         if before_marker is not None:
@@ -865,6 +874,8 @@ def write_damper_result(out_dir, result, *, force: bool = False, failed: str | N
     """
     check_output_dir(out_dir, force)
     model = result.model
+    state = result.reservoir_history()
+    tables = {"reservoir.csv": state} if state else None
     return write_result(out_dir, solution=result.solution, summary=result.summary(), config_resolved=model.config.resolved(),
                         probes=dict(result.probe_history_K) or None, profiles=damper_profiles(model), force=force,
-                        failed=failed, before_marker=before_marker, full_history=full_history)
+                        failed=failed, before_marker=before_marker, full_history=full_history, tables=tables)

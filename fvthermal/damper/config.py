@@ -455,7 +455,10 @@ def _with_layout_defaults(tree: dict) -> dict:
             raise ConfigError(f"probe[{i}].part = {p.get('part')!r}: not a part of layout {spec.name!r}; allowed: {', '.join(allowed)}")
     own = {k: v for k, v in d.items() if k not in ("geometry", "probe")}  # the layout's own title, gas fill, ... (§11)
     _validate(own, SCHEMA, f"layout {spec.name!r}: [defaults]: ")
-    out = merge(physics_preset(tree.get("physics", "paper")), merge(own, tree))
+    preset = physics_preset(tree.get("physics", "paper"))
+    if "subdivision" in preset:  # a preset's subdivision names the parts of the layouts it was studied on: keep this one's
+        preset["subdivision"] = {k: v for k, v in preset["subdivision"].items() if k in parts}
+    out = merge(preset, merge(own, tree))
     out["geometry"] = merge(d.get("geometry", {}), geo_user)
     if "probe" not in out:
         out["probe"] = copy.deepcopy(d.get("probe", []))
