@@ -86,6 +86,11 @@ class DamperSignal:
         # its time parts are never kept
         self._keep = not callable(getattr(c.ex, "fill", None))
         self.blocks = _StepBlocks(self._time_part)
+        # the compiled h at one time (fvthermal.damper.compiled): planned after COMPILE_AFTER scalar calls (a run with a
+        # few never pays numba's start-up), or at once by use_compiled(True); compiled_reason says why not
+        self._compiled = self._tail = None
+        self._scalar_calls = 0
+        self.compiled_reason = "not planned yet"
 
     # ------------------------------------------------------------ time-only part
     def overlaps_rows(self, x, rows, delta=0.0):
@@ -150,6 +155,37 @@ class DamperSignal:
             ctx.gas_nu, ctx.gas_k, ctx.gas_Pr = map(float, gas_properties("N2" if species == "N2" else "air", Tg, p_gas))
         return ctx
 
+    #: scalar-time evaluations before the compiled h is planned (:meth:`use_compiled`)
+    COMPILE_AFTER = 64
+
+    def use_compiled(self, flag=True):
+        """Evaluate h at one time with the compiled kernel (:mod:`fvthermal.damper.compiled`) if it covers this
+        configuration (``flag``), or always by numpy (``flag`` False; the reference). Returns whether it is used;
+        :attr:`compiled_reason` says why not."""
+        self._compiled = self._tail = None
+        self._scalar_calls = -1
+        if not flag:
+            self.compiled_reason = "turned off (use_compiled(False))"
+            return False
+        from .compiled import plan, plan_tail
+
+        self._compiled, why_h = plan(self)
+        self._tail, why_t = plan_tail(self)
+        why = [w for w in (why_h, why_t) if w]
+        some = " (the rest compiled)" if self._compiled is not None or self._tail is not None else ""
+        self.compiled_reason = "compiled" if not why else f"numpy fallback: {'; '.join(why)}{some}"
+        return not why
+
+    def _h_one(self, K, v, T):
+        """h of every path at one time: the compiled kernel where it covers the configuration, else numpy."""
+        if self._scalar_calls >= 0:
+            self._scalar_calls += 1
+            if self._scalar_calls >= self.COMPILE_AFTER:
+                self.use_compiled(True)
+        if self._compiled is not None:
+            return self._compiled(v[0, 0], T)
+        return self.rec.classes.h(self.context(K, v, T))
+
     # ------------------------------------------------------------ the signal
     def stream_rho(self, v, Tch):
         """The streams' oil density [kg/m³] (docs/model.md §4): at the chambers' mean temperature, or upstream's."""
@@ -185,8 +221,10 @@ class DamperSignal:
             out[:, self.off_A + self.var_T] = self.overlaps_rows(x, self.var_T, delta)
         nc = c.n_conv
         if nc:
-            out[:, self.off_h:self.off_h + nc] = c.classes.h(self.context(K, v, T))
-        out[:, self.off_mdot:] = self.tail(x, v, F_given, T, delta)
+            out[:, self.off_h:self.off_h + nc] = self._h_one(K, v, T) if scalar and K == 1 else c.classes.h(self.context(K, v, T))
+        if not (scalar and K == 1 and F_given is None and self._tail is not None
+                and self._tail(x[0, 0], v[0, 0], T, np.asarray(delta).flat[0], out[0, self.off_mdot:])):
+            out[:, self.off_mdot:] = self.tail(x, v, F_given, T, delta)
         return out[0] if scalar else out
 
     def delta(self, x, T):

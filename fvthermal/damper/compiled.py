@@ -1,0 +1,487 @@
+"""A compiled (numba) evaluation of the damper's convection coefficients at one time: the hot path of the resolved
+solvers' per-step signal (issue 24).
+
+:meth:`fvthermal.damper.signal.DamperSignal.combine` at one time spends most of its time in the ~150 numpy calls of
+:meth:`~fvthermal.damper.signal.DamperSignal.context` and :meth:`fvthermal.damper.heat.ConvectionClasses.h` on a
+handful of numbers each. :class:`CompiledH` computes the same h [W/m² K] of every convection path in one numba call:
+the same correlations (docs/model.md §7) with the same constants — oil properties (Walther or Vogel viscosity, linear
+density, Watson–Nelson c_p, linear k: :class:`correlations.OilProperties`), Sutherland air and nitrogen
+(:mod:`correlations.properties`), the fitted power laws, Sparrow–Geiger's disc, McAdams' horizontal plates and
+Popiel–Churchill's vertical cylinder. The numpy functions stay the reference (the oracle of
+tests/unit/damper/test_compiled_signal.py: equal to 1e-12 relative) and the fallback.
+
+Covered: the built-in methods ``internal``, ``disc``, ``free_air``, ``free_gas``, ``tube_ext``, ``rod_ext``, ``gap``
+with ``heat_transfer.correlations = "paper"``, no fan (``fan_air_speed_m_s = 0``) and the conduction gas gap. Anything
+else (the ``regime`` correlations of the ``recommended`` preset, a fan, Raithby–Hollands, ``tube_mixed``, a user-
+registered method, another oil model, numba absent) is evaluated by numpy; :func:`plan` returns None and
+``DamperSignal.compiled_reason`` says why.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["CompiledH", "CompiledTail", "numba_available", "plan", "plan_tail"]
+
+try:  # numba is optional (the ``road`` and ``dev`` extras)
+    import numba as _nb
+except ImportError:  # pragma: no cover - exercised where numba is absent
+    _nb = None
+
+_COVERED = ("internal", "disc", "free_air", "free_gas", "tube_ext", "rod_ext", "gap")
+
+
+def numba_available() -> bool:
+    """Whether numba imports."""
+    return _nb is not None
+
+
+def _kernel_source():
+    from correlations.free.vertical import POPIEL_CHURCHILL_RA_FLOOR
+    from correlations.properties.constants import (BTU_PER_LB_F, GAS_CONSTANT_AIR_DRY, GAS_CONSTANT_NITROGEN,
+                                                   STANDARD_ATMOSPHERE, T_15C, T_20C)
+
+    from .methods.base import G_EARTH
+
+    g, ra_floor = G_EARTH, POPIEL_CHURCHILL_RA_FLOOR
+    btu, r_air, r_n2, p_std, t15, t20 = BTU_PER_LB_F, GAS_CONSTANT_AIR_DRY, GAS_CONSTANT_NITROGEN, STANDARD_ATMOSPHERE, T_15C, T_20C
+    jit = _nb.njit(cache=True, fastmath=False, error_model="numpy")
+
+    @jit
+    def suth(T, x0, T0, S):
+        return x0 * (T / T0) ** 1.5 * (T0 + S) / (T + S)
+
+    @jit
+    def plate(Ra, unstable):
+        if unstable:
+            return 0.54 * Ra ** 0.25 if Ra <= 1.0e7 else 0.15 * Ra ** (1.0 / 3.0)
+        return 0.27 * Ra ** 0.25
+
+    @jit
+    def popiel(Ra, Pr, L, D):
+        term = 0.825 + 0.387 * Ra ** (1.0 / 6.0) / (1.0 + (0.492 / Pr) ** (9.0 / 16.0)) ** (8.0 / 27.0)
+        nu_plate = term * term
+        B = 0.0571322 + 0.20305 * Pr ** -0.43
+        C = 0.9165 - 0.0043 * math.sqrt(Pr) + 0.01333 * math.log(Pr) + 0.0004809 / Pr
+        Gr = max(Ra, ra_floor) / Pr
+        return nu_plate * (1.0 + B * (math.sqrt(32.0) * Gr ** -0.25 * L / D) ** C)
+
+    @jit
+    def h_paper(T, v, out, oil, idx_ch, gas, idx_gas, T_amb, consts, scale,
+                i_path, i_ch, i_D, i_vfac, i_floor, i_inv,
+                d_path, d_D, d_vfac, d_ch, d_up, d_fluid, d_wall,
+                fa_path, fa_L, fa_up,
+                fg_path, fg_L, fg_up, fg_wall,
+                te_path, te_L, te_D,
+                re_path, re_L, re_D,
+                gp_path, gp_D, gp_lnr,
+                amb_walls, air_pos, air_L3):
+        # oil properties per chamber (correlations.OilProperties, check=False)
+        walther, vA, vB, vC, rho15, alpha, sg, k20, kslope = (oil[0], oil[1], oil[2], oil[3], oil[4], oil[5], oil[6],
+                                                              oil[7], oil[8])
+        nch = idx_ch.shape[0]
+        o_nu = np.empty(nch)
+        o_k = np.empty(nch)
+        o_Pr = np.empty(nch)
+        o_beta = np.empty(nch)
+        for i in range(nch):
+            Tc = T[idx_ch[i]]
+            if walther > 0.0:
+                nu = (10.0 ** (10.0 ** (vA - vB * math.log10(Tc))) - 0.7) * 1.0e-6
+            else:
+                nu = math.exp(vA + vB / ((Tc - 273.15) - vC)) * 1.0e-6
+            k = k20 - kslope * (Tc - t20)
+            rho = rho15 * (1.0 - alpha * (Tc - t15))
+            cp = (0.388 + 0.00045 * (1.8 * (Tc - 273.15) + 32.0)) * btu / math.sqrt(sg)
+            o_nu[i] = nu
+            o_k[i] = k
+            o_Pr[i] = rho * nu * cp / k
+            o_beta[i] = alpha / (1.0 - alpha * (Tc - t15))
+        # the gas at its temperature and mean-volume pressure (gas: has, nitrogen, R, m, V0)
+        g_nu = g_k = g_Pr = Tg = 0.0
+        if gas[0] > 0.0:
+            Tg = T[idx_gas]
+            p = gas[3] * gas[2] * Tg / gas[4]
+            if gas[1] > 0.0:
+                mu = suth(Tg, 1.663e-5, 273.15, 107.0)
+                rho = p / (r_n2 * Tg)
+                g_k = suth(Tg, 0.0242, 273.15, 150.0)
+                cp = 1040.0
+            else:
+                mu = suth(Tg, 1.716e-5, 273.15, 110.4)
+                rho = p / (r_air * Tg)
+                g_k = suth(Tg, 0.0241, 273.15, 194.0)
+                cp = 1005.0 + 0.1 * (Tg - 300.0)
+            g_nu = mu / rho
+            g_Pr = mu * cp / g_k
+        # the ambient air's film at every wall facing it
+        nw = amb_walls.shape[0]
+        a_Tw = np.empty(nw)
+        a_nu = np.empty(nw)
+        a_k = np.empty(nw)
+        a_Pr = np.empty(nw)
+        a_a = np.empty(nw)
+        for i in range(nw):
+            Tw = T[amb_walls[i]]
+            Tf = 0.5 * (Tw + T_amb)
+            mu = suth(Tf, 1.716e-5, 273.15, 110.4)
+            k = suth(Tf, 0.0241, 273.15, 194.0)
+            a_Tw[i] = Tw
+            a_nu[i] = mu / (p_std / (r_air * Tf))
+            a_k[i] = k
+            a_Pr[i] = mu * (1005.0 + 0.1 * (Tf - 300.0)) / k
+            a_a[i] = g / Tf * abs(Tw - T_amb)
+        av = abs(v)
+        C_int, m_int, C_ext, m_ext = consts[0], consts[1], consts[2], consts[3]
+        # internal: the fitted power law with its laminar floor, per distinct parameter set
+        nu_i = i_D.shape[0]
+        hu = np.empty(nu_i)
+        for u in range(nu_i):
+            ci = i_ch[u]
+            Re = i_vfac[u] * av * i_D[u] / o_nu[ci]
+            Nu = max(C_int * Re ** m_int * o_Pr[ci] ** (1.0 / 3.0), i_floor[u])
+            hu[u] = scale[0] * Nu * o_k[ci] / i_D[u]
+        for j in range(i_path.shape[0]):
+            out[i_path[j]] = hu[i_inv[j]]
+        # disc: Sparrow-Geiger floored by the horizontal plate (L = D/4)
+        for j in range(d_path.shape[0]):
+            ci = d_ch[j]
+            dT = T[d_wall[j]] - T[d_fluid[j]]
+            D = d_D[j]
+            L = D / 4
+            Ra = g * o_beta[ci] * abs(dT) * L ** 3 / o_nu[ci] ** 2 * o_Pr[ci]
+            Nf = plate(Ra, d_up[j] == (dT > 0))
+            Re = d_vfac[j] * av * D / o_nu[ci]
+            Nu = 1.05 * math.sqrt(Re) * o_Pr[ci] ** 0.36
+            out[d_path[j]] = scale[1] * max(Nu * o_k[ci] / D, Nf * o_k[ci] / (D / 4))
+        s = 0  # the air slots: free_air, tube_ext, rod_ext one after the other (ConvectionClasses.air)
+        for j in range(fa_path.shape[0]):
+            w = air_pos[s]
+            Ra = a_a[w] * air_L3[s] / a_nu[w] ** 2 * a_Pr[w]
+            out[fa_path[j]] = scale[3] * (plate(Ra, fa_up[j] == (a_Tw[w] > T_amb)) * a_k[w] / fa_L[j])
+            s += 1
+        for j in range(fg_path.shape[0]):
+            Tw = T[fg_wall[j]]
+            Ra = g / Tg * abs(Tw - Tg) * fg_L[j] ** 3 / g_nu ** 2 * g_Pr
+            out[fg_path[j]] = scale[3] * plate(Ra, fg_up[j] == (Tw > Tg)) * g_k / fg_L[j]
+        for j in range(te_path.shape[0]):
+            w = air_pos[s]
+            Ra = a_a[w] * air_L3[s] / a_nu[w] ** 2 * a_Pr[w]
+            L, D = te_L[j], te_D[j]
+            Nf = popiel(max(Ra, 1e-6), a_Pr[w], L, D)
+            Re = av * L / a_nu[w]
+            hf = C_ext * Re ** m_ext * a_Pr[w] ** (1.0 / 3.0) * a_k[w] / L
+            out[te_path[j]] = scale[2] * max(hf, Nf * a_k[w] / L)
+            s += 1
+        for j in range(re_path.shape[0]):
+            w = air_pos[s]
+            Ra = a_a[w] * air_L3[s] / a_nu[w] ** 2 * a_Pr[w]
+            Nf = popiel(max(Ra, 1e-6), a_Pr[w], re_L[j], re_D[j])
+            out[re_path[j]] = scale[3] * (Nf * a_k[w] / re_L[j])
+            s += 1
+        for j in range(gp_path.shape[0]):
+            out[gp_path[j]] = scale[4] * 2 * g_k * 1.0 / (gp_D[j] * gp_lnr[j])
+
+    @jit
+    def oil_nu(vis, T):
+        if vis[0] > 0.0:
+            return (10.0 ** (10.0 ** (vis[1] - vis[2] * math.log10(T))) - 0.7) * 1.0e-6
+        return math.exp(vis[1] + vis[2] / ((T - 273.15) - vis[3])) * 1.0e-6
+
+    @jit
+    def table(s, vv, f):
+        n = vv.shape[0]
+        if s > vv[n - 1]:
+            return f[n - 1] + (f[n - 1] - f[n - 2]) / (vv[n - 1] - vv[n - 2]) * (s - vv[n - 1])
+        j = 0
+        while j < n - 2 and s >= vv[j + 1]:
+            j += 1
+        return (f[j + 1] - f[j]) / (vv[j + 1] - vv[j]) * (s - vv[j]) + f[j]
+
+    @jit
+    def tail(x, v, T, delta, out, idx_ch, up, down, rates, mean, rho_p, oil, pw, coef0, coef1, p_up, p_down,
+             vv, reb, com, fade, gas, kin, o_src, o_gas, n_fric):
+        """[mdot | sources | gas V, dV/dt] at one time (DamperSignal.tail)."""
+        nl = idx_ch.shape[0]
+        ns = rates.shape[0]
+        if ns:
+            if mean > 0:
+                Tm = 0.0
+                for i in range(nl):
+                    Tm += T[idx_ch[i]]
+                rho_m = rho_p[0] * (1.0 - rho_p[1] * (Tm / nl - t15))
+            for i in range(ns):
+                if mean > 0:
+                    rho = rho_m
+                else:
+                    Tu = T[idx_ch[up[i]]] if v >= 0 else T[idx_ch[down[i]]]
+                    rho = rho_p[0] * (1.0 - rho_p[1] * (Tu - t15))
+                out[i] = rho * rates[i] * v
+        for i in range(o_src, o_gas):
+            out[i] = 0.0
+        sgn = 1.0 if v > 0 else (-1.0 if v < 0 else 0.0)
+        if pw[0] > 0:  # has_power: pw = (has, friction of the force, friction deposited, includes_gas, gas_force_area)
+            reb_ = v >= 0
+            Tu = T[idx_ch[p_up]] if reb_ else T[idx_ch[p_down]]
+            s = abs(v)
+            F = table(s, vv, reb) if reb_ else -table(s, vv, com)
+            if fade[0] == 1.0:
+                F = F * ((1 - fade[1]) + fade[1] * (oil_nu(oil, Tu) / fade[3]) ** fade[2])
+            elif fade[0] == 2.0:
+                F = F * max(1 - fade[4] * (Tu - fade[5]), 0.05)
+            if pw[1]:
+                F = F + pw[1] * sgn
+            if pw[3] > 0:
+                V = gas[0] * (gas[1] + gas[2] * x)
+                F = F + (gas[3] * gas[4] * T[int(gas[5])] / V - 101325.0) * pw[4]
+            F_h = F - pw[2] * sgn if pw[2] else F
+            P = max(F_h * v, 0.0)
+            cf = coef0 if reb_ else coef1
+            for i in range(nl):
+                out[o_src + i] = cf[i] * P
+            if kin[0] > 0:
+                ik = int(kin[1])
+                ek = (-kin[2] if reb_ else kin[2]) * abs(out[ik]) * 0.5 * (kin[3] * v) ** 2
+                out[o_src + up[ik]] += ek
+                out[o_src + down[ik]] -= ek
+            if pw[2]:
+                pf = pw[2] * abs(v) / n_fric
+                for i in range(o_src + nl, o_gas):
+                    out[i] = pf
+        else:
+            for i in range(nl):
+                out[o_src + i] = 0.0
+        if gas[6] > 0:  # a gas space: its volume (less the expanded oil's) and dV/dt
+            Vg = gas[0] * (gas[1] + gas[2] * x)
+            if gas[7] > 0:
+                Vg = Vg - gas[0] * delta
+            out[o_gas] = Vg
+            out[o_gas + 1] = gas[8] * v
+
+    return h_paper, tail
+
+
+_KERNEL = None
+
+
+def _entry(disp, args):
+    """The compiled entry of dispatcher ``disp`` for exactly the types of ``args`` (compiled here if needed): calling
+    it skips numba's per-call type dispatch (some 40 arguments: the larger part of a call's cost). Its callers pass
+    arguments of those same types only (checked: :func:`_is_vec`)."""
+    tys = tuple(_nb.typeof(a) for a in args)
+    disp(*args)
+    cres = disp.overloads.get(tys)
+    return cres.entry_point if cres is not None else disp
+
+
+def _is_vec(a):
+    """Whether ``a`` is a 1-D C-contiguous float64 array (the type the entries were compiled for)."""
+    return type(a) is np.ndarray and a.dtype == np.float64 and a.ndim == 1 and a.flags.c_contiguous
+
+
+def _kernel():
+    global _KERNEL
+    if _KERNEL is None:
+        _KERNEL = _kernel_source()
+    return _KERNEL
+
+
+def plan(sig):
+    """(CompiledH, None) if the compiled kernel covers signal ``sig``'s configuration, else (None, the reason)."""
+    if _nb is None:
+        return None, "numba is not installed"
+    from correlations.properties.oil import OilProperties
+
+    from .methods import get_method
+    from .methods.disc import Disc
+    from .methods.free_air import FreeAir
+    from .methods.free_gas import FreeGas
+    from .methods.gap import Gap
+    from .methods.internal import Internal
+    from .methods.rod_ext import RodExt
+    from .methods.tube_ext import TubeExt
+
+    rec = sig.rec
+    cl = rec.classes
+    builtin = {"internal": Internal, "disc": Disc, "free_air": FreeAir, "free_gas": FreeGas, "tube_ext": TubeExt,
+               "rod_ext": RodExt, "gap": Gap}
+    for c in cl.arr:
+        if c not in _COVERED:
+            return None, f"convection method {c!r} has no compiled form"
+        if type(get_method(c)) is not builtin[c] or type(cl.method[c]) is not builtin[c]:
+            return None, f"convection method {c!r} is a user-registered replacement"
+    k = sig.consts
+    if k.get("correlations", "paper") != "paper":
+        return None, f"heat_transfer.correlations = {k.get('correlations')!r} (only 'paper' is compiled)"
+    if float(k.get("fan", 0.0)) != 0.0:
+        return None, "a fan (fan_air_speed_m_s > 0) is not compiled"
+    if "gap" in cl.arr and k.get("gap_model", "conduction") != "conduction":
+        return None, f"heat_transfer.gas_gap = {k.get('gap_model')!r} (only 'conduction' is compiled)"
+    oil = rec.oil
+    if type(oil) is not OilProperties or oil.viscosity_model not in ("walther", "vogel"):
+        return None, f"oil model {type(oil).__name__} / {getattr(oil, 'viscosity_model', None)!r} is not compiled"
+    if rec.gas is not None and rec.gas_props[0] not in ("N2", "air"):
+        return None, f"gas species {rec.gas_props[0]!r} is not compiled"
+    groups = {c: cl.method[c].group for c in cl.arr}
+    if any(groups[c] != g for c, g in (("internal", "internal"), ("disc", "disc"), ("free_air", "free"),
+                                        ("free_gas", "free"), ("tube_ext", "external"), ("rod_ext", "free"),
+                                        ("gap", "gas_gap")) if c in groups):
+        return None, "a method's scale group differs from the built-in one"
+    air = [c for c in cl.arr if cl.method[c].faces_air]
+    if air != [c for c in ("free_air", "tube_ext", "rod_ext") if c in cl.arr]:
+        return None, f"air-facing classes in an unexpected order {air}"
+    return CompiledH(sig), None
+
+
+class CompiledH:
+    """h of every convection path of a signal's classes at one time, by one numba call (see the module text)."""
+
+    def __init__(self, sig):
+        rec, cl = sig.rec, sig.rec.classes
+        oil = rec.oil
+        if oil.viscosity_model == "walther":
+            vis = (1.0, float(oil.walther_A), float(oil.walther_B), 0.0)
+        else:
+            vis = (0.0, float(oil.vogel_a), float(oil.vogel_b), float(oil.vogel_c))
+        self.oil = np.array([*vis, oil.rho15, oil.alpha, oil.specific_gravity, oil.conductivity_20C,
+                             oil.conductivity_slope], dtype=float)
+        self.idx_ch = np.asarray(sig.idx_ch, dtype=np.int64)
+        if rec.gas is not None:
+            species, R, cv, m_gas = rec.gas_props
+            self.gas = np.array([1.0, 1.0 if species == "N2" else 0.0, R, m_gas, sig.V_gas0], dtype=float)
+            self.idx_gas = int(sig.idx_gas)
+        else:
+            self.gas, self.idx_gas = np.zeros(5), 0
+        self.T_amb = float(rec.T_amb)
+        k = sig.consts
+        self.consts = np.array([k.get("C_int", 0.0), k.get("m_int", 0.0), k.get("C_ext", 0.0), k.get("m_ext", 0.0)],
+                               dtype=float)
+        sc = sig.scale
+        self.scale = np.array([sc["internal"], sc["disc"], sc["external"], sc["free"], sc["gas_gap"]], dtype=float)
+        zi, zf, zb = np.zeros(0, np.int64), np.zeros(0), np.zeros(0, np.bool_)
+
+        def col(c, key, kind):
+            p = cl.arr.get(c)
+            if p is None:
+                return {"i": zi, "f": zf, "b": zb}[kind]
+            a = np.asarray(p[key])
+            return np.ascontiguousarray(a, dtype={"i": np.int64, "f": np.float64, "b": np.bool_}[kind])
+
+        self.args = (
+            col("internal", "path", "i"), col("internal", "u_chamber", "i"), col("internal", "u_D", "f"),
+            col("internal", "u_vfac", "f"), col("internal", "u_floor", "f"), col("internal", "u_inv", "i"),
+            col("disc", "path", "i"), col("disc", "D", "f"), col("disc", "vfac", "f"), col("disc", "chamber", "i"),
+            col("disc", "up", "b"), col("disc", "fluid", "i"), col("disc", "wall", "i"),
+            col("free_air", "path", "i"), col("free_air", "L", "f"), col("free_air", "up", "b"),
+            col("free_gas", "path", "i"), col("free_gas", "L", "f"), col("free_gas", "up", "b"), col("free_gas", "wall", "i"),
+            col("tube_ext", "path", "i"), col("tube_ext", "L", "f"), col("tube_ext", "D", "f"),
+            col("rod_ext", "path", "i"), col("rod_ext", "L", "f"), col("rod_ext", "D", "f"),
+            col("gap", "path", "i"), col("gap", "D", "f"), col("gap", "lnr", "f"),
+            np.ascontiguousarray(cl.amb_walls, dtype=np.int64),
+            np.ascontiguousarray(cl.air_pos if cl.air_pos is not None else zi, dtype=np.int64),
+            np.ascontiguousarray(cl.air_L3 if cl.air_L3 is not None else zf, dtype=np.float64),
+        )
+        self.n = cl.n
+        self.kernel = _kernel()[0]
+        self.rest = (self.oil, self.idx_ch, self.gas, self.idx_gas, self.T_amb, self.consts, self.scale, *self.args)
+        T0 = np.full(int(max(sig.idx_ch.max(initial=0), cl.amb_walls.max(initial=0), self.idx_gas,
+                             *[int(np.max(a, initial=0)) for a in self.args if a.dtype == np.int64])) + 1, 300.0)
+        self.fast = _entry(self.kernel, (T0, 0.0, np.zeros(self.n), *self.rest))
+
+    def __call__(self, v, T, out=None):
+        """h [W/m² K] of every path, (n,), at speed ``v`` [m/s] and temperatures ``T`` [K]."""
+        if out is None:
+            out = np.zeros(self.n)
+        (self.fast if _is_vec(T) and _is_vec(out) else self.kernel)(T, float(v), out, *self.rest)
+        return out
+
+
+def plan_tail(sig):
+    """(CompiledTail, None) if the compiled kernel covers the entries after the areas (:meth:`DamperSignal.tail`:
+    streams, deposited power, friction, gas volume) of signal ``sig``, else (None, the reason)."""
+    if _nb is None:
+        return None, "numba is not installed"
+    from correlations.properties.oil import OilProperties
+
+    rec = sig.rec
+    oil = rec.oil
+    if type(oil) is not OilProperties or oil.viscosity_model not in ("walther", "vogel"):
+        return None, f"oil model {type(oil).__name__} is not compiled"
+    if sig.stream_density not in ("mean", "upstream"):
+        return None, f"dissipation.stream_density = {sig.stream_density!r} is not compiled"
+    if sig.has_power:
+        f = rec.force
+        if len(f.tables) != 1:
+            return None, "a force model with several temperature tables is not compiled"
+        if f.fade not in ("viscosity", "linear", "none"):
+            return None, f"force.fade = {f.fade!r} is not compiled"
+        if f.fade == "viscosity":
+            Ts = np.array([260.0, 320.0, 410.0])
+            if not np.array_equal(np.asarray(f.nu(Ts), dtype=float), oil.kinematic_viscosity(Ts, check=False)):
+                return None, "the force fade's viscosity is not the oil's"
+        if np.shape(sig.coef) != (2, len(sig.idx_ch)):
+            return None, "the deposit rule's shape is not compiled"
+        if sig.includes_gas and rec.gas is None:
+            return None, "the gas force without a gas space"
+    return CompiledTail(sig), None
+
+
+class CompiledTail:
+    """:meth:`DamperSignal.tail` at one time, by one numba call (a prescribed force is left to numpy)."""
+
+    def __init__(self, sig):
+        rec = sig.rec
+        oil = rec.oil
+        if oil.viscosity_model == "walther":
+            self.vis = np.array([1.0, float(oil.walther_A), float(oil.walther_B), 0.0])
+        else:
+            self.vis = np.array([0.0, float(oil.vogel_a), float(oil.vogel_b), float(oil.vogel_c)])
+        self.idx_ch = np.asarray(sig.idx_ch, dtype=np.int64)
+        self.up = np.asarray(sig.up, dtype=np.int64).reshape(-1)
+        self.down = np.asarray(sig.down, dtype=np.int64).reshape(-1)
+        self.rates = np.asarray(sig.rates, dtype=float).reshape(-1)
+        self.mean = 1 if sig.stream_density == "mean" else 0
+        self.rho_p = np.array([oil.rho15, oil.alpha], dtype=float)
+        nl = len(self.idx_ch)
+        gas = rec.gas
+        exp_gas = gas is not None and rec.expansion is not None and rec.expansion["gas"] == gas.name
+        if gas is not None:
+            species, R, cv, m_gas = rec.gas_props
+            self.gas = np.array([gas.area, gas.hi[0] - gas.lo[0], gas.hi[1] - gas.lo[1], m_gas, R, float(sig.idx_gas),
+                                 1.0, 1.0 if exp_gas else 0.0, gas.dV_dx], dtype=float)
+        else:
+            self.gas = np.zeros(9)
+        self.exp_gas = exp_gas
+        f = rec.force
+        fr = float(f.friction) if rec.friction_targets else 0.0
+        self.pw = np.array([1.0 if sig.has_power else 0.0, float(f.friction) if sig.has_power else 0.0, fr,
+                            1.0 if sig.includes_gas else 0.0, float(sig.gas_force_area or 0.0)])
+        if sig.has_power:
+            self.coef0 = np.ascontiguousarray(sig.coef[0], dtype=float)
+            self.coef1 = np.ascontiguousarray(sig.coef[1], dtype=float)
+            self.p_up, self.p_down = int(sig.p_up), int(sig.p_down)
+            self.vv, self.reb, self.com = (np.ascontiguousarray(a, dtype=float) for a in (f._v[0], f._reb[0], f._com[0]))
+            kind = {"none": 0.0, "viscosity": 1.0, "linear": 2.0}[f.fade]
+            self.fade = np.array([kind, f.w, f.m, getattr(f, "_nu_ref", 1.0), f.a, f.T_ref], dtype=float)
+        else:
+            self.coef0 = self.coef1 = np.zeros(nl)
+            self.p_up = self.p_down = 0
+            self.vv = self.reb = self.com = np.zeros(2)
+            self.fade = np.zeros(6)
+        self.kin = np.zeros(4) if sig.kin is None else np.array([1.0, *map(float, sig.kin)])
+        self.o_src, self.o_gas = sig.off_src - sig.off_mdot, sig.off_gas - sig.off_mdot
+        self.n_fric = max(1, len(rec.friction_targets))
+        self.kernel = _kernel()[1]
+        self.rest = (self.idx_ch, self.up, self.down, self.rates, self.mean, self.rho_p, self.vis, self.pw, self.coef0,
+                     self.coef1, self.p_up, self.p_down, self.vv, self.reb, self.com, self.fade, self.gas, self.kin,
+                     self.o_src, self.o_gas, self.n_fric)
+        T0 = np.full(sig.rec.classes.n + int(max(self.idx_ch.max(initial=0), self.gas[5])) + 1, 300.0)
+        self.fast = _entry(self.kernel, (0.0, 0.0, T0, 0.0, np.zeros(sig.size - sig.off_mdot), *self.rest))
+
+    def __call__(self, x, v, T, delta, out):
+        """Fill ``out`` (the signal's entries from ``off_mdot`` on, (size - off_mdot,)) at extension ``x``, speed ``v``;
+        False where the expanded oil fills the gas space (numpy then raises the error)."""
+        (self.fast if _is_vec(T) and _is_vec(out) else self.kernel)(float(x), float(v), T, float(delta), out, *self.rest)
+        return not (self.exp_gas and out[self.o_gas] <= 0)
