@@ -23,6 +23,12 @@ import math
 
 import numpy as np
 
+from correlations.free.vertical import POPIEL_CHURCHILL_RA_FLOOR
+from correlations.properties.constants import (BTU_PER_LB_F, GAS_CONSTANT_AIR_DRY, GAS_CONSTANT_NITROGEN,
+                                               STANDARD_ATMOSPHERE, T_15C, T_20C)
+
+from .methods.base import G_EARTH
+
 __all__ = ["CompiledH", "CompiledTail", "numba_available", "plan", "plan_tail"]
 
 try:  # numba is optional (the ``road`` and ``dev`` extras)
@@ -38,232 +44,235 @@ def numba_available() -> bool:
     return _nb is not None
 
 
-def _kernel_source():
-    from correlations.free.vertical import POPIEL_CHURCHILL_RA_FLOOR
-    from correlations.properties.constants import (BTU_PER_LB_F, GAS_CONSTANT_AIR_DRY, GAS_CONSTANT_NITROGEN,
-                                                   STANDARD_ATMOSPHERE, T_15C, T_20C)
+def _jit(f):
+    """numba's njit (cached on disk: compiled once per machine) where numba imports; the plain function otherwise."""
+    return _nb.njit(cache=True, error_model="numpy")(f) if _nb is not None else f
 
-    from .methods.base import G_EARTH
 
-    g, ra_floor = G_EARTH, POPIEL_CHURCHILL_RA_FLOOR
-    btu, r_air, r_n2, p_std, t15, t20 = BTU_PER_LB_F, GAS_CONSTANT_AIR_DRY, GAS_CONSTANT_NITROGEN, STANDARD_ATMOSPHERE, T_15C, T_20C
-    jit = _nb.njit(cache=True, fastmath=False, error_model="numpy")
+# the constants the kernels read (frozen into them at compile time)
+g, ra_floor = G_EARTH, POPIEL_CHURCHILL_RA_FLOOR
+btu, r_air, r_n2, p_std, t15, t20 = BTU_PER_LB_F, GAS_CONSTANT_AIR_DRY, GAS_CONSTANT_NITROGEN, STANDARD_ATMOSPHERE, T_15C, T_20C
 
-    @jit
-    def suth(T, x0, T0, S):
-        return x0 * (T / T0) ** 1.5 * (T0 + S) / (T + S)
 
-    @jit
-    def plate(Ra, unstable):
-        if unstable:
-            return 0.54 * Ra ** 0.25 if Ra <= 1.0e7 else 0.15 * Ra ** (1.0 / 3.0)
-        return 0.27 * Ra ** 0.25
+@_jit
+def suth(T, x0, T0, S):
+    return x0 * (T / T0) ** 1.5 * (T0 + S) / (T + S)
 
-    @jit
-    def popiel(Ra, Pr, L, D):
-        term = 0.825 + 0.387 * Ra ** (1.0 / 6.0) / (1.0 + (0.492 / Pr) ** (9.0 / 16.0)) ** (8.0 / 27.0)
-        nu_plate = term * term
-        B = 0.0571322 + 0.20305 * Pr ** -0.43
-        C = 0.9165 - 0.0043 * math.sqrt(Pr) + 0.01333 * math.log(Pr) + 0.0004809 / Pr
-        Gr = max(Ra, ra_floor) / Pr
-        return nu_plate * (1.0 + B * (math.sqrt(32.0) * Gr ** -0.25 * L / D) ** C)
 
-    @jit
-    def h_paper(T, v, out, oil, idx_ch, gas, idx_gas, T_amb, consts, scale,
-                i_path, i_ch, i_D, i_vfac, i_floor, i_inv,
-                d_path, d_D, d_vfac, d_ch, d_up, d_fluid, d_wall,
-                fa_path, fa_L, fa_up,
-                fg_path, fg_L, fg_up, fg_wall,
-                te_path, te_L, te_D,
-                re_path, re_L, re_D,
-                gp_path, gp_D, gp_lnr,
-                amb_walls, air_pos, air_L3):
-        # oil properties per chamber (correlations.OilProperties, check=False)
-        walther, vA, vB, vC, rho15, alpha, sg, k20, kslope = (oil[0], oil[1], oil[2], oil[3], oil[4], oil[5], oil[6],
-                                                              oil[7], oil[8])
-        nch = idx_ch.shape[0]
-        o_nu = np.empty(nch)
-        o_k = np.empty(nch)
-        o_Pr = np.empty(nch)
-        o_beta = np.empty(nch)
-        for i in range(nch):
-            Tc = T[idx_ch[i]]
-            if walther > 0.0:
-                nu = (10.0 ** (10.0 ** (vA - vB * math.log10(Tc))) - 0.7) * 1.0e-6
-            else:
-                nu = math.exp(vA + vB / ((Tc - 273.15) - vC)) * 1.0e-6
-            k = k20 - kslope * (Tc - t20)
-            rho = rho15 * (1.0 - alpha * (Tc - t15))
-            cp = (0.388 + 0.00045 * (1.8 * (Tc - 273.15) + 32.0)) * btu / math.sqrt(sg)
-            o_nu[i] = nu
-            o_k[i] = k
-            o_Pr[i] = rho * nu * cp / k
-            o_beta[i] = alpha / (1.0 - alpha * (Tc - t15))
-        # the gas at its temperature and mean-volume pressure (gas: has, nitrogen, R, m, V0)
-        g_nu = g_k = g_Pr = Tg = 0.0
-        if gas[0] > 0.0:
-            Tg = T[idx_gas]
-            p = gas[3] * gas[2] * Tg / gas[4]
-            if gas[1] > 0.0:
-                mu = suth(Tg, 1.663e-5, 273.15, 107.0)
-                rho = p / (r_n2 * Tg)
-                g_k = suth(Tg, 0.0242, 273.15, 150.0)
-                cp = 1040.0
-            else:
-                mu = suth(Tg, 1.716e-5, 273.15, 110.4)
-                rho = p / (r_air * Tg)
-                g_k = suth(Tg, 0.0241, 273.15, 194.0)
-                cp = 1005.0 + 0.1 * (Tg - 300.0)
-            g_nu = mu / rho
-            g_Pr = mu * cp / g_k
-        # the ambient air's film at every wall facing it
-        nw = amb_walls.shape[0]
-        a_Tw = np.empty(nw)
-        a_nu = np.empty(nw)
-        a_k = np.empty(nw)
-        a_Pr = np.empty(nw)
-        a_a = np.empty(nw)
-        for i in range(nw):
-            Tw = T[amb_walls[i]]
-            Tf = 0.5 * (Tw + T_amb)
-            mu = suth(Tf, 1.716e-5, 273.15, 110.4)
-            k = suth(Tf, 0.0241, 273.15, 194.0)
-            a_Tw[i] = Tw
-            a_nu[i] = mu / (p_std / (r_air * Tf))
-            a_k[i] = k
-            a_Pr[i] = mu * (1005.0 + 0.1 * (Tf - 300.0)) / k
-            a_a[i] = g / Tf * abs(Tw - T_amb)
-        av = abs(v)
-        C_int, m_int, C_ext, m_ext = consts[0], consts[1], consts[2], consts[3]
-        # internal: the fitted power law with its laminar floor, per distinct parameter set
-        nu_i = i_D.shape[0]
-        hu = np.empty(nu_i)
-        for u in range(nu_i):
-            ci = i_ch[u]
-            Re = i_vfac[u] * av * i_D[u] / o_nu[ci]
-            Nu = max(C_int * Re ** m_int * o_Pr[ci] ** (1.0 / 3.0), i_floor[u])
-            hu[u] = scale[0] * Nu * o_k[ci] / i_D[u]
-        for j in range(i_path.shape[0]):
-            out[i_path[j]] = hu[i_inv[j]]
-        # disc: Sparrow-Geiger floored by the horizontal plate (L = D/4)
-        for j in range(d_path.shape[0]):
-            ci = d_ch[j]
-            dT = T[d_wall[j]] - T[d_fluid[j]]
-            D = d_D[j]
-            L = D / 4
-            Ra = g * o_beta[ci] * abs(dT) * L ** 3 / o_nu[ci] ** 2 * o_Pr[ci]
-            Nf = plate(Ra, d_up[j] == (dT > 0))
-            Re = d_vfac[j] * av * D / o_nu[ci]
-            Nu = 1.05 * math.sqrt(Re) * o_Pr[ci] ** 0.36
-            out[d_path[j]] = scale[1] * max(Nu * o_k[ci] / D, Nf * o_k[ci] / (D / 4))
-        s = 0  # the air slots: free_air, tube_ext, rod_ext one after the other (ConvectionClasses.air)
-        for j in range(fa_path.shape[0]):
-            w = air_pos[s]
-            Ra = a_a[w] * air_L3[s] / a_nu[w] ** 2 * a_Pr[w]
-            out[fa_path[j]] = scale[3] * (plate(Ra, fa_up[j] == (a_Tw[w] > T_amb)) * a_k[w] / fa_L[j])
-            s += 1
-        for j in range(fg_path.shape[0]):
-            Tw = T[fg_wall[j]]
-            Ra = g / Tg * abs(Tw - Tg) * fg_L[j] ** 3 / g_nu ** 2 * g_Pr
-            out[fg_path[j]] = scale[3] * plate(Ra, fg_up[j] == (Tw > Tg)) * g_k / fg_L[j]
-        for j in range(te_path.shape[0]):
-            w = air_pos[s]
-            Ra = a_a[w] * air_L3[s] / a_nu[w] ** 2 * a_Pr[w]
-            L, D = te_L[j], te_D[j]
-            Nf = popiel(max(Ra, 1e-6), a_Pr[w], L, D)
-            Re = av * L / a_nu[w]
-            hf = C_ext * Re ** m_ext * a_Pr[w] ** (1.0 / 3.0) * a_k[w] / L
-            out[te_path[j]] = scale[2] * max(hf, Nf * a_k[w] / L)
-            s += 1
-        for j in range(re_path.shape[0]):
-            w = air_pos[s]
-            Ra = a_a[w] * air_L3[s] / a_nu[w] ** 2 * a_Pr[w]
-            Nf = popiel(max(Ra, 1e-6), a_Pr[w], re_L[j], re_D[j])
-            out[re_path[j]] = scale[3] * (Nf * a_k[w] / re_L[j])
-            s += 1
-        for j in range(gp_path.shape[0]):
-            out[gp_path[j]] = scale[4] * 2 * g_k * 1.0 / (gp_D[j] * gp_lnr[j])
+@_jit
+def plate(Ra, unstable):
+    if unstable:
+        return 0.54 * Ra ** 0.25 if Ra <= 1.0e7 else 0.15 * Ra ** (1.0 / 3.0)
+    return 0.27 * Ra ** 0.25
 
-    @jit
-    def oil_nu(vis, T):
-        if vis[0] > 0.0:
-            return (10.0 ** (10.0 ** (vis[1] - vis[2] * math.log10(T))) - 0.7) * 1.0e-6
-        return math.exp(vis[1] + vis[2] / ((T - 273.15) - vis[3])) * 1.0e-6
 
-    @jit
-    def table(s, vv, f):
-        n = vv.shape[0]
-        if s > vv[n - 1]:
-            return f[n - 1] + (f[n - 1] - f[n - 2]) / (vv[n - 1] - vv[n - 2]) * (s - vv[n - 1])
-        j = 0
-        while j < n - 2 and s >= vv[j + 1]:
-            j += 1
-        return (f[j + 1] - f[j]) / (vv[j + 1] - vv[j]) * (s - vv[j]) + f[j]
+@_jit
+def popiel(Ra, Pr, L, D):
+    term = 0.825 + 0.387 * Ra ** (1.0 / 6.0) / (1.0 + (0.492 / Pr) ** (9.0 / 16.0)) ** (8.0 / 27.0)
+    nu_plate = term * term
+    B = 0.0571322 + 0.20305 * Pr ** -0.43
+    C = 0.9165 - 0.0043 * math.sqrt(Pr) + 0.01333 * math.log(Pr) + 0.0004809 / Pr
+    Gr = max(Ra, ra_floor) / Pr
+    return nu_plate * (1.0 + B * (math.sqrt(32.0) * Gr ** -0.25 * L / D) ** C)
 
-    @jit
-    def tail(x, v, T, delta, out, idx_ch, up, down, rates, mean, rho_p, oil, pw, coef0, coef1, p_up, p_down,
-             vv, reb, com, fade, gas, kin, o_src, o_gas, n_fric):
-        """[mdot | sources | gas V, dV/dt] at one time (DamperSignal.tail)."""
-        nl = idx_ch.shape[0]
-        ns = rates.shape[0]
-        if ns:
-            if mean > 0:
-                Tm = 0.0
-                for i in range(nl):
-                    Tm += T[idx_ch[i]]
-                rho_m = rho_p[0] * (1.0 - rho_p[1] * (Tm / nl - t15))
-            for i in range(ns):
-                if mean > 0:
-                    rho = rho_m
-                else:
-                    Tu = T[idx_ch[up[i]]] if v >= 0 else T[idx_ch[down[i]]]
-                    rho = rho_p[0] * (1.0 - rho_p[1] * (Tu - t15))
-                out[i] = rho * rates[i] * v
-        for i in range(o_src, o_gas):
-            out[i] = 0.0
-        sgn = 1.0 if v > 0 else (-1.0 if v < 0 else 0.0)
-        if pw[0] > 0:  # has_power: pw = (has, friction of the force, friction deposited, includes_gas, gas_force_area)
-            reb_ = v >= 0
-            Tu = T[idx_ch[p_up]] if reb_ else T[idx_ch[p_down]]
-            s = abs(v)
-            F = table(s, vv, reb) if reb_ else -table(s, vv, com)
-            if fade[0] == 1.0:
-                F = F * ((1 - fade[1]) + fade[1] * (oil_nu(oil, Tu) / fade[3]) ** fade[2])
-            elif fade[0] == 2.0:
-                F = F * max(1 - fade[4] * (Tu - fade[5]), 0.05)
-            if pw[1]:
-                F = F + pw[1] * sgn
-            if pw[3] > 0:
-                V = gas[0] * (gas[1] + gas[2] * x)
-                F = F + (gas[3] * gas[4] * T[int(gas[5])] / V - 101325.0) * pw[4]
-            F_h = F - pw[2] * sgn if pw[2] else F
-            P = max(F_h * v, 0.0)
-            cf = coef0 if reb_ else coef1
-            for i in range(nl):
-                out[o_src + i] = cf[i] * P
-            if kin[0] > 0:
-                ik = int(kin[1])
-                ek = (-kin[2] if reb_ else kin[2]) * abs(out[ik]) * 0.5 * (kin[3] * v) ** 2
-                out[o_src + up[ik]] += ek
-                out[o_src + down[ik]] -= ek
-            if pw[2]:
-                pf = pw[2] * abs(v) / n_fric
-                for i in range(o_src + nl, o_gas):
-                    out[i] = pf
+
+@_jit
+def h_paper(T, v, out, oil, idx_ch, gas, idx_gas, T_amb, consts, scale,
+            i_path, i_ch, i_D, i_vfac, i_floor, i_inv,
+            d_path, d_D, d_vfac, d_ch, d_up, d_fluid, d_wall,
+            fa_path, fa_L, fa_up,
+            fg_path, fg_L, fg_up, fg_wall,
+            te_path, te_L, te_D,
+            re_path, re_L, re_D,
+            gp_path, gp_D, gp_lnr,
+            amb_walls, air_pos, air_L3):
+    # oil properties per chamber (correlations.OilProperties, check=False)
+    walther, vA, vB, vC, rho15, alpha, sg, k20, kslope = (oil[0], oil[1], oil[2], oil[3], oil[4], oil[5], oil[6],
+                                                          oil[7], oil[8])
+    nch = idx_ch.shape[0]
+    o_nu = np.empty(nch)
+    o_k = np.empty(nch)
+    o_Pr = np.empty(nch)
+    o_beta = np.empty(nch)
+    for i in range(nch):
+        Tc = T[idx_ch[i]]
+        if walther > 0.0:
+            nu = (10.0 ** (10.0 ** (vA - vB * math.log10(Tc))) - 0.7) * 1.0e-6
         else:
+            nu = math.exp(vA + vB / ((Tc - 273.15) - vC)) * 1.0e-6
+        k = k20 - kslope * (Tc - t20)
+        rho = rho15 * (1.0 - alpha * (Tc - t15))
+        cp = (0.388 + 0.00045 * (1.8 * (Tc - 273.15) + 32.0)) * btu / math.sqrt(sg)
+        o_nu[i] = nu
+        o_k[i] = k
+        o_Pr[i] = rho * nu * cp / k
+        o_beta[i] = alpha / (1.0 - alpha * (Tc - t15))
+    # the gas at its temperature and mean-volume pressure (gas: has, nitrogen, R, m, V0)
+    g_nu = g_k = g_Pr = Tg = 0.0
+    if gas[0] > 0.0:
+        Tg = T[idx_gas]
+        p = gas[3] * gas[2] * Tg / gas[4]
+        if gas[1] > 0.0:
+            mu = suth(Tg, 1.663e-5, 273.15, 107.0)
+            rho = p / (r_n2 * Tg)
+            g_k = suth(Tg, 0.0242, 273.15, 150.0)
+            cp = 1040.0
+        else:
+            mu = suth(Tg, 1.716e-5, 273.15, 110.4)
+            rho = p / (r_air * Tg)
+            g_k = suth(Tg, 0.0241, 273.15, 194.0)
+            cp = 1005.0 + 0.1 * (Tg - 300.0)
+        g_nu = mu / rho
+        g_Pr = mu * cp / g_k
+    # the ambient air's film at every wall facing it
+    nw = amb_walls.shape[0]
+    a_Tw = np.empty(nw)
+    a_nu = np.empty(nw)
+    a_k = np.empty(nw)
+    a_Pr = np.empty(nw)
+    a_a = np.empty(nw)
+    for i in range(nw):
+        Tw = T[amb_walls[i]]
+        Tf = 0.5 * (Tw + T_amb)
+        mu = suth(Tf, 1.716e-5, 273.15, 110.4)
+        k = suth(Tf, 0.0241, 273.15, 194.0)
+        a_Tw[i] = Tw
+        a_nu[i] = mu / (p_std / (r_air * Tf))
+        a_k[i] = k
+        a_Pr[i] = mu * (1005.0 + 0.1 * (Tf - 300.0)) / k
+        a_a[i] = g / Tf * abs(Tw - T_amb)
+    av = abs(v)
+    C_int, m_int, C_ext, m_ext = consts[0], consts[1], consts[2], consts[3]
+    # internal: the fitted power law with its laminar floor, per distinct parameter set
+    nu_i = i_D.shape[0]
+    hu = np.empty(nu_i)
+    for u in range(nu_i):
+        ci = i_ch[u]
+        Re = i_vfac[u] * av * i_D[u] / o_nu[ci]
+        Nu = max(C_int * Re ** m_int * o_Pr[ci] ** (1.0 / 3.0), i_floor[u])
+        hu[u] = scale[0] * Nu * o_k[ci] / i_D[u]
+    for j in range(i_path.shape[0]):
+        out[i_path[j]] = hu[i_inv[j]]
+    # disc: Sparrow-Geiger floored by the horizontal plate (L = D/4)
+    for j in range(d_path.shape[0]):
+        ci = d_ch[j]
+        dT = T[d_wall[j]] - T[d_fluid[j]]
+        D = d_D[j]
+        L = D / 4
+        Ra = g * o_beta[ci] * abs(dT) * L ** 3 / o_nu[ci] ** 2 * o_Pr[ci]
+        Nf = plate(Ra, d_up[j] == (dT > 0))
+        Re = d_vfac[j] * av * D / o_nu[ci]
+        Nu = 1.05 * math.sqrt(Re) * o_Pr[ci] ** 0.36
+        out[d_path[j]] = scale[1] * max(Nu * o_k[ci] / D, Nf * o_k[ci] / (D / 4))
+    s = 0  # the air slots: free_air, tube_ext, rod_ext one after the other (ConvectionClasses.air)
+    for j in range(fa_path.shape[0]):
+        w = air_pos[s]
+        Ra = a_a[w] * air_L3[s] / a_nu[w] ** 2 * a_Pr[w]
+        out[fa_path[j]] = scale[3] * (plate(Ra, fa_up[j] == (a_Tw[w] > T_amb)) * a_k[w] / fa_L[j])
+        s += 1
+    for j in range(fg_path.shape[0]):
+        Tw = T[fg_wall[j]]
+        Ra = g / Tg * abs(Tw - Tg) * fg_L[j] ** 3 / g_nu ** 2 * g_Pr
+        out[fg_path[j]] = scale[3] * plate(Ra, fg_up[j] == (Tw > Tg)) * g_k / fg_L[j]
+    for j in range(te_path.shape[0]):
+        w = air_pos[s]
+        Ra = a_a[w] * air_L3[s] / a_nu[w] ** 2 * a_Pr[w]
+        L, D = te_L[j], te_D[j]
+        Nf = popiel(max(Ra, 1e-6), a_Pr[w], L, D)
+        Re = av * L / a_nu[w]
+        hf = C_ext * Re ** m_ext * a_Pr[w] ** (1.0 / 3.0) * a_k[w] / L
+        out[te_path[j]] = scale[2] * max(hf, Nf * a_k[w] / L)
+        s += 1
+    for j in range(re_path.shape[0]):
+        w = air_pos[s]
+        Ra = a_a[w] * air_L3[s] / a_nu[w] ** 2 * a_Pr[w]
+        Nf = popiel(max(Ra, 1e-6), a_Pr[w], re_L[j], re_D[j])
+        out[re_path[j]] = scale[3] * (Nf * a_k[w] / re_L[j])
+        s += 1
+    for j in range(gp_path.shape[0]):
+        out[gp_path[j]] = scale[4] * 2 * g_k * 1.0 / (gp_D[j] * gp_lnr[j])
+
+
+@_jit
+def oil_nu(vis, T):
+    if vis[0] > 0.0:
+        return (10.0 ** (10.0 ** (vis[1] - vis[2] * math.log10(T))) - 0.7) * 1.0e-6
+    return math.exp(vis[1] + vis[2] / ((T - 273.15) - vis[3])) * 1.0e-6
+
+
+@_jit
+def table(s, vv, f):
+    n = vv.shape[0]
+    if s > vv[n - 1]:
+        return f[n - 1] + (f[n - 1] - f[n - 2]) / (vv[n - 1] - vv[n - 2]) * (s - vv[n - 1])
+    j = 0
+    while j < n - 2 and s >= vv[j + 1]:
+        j += 1
+    return (f[j + 1] - f[j]) / (vv[j + 1] - vv[j]) * (s - vv[j]) + f[j]
+
+
+@_jit
+def tail(x, v, T, delta, out, idx_ch, up, down, rates, mean, rho_p, oil, pw, coef0, coef1, p_up, p_down,
+         vv, reb, com, fade, gas, kin, o_src, o_gas, n_fric):
+    """[mdot | sources | gas V, dV/dt] at one time (DamperSignal.tail)."""
+    nl = idx_ch.shape[0]
+    ns = rates.shape[0]
+    if ns:
+        if mean > 0:
+            Tm = 0.0
             for i in range(nl):
-                out[o_src + i] = 0.0
-        if gas[6] > 0:  # a gas space: its volume (less the expanded oil's) and dV/dt
-            Vg = gas[0] * (gas[1] + gas[2] * x)
-            if gas[7] > 0:
-                Vg = Vg - gas[0] * delta
-            out[o_gas] = Vg
-            out[o_gas + 1] = gas[8] * v
+                Tm += T[idx_ch[i]]
+            rho_m = rho_p[0] * (1.0 - rho_p[1] * (Tm / nl - t15))
+        for i in range(ns):
+            if mean > 0:
+                rho = rho_m
+            else:
+                Tu = T[idx_ch[up[i]]] if v >= 0 else T[idx_ch[down[i]]]
+                rho = rho_p[0] * (1.0 - rho_p[1] * (Tu - t15))
+            out[i] = rho * rates[i] * v
+    for i in range(o_src, o_gas):
+        out[i] = 0.0
+    sgn = 1.0 if v > 0 else (-1.0 if v < 0 else 0.0)
+    if pw[0] > 0:  # has_power: pw = (has, friction of the force, friction deposited, includes_gas, gas_force_area)
+        reb_ = v >= 0
+        Tu = T[idx_ch[p_up]] if reb_ else T[idx_ch[p_down]]
+        s = abs(v)
+        F = table(s, vv, reb) if reb_ else -table(s, vv, com)
+        if fade[0] == 1.0:
+            F = F * ((1 - fade[1]) + fade[1] * (oil_nu(oil, Tu) / fade[3]) ** fade[2])
+        elif fade[0] == 2.0:
+            F = F * max(1 - fade[4] * (Tu - fade[5]), 0.05)
+        if pw[1]:
+            F = F + pw[1] * sgn
+        if pw[3] > 0:
+            V = gas[0] * (gas[1] + gas[2] * x)
+            F = F + (gas[3] * gas[4] * T[int(gas[5])] / V - 101325.0) * pw[4]
+        F_h = F - pw[2] * sgn if pw[2] else F
+        P = max(F_h * v, 0.0)
+        cf = coef0 if reb_ else coef1
+        for i in range(nl):
+            out[o_src + i] = cf[i] * P
+        if kin[0] > 0:
+            ik = int(kin[1])
+            ek = (-kin[2] if reb_ else kin[2]) * abs(out[ik]) * 0.5 * (kin[3] * v) ** 2
+            out[o_src + up[ik]] += ek
+            out[o_src + down[ik]] -= ek
+        if pw[2]:
+            pf = pw[2] * abs(v) / n_fric
+            for i in range(o_src + nl, o_gas):
+                out[i] = pf
+    else:
+        for i in range(nl):
+            out[o_src + i] = 0.0
+    if gas[6] > 0:  # a gas space: its volume (less the expanded oil's) and dV/dt
+        Vg = gas[0] * (gas[1] + gas[2] * x)
+        if gas[7] > 0:
+            Vg = Vg - gas[0] * delta
+        out[o_gas] = Vg
+        out[o_gas + 1] = gas[8] * v
 
-    return h_paper, tail
 
 
-_KERNEL = None
 
 
 def _entry(disp, args):
@@ -282,10 +291,7 @@ def _is_vec(a):
 
 
 def _kernel():
-    global _KERNEL
-    if _KERNEL is None:
-        _KERNEL = _kernel_source()
-    return _KERNEL
+    return h_paper, tail
 
 
 def plan(sig):

@@ -169,8 +169,12 @@ class DamperSignal:
             return False
         from .compiled import plan, plan_tail
 
-        self._compiled, why_h = plan(self)
-        self._tail, why_t = plan_tail(self)
+        try:
+            self._compiled, why_h = plan(self)
+            self._tail, why_t = plan_tail(self)
+        except Exception as exc:  # numba could not compile or cache here (no writable cache, an old LLVM...): numpy
+            self._compiled = self._tail = None
+            why_h, why_t = f"numba failed ({type(exc).__name__}: {exc})", None
         why = [w for w in (why_h, why_t) if w]
         some = " (the rest compiled)" if self._compiled is not None or self._tail is not None else ""
         self.compiled_reason = "compiled" if not why else f"numpy fallback: {'; '.join(why)}{some}"
