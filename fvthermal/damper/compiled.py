@@ -275,6 +275,18 @@ def tail(x, v, T, delta, out, idx_ch, up, down, rates, mean, rho_p, oil, pw, coe
 
 
 
+@_jit
+def masses(x, v, T, x0, out, idx_ch, up, down, rates, mean, rho_p):
+    """The masses the streams have moved since t = 0 at one time (DamperSignal.masses): rho rate (x - x0)."""
+    nl = idx_ch.shape[0]
+    Tm = 0.0
+    for i in range(nl):
+        Tm += T[idx_ch[i]]
+    for i in range(rates.shape[0]):
+        Tu = Tm / nl if mean > 0 else (T[idx_ch[up[i]]] if v >= 0 else T[idx_ch[down[i]]])
+        out[i] = rho_p[0] * (1.0 - rho_p[1] * (Tu - t15)) * rates[i] * (x - x0)
+
+
 def _entry(disp, args):
     """The compiled entry of dispatcher ``disp`` for exactly the types of ``args`` (compiled here if needed): calling
     it skips numba's per-call type dispatch (some 40 arguments: the larger part of a call's cost). Its callers pass
@@ -291,7 +303,7 @@ def _is_vec(a):
 
 
 def _kernel():
-    return h_paper, tail
+    return h_paper, tail, masses
 
 
 def plan(sig):
@@ -485,6 +497,15 @@ class CompiledTail:
                      self.o_src, self.o_gas, self.n_fric)
         T0 = np.full(sig.rec.classes.n + int(max(self.idx_ch.max(initial=0), self.gas[5])) + 1, 300.0)
         self.fast = _entry(self.kernel, (0.0, 0.0, T0, 0.0, np.zeros(sig.size - sig.off_mdot), *self.rest))
+        self.x0 = float(sig.rec.x0)
+        self.m_rest = self.rest[:6]
+        self.m_fast = _entry(_kernel()[2], (0.0, 0.0, T0, self.x0, np.zeros(len(self.rates)), *self.m_rest))
+
+    def masses(self, x, v, T):
+        """The streams' moved masses [kg] at one time, (n_streams,) (:meth:`DamperSignal.masses`)."""
+        out = np.empty(len(self.rates))
+        (self.m_fast if _is_vec(T) else _kernel()[2])(float(x), float(v), T, self.x0, out, *self.m_rest)
+        return out
 
     def __call__(self, x, v, T, delta, out):
         """Fill ``out`` (the signal's entries from ``off_mdot`` on, (size - off_mdot,)) at extension ``x``, speed ``v``;

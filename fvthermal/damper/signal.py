@@ -204,6 +204,8 @@ class DamperSignal:
         scalar = np.ndim(t) == 0
         _, x, v = self.time_part(t)[:3] if scalar else (False, *self.kinematics(t)[:2])
         T = np.asarray(T, dtype=float)
+        if scalar and self._tail is not None and len(self.rates):
+            return self._tail.masses(x[0, 0], v[0, 0], T)
         m = self.stream_rho(v, T[self.idx_ch]) * self.rates * (x - self.rec.x0)
         return m[0] if scalar else m
 

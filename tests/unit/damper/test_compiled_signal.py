@@ -119,3 +119,30 @@ def test_an_explicit_run_with_the_compiled_signal_equals_one_without(name):
         runs.append(np.asarray(r.T, dtype=float))
     assert np.ptp(runs[0][-1]) > 0.0  # the run moved the temperatures apart
     np.testing.assert_allclose(runs[0], runs[1], rtol=0.0, atol=1e-10)
+
+
+@pytest.mark.parametrize("name", ["twintube-paper", "upstream", "monotube-paper"])
+def test_the_compiled_moved_masses_equal_numpy(name):
+    model = _model(COVERED[name])
+    sig, s = model.compiler.signal, model.compile()
+    assert sig.use_compiled(True)
+    rng = np.random.default_rng(4)
+    for t in rng.uniform(0.0, 20.0, 12):
+        T = 280.0 + 90.0 * rng.random(s.n)
+        got = sig.masses(float(t), T)
+        keep = sig._tail
+        sig._tail = None
+        ref = sig.masses(float(t), T)
+        sig._tail = keep
+        np.testing.assert_allclose(got, ref, rtol=1e-12, atol=0.0)
+
+
+def test_without_numba_the_signal_is_numpy_and_says_so(monkeypatch):
+    from fvthermal.damper import compiled
+
+    monkeypatch.setattr(compiled, "_nb", None)
+    model = _model({})
+    sig = model.compiler.signal
+    assert not sig.use_compiled(True)
+    assert sig._compiled is None and sig._tail is None and "numba is not installed" in sig.compiled_reason
+
