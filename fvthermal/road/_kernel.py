@@ -24,11 +24,15 @@ together) give
   ``J = I_y cos^2 phi + I_z sin^2 phi``
 * ``m_w,i w_i'' = S_i - P_i``,
 
-with ``S_i = k1 d + k3 d^3 + F_i(d')`` on the deflection ``d = Delta_i - w_i``
-(rebound positive), and the tyre's dynamic force ``P(e) = c1 e + c2 e^2 - c3 e^3``
-on ``e = w_i - z0_i`` (the paper's eq. 18), continued linearly below
-``e_lo`` (its stiffness vanishes at -33 mm) and clipped at the static wheel load
-(lift-off) when asked.
+with ``S_i = k1 d + k3 d^3 + F_i(d') + B_i(d)`` on the deflection ``d = Delta_i - w_i``
+(rebound positive): the spring (eq. 17), the damper ``F_i = g_i a_i V_i(d') + f_i sign(d')`` (valve table
+``V_i`` times the on-off gain ``g_i`` and the ageing factor ``a_i``; the seal friction ``f_i`` apart, never
+switched nor aged) and the elastic end stops ``B_i`` (``b1 s + b3 s^3`` on the penetration ``s`` past the
+rebound or compression stop's contact deflection, stiffer by ``b_solid`` beyond its solid compression;
+docs/model.md §10). The tyre's dynamic force
+``P(e) = c1 e + c2 e^2 - c3 e^3`` on ``e = w_i - z0_i`` (the paper's eq. 18, ``c2`` with the sign that makes
+it stiffen in compression, chosen by :mod:`fvthermal.road.vehicle`), continued linearly with its end
+stiffness below ``e_lo`` and above ``e_hi``, clipped at the static wheel load (lift-off) when asked.
 
 The damper force's work over a step is RK4's quadrature of ``F v_rel`` with the
 stage values, ``dt (P1 + 2 P2 + 2 P3 + P4) / 6``: the energy the car loses to
@@ -56,8 +60,8 @@ except ImportError:  # pragma: no cover - exercised where numba is absent
 
 
 @_jit
-def _table(v, vb, Fr, Fc, fric):
-    """Piecewise-linear force at speed v [m/s] (extrapolated with the last slope), plus friction."""
+def _table(v, vb, Fr, Fc):
+    """Piecewise-linear valve force at speed v [m/s] (extrapolated with the last slope), rebound positive."""
     s = abs(v)
     n = vb.shape[0]
     lo = 0
@@ -73,17 +77,47 @@ def _table(v, vb, Fr, Fc, fric):
                 hi = mid
     w = (s - vb[lo]) / (vb[lo + 1] - vb[lo])
     if v >= 0.0:
-        f = Fr[lo] + w * (Fr[lo + 1] - Fr[lo])
-        if v > 0.0:
-            f += fric
-        return f
-    return -(Fc[lo] + w * (Fc[lo + 1] - Fc[lo]) + fric)
+        return Fr[lo] + w * (Fr[lo + 1] - Fr[lo])
+    return -(Fc[lo] + w * (Fc[lo + 1] - Fc[lo]))
+
+
+@_jit
+def _friction(v, fric):
+    """The seal's Coulomb friction [N]: ``fric sign(v)`` (never switched, never aged)."""
+    if v > 0.0:
+        return fric
+    if v < 0.0:
+        return -fric
+    return 0.0
+
+
+@_jit
+def _stop(s, k1, k3, s_solid, k_solid):
+    """An end stop's elastic force [N] at its compression ``s`` > 0: ``k1 s + k3 s^3`` up to its solid
+    compression ``s_solid``, then ``k_solid`` more per metre (the compressed elastomer, nearly solid)."""
+    if s <= s_solid:
+        return k1 * s + k3 * s * s * s
+    return k1 * s_solid + k3 * s_solid * s_solid * s_solid + (k1 + k_solid) * (s - s_solid)
+
+
+@_jit
+def _tyre(et, c1, c2, c3, elo, ehi):
+    """The tyre's dynamic force [N] on its extension ``et`` from static (the paper's eq. (18) with the sign of
+    ``c2`` chosen by the caller), continued linearly with its end stiffness below ``elo`` and above ``ehi``;
+    returns (force, 1 where the polynomial's range was left)."""
+    if et < elo:
+        return (c1 * elo + c2 * elo * elo - c3 * elo * elo * elo
+                + (c1 + 2.0 * c2 * elo - 3.0 * c3 * elo * elo) * (et - elo)), 1.0
+    if et > ehi:
+        return (c1 * ehi + c2 * ehi * ehi - c3 * ehi * ehi * ehi
+                + (c1 + 2.0 * c2 * ehi - 3.0 * c3 * ehi * ehi) * (et - ehi)), 1.0
+    return c1 * et + c2 * et * et - c3 * et * et * et, 0.0
 
 
 @_jit
 def _derivs(y, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F, V, stat):
-    """Accelerations acc[0:7], damper forces F[0:4] (wheel frame, rebound positive) and relative velocities V[0:4]
-    at state y."""
+    """Accelerations acc[0:7], reported damper forces F[0:4] (wheel frame, rebound positive) and relative
+    velocities V[0:4] at state y."""
     ms = body[0]
     Ix = body[1]
     Iy = body[2]
@@ -109,21 +143,23 @@ def _derivs(y, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F, V, stat):
         d = D - y[3 + i]
         dd = Dd - y[10 + i]
         g = e[i] + (1.0 - e[i]) * gain_off[i]
-        Fd = g * cor[10, i] * _table(dd, vb[i], Fr[i], Fc[i], fric[i])
-        F[i] = Fd
+        valve = g * _table(dd, vb[i], Fr[i], Fc[i])
+        ff = _friction(dd, fric[i])
+        Fd = cor[10, i] * valve + ff  # the force that acts on the car
+        F[i] = cor[13, i] * valve + ff  # the force reported (the paper's Table 2: aged on the new motion)
         V[i] = dd
         S = cor[3, i] * d + cor[4, i] * d * d * d + Fd
-        # tyre: dynamic force on the deflection from static, e > 0 unloads the tyre
-        et = y[3 + i] - z0[i]
-        c1 = cor[6, i]
-        c2 = cor[7, i]
-        c3 = cor[8, i]
-        elo = cor[9, i]
-        if et < elo:
-            P = c1 * elo + c2 * elo * elo - c3 * elo * elo * elo + (c1 + 2.0 * c2 * elo - 3.0 * c3 * elo * elo) * (et - elo)
+        # the elastic end stops (rebound: d above cor[14]; compression: d below cor[17])
+        if d > cor[14, i]:
+            S += _stop(d - cor[14, i], cor[15, i], cor[16, i], cor[20, i], cor[21, i])
+            stat[2, i] = 1.0
+        elif d < cor[17, i]:
+            S -= _stop(cor[17, i] - d, cor[18, i], cor[19, i], cor[22, i], cor[23, i])
+            stat[3, i] = 1.0
+        # tyre: dynamic force on the extension from static, et > 0 unloads the tyre
+        P, beyond = _tyre(y[3 + i] - z0[i], cor[6, i], cor[7, i], cor[8, i], cor[9, i], cor[12, i])
+        if beyond > 0.0:
             stat[1, i] = 1.0
-        else:
-            P = c1 * et + c2 * et * et - c3 * et * et * et
         if cor[11, i] > 0.0 and P > cor[5, i]:
             P = cor[5, i]
             stat[0, i] = 1.0
@@ -138,7 +174,49 @@ def _derivs(y, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F, V, stat):
 
 
 @_jit
-def integrate(y, e, road, dt, n, body, cor, vb, Fr, Fc, fric, gain_off, skyhook, ctrl_every, step0,
+def _paper_control(y, cor, ctrl, e):
+    """The paper's control chain (eqs. 9-15, docs/model.md §10): PD demands on heave, roll and pitch against the
+    desired height and angles (static equilibrium: z = phi = theta = 0), decoupled into four corner force demands
+    by the pseudo-inverse ``A^T (A A^T)^-1`` of the map ``A`` from the suspension tensions to the generalized
+    forces (eq. 9 with its typos fixed: the map of this kernel's equations), then switched: a damper is on
+    where its demand exceeds the threshold and its force (with the sign of its relative velocity) can give it.
+
+    ``ctrl`` = (K_z, D_z, K_phi, D_phi, K_theta, D_theta, threshold fl, fr, rl, rr)."""
+    sp = math.sin(y[1])
+    cp = math.cos(y[1])
+    st = math.sin(y[2])
+    ct = math.cos(y[2])
+    f0 = -ctrl[0] * y[0] - ctrl[1] * y[7]
+    f1 = -ctrl[2] * y[1] - ctrl[3] * y[8]
+    f2 = -ctrl[4] * y[2] - ctrl[5] * y[9]
+    A = np.empty((3, 4))
+    for i in range(4):
+        A[0, i] = -1.0
+        A[1, i] = -cor[1, i] * cp * ct
+        A[2, i] = -(cor[0, i] * ct - cor[1, i] * sp * st)
+    M = np.zeros((3, 3))
+    for r in range(3):
+        for c in range(3):
+            for i in range(4):
+                M[r, c] += A[r, i] * A[c, i]
+    det = (M[0, 0] * (M[1, 1] * M[2, 2] - M[1, 2] * M[2, 1]) - M[0, 1] * (M[1, 0] * M[2, 2] - M[1, 2] * M[2, 0])
+           + M[0, 2] * (M[1, 0] * M[2, 1] - M[1, 1] * M[2, 0]))
+    # u = M^-1 f by Cramer's rule (M is symmetric positive definite for a car with a track and a wheelbase)
+    u0 = (f0 * (M[1, 1] * M[2, 2] - M[1, 2] * M[2, 1]) - M[0, 1] * (f1 * M[2, 2] - M[1, 2] * f2)
+          + M[0, 2] * (f1 * M[2, 1] - M[1, 1] * f2)) / det
+    u1 = (M[0, 0] * (f1 * M[2, 2] - M[1, 2] * f2) - f0 * (M[1, 0] * M[2, 2] - M[1, 2] * M[2, 0])
+          + M[0, 2] * (M[1, 0] * f2 - f1 * M[2, 0])) / det
+    u2 = (M[0, 0] * (M[1, 1] * f2 - f1 * M[2, 1]) - M[0, 1] * (M[1, 0] * f2 - f1 * M[2, 0])
+          + f0 * (M[1, 0] * M[2, 1] - M[1, 1] * M[2, 0])) / det
+    for i in range(4):
+        demand = A[0, i] * u0 + A[1, i] * u1 + A[2, i] * u2
+        Dd = y[7] + cor[0, i] * ct * y[9] + cor[1, i] * (cp * ct * y[8] - sp * st * y[9])
+        dd = Dd - y[10 + i]
+        e[i] = 1.0 if (demand * dd > 0.0 and abs(demand) > ctrl[6 + i]) else 0.0
+
+
+@_jit
+def integrate(y, e, road, dt, n, body, cor, vb, Fr, Fc, fric, gain_off, mode, ctrl, ctrl_every, step0,
               d_out, F_out, W_out, on_out, stat_out):
     """Advance the state ``y`` (14,) and the dampers' on/off state ``e`` (4,) in place by ``n`` RK4 steps of ``dt`` [s].
 
@@ -146,8 +224,10 @@ def integrate(y, e, road, dt, n, body, cor, vb, Fr, Fc, fric, gain_off, skyhook,
     ``d_out`` (n+1, 4), the step-mean damper forces ``F_out`` (n, 4), the work of each damper's force in each
     step ``W_out`` (n, 4) by RK4's own quadrature ``dt (P1 + 2 P2 + 2 P3 + P4)/6`` of ``P = F v_rel`` (so
     that the car's mechanical energy falls by that work, to the method's order), the steps each damper spent on
-    ``on_out`` (4,) and per corner the lift-off / beyond-validity step counts ``stat_out`` (2, 4).
-    ``step0`` is the global index of the first step (the on-off law is sampled every ``ctrl_every`` steps
+    ``on_out`` (4,) and per corner the step counts ``stat_out`` (4, 4) of tyre lift-off, of the tyre beyond
+    its polynomial's range, on the rebound stop and on the compression stop.
+    ``mode``: 0 passive (always on), 1 the on-off law of eq. (16), 2 the paper's control chain (``ctrl``).
+    ``step0`` is the global index of the first step (the law is sampled every ``ctrl_every`` steps
     and held between samples, as a controller would).
     """
     k1 = np.empty(14)
@@ -165,13 +245,15 @@ def integrate(y, e, road, dt, n, body, cor, vb, Fr, Fc, fric, gain_off, skyhook,
     V3 = np.empty(4)
     V4 = np.empty(4)
     z0 = np.empty(4)
-    stat = np.zeros((2, 4))
+    stat = np.zeros((4, 4))
     h2 = 0.5 * dt
     for i in range(4):
         d_out[0, i] = y[0] + cor[0, i] * math.sin(y[2]) + cor[1, i] * math.sin(y[1]) * math.cos(y[2]) - y[3 + i]
     for j in range(n):
         # the on-off law of eq. (16): on while the body's corner velocity and the relative velocity agree
-        if skyhook and (step0 + j) % ctrl_every == 0:
+        if mode == 2 and (step0 + j) % ctrl_every == 0:
+            _paper_control(y, cor, ctrl, e)
+        elif mode == 1 and (step0 + j) % ctrl_every == 0:
             sp = math.sin(y[1])
             cp = math.cos(y[1])
             st = math.sin(y[2])
@@ -220,5 +302,5 @@ def integrate(y, e, road, dt, n, body, cor, vb, Fr, Fc, fric, gain_off, skyhook,
             F_out[j, i] = (F1[i] + 2.0 * F2[i] + 2.0 * F3[i] + F4[i]) / 6.0
             W_out[j, i] = dt * (F1[i] * V1[i] + 2.0 * F2[i] * V2[i] + 2.0 * F3[i] * V3[i] + F4[i] * V4[i]) / 6.0
             d_out[j + 1, i] = y[0] + cor[0, i] * st + cor[1, i] * sp * ct - y[3 + i]
-            stat_out[0, i] += stat[0, i]
-            stat_out[1, i] += stat[1, i]
+            for r in range(4):
+                stat_out[r, i] += stat[r, i]

@@ -45,10 +45,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ConfigError, FvthermalError
-from .profile import CORNERS, PaperRoad, road_spectrum
-from .vehicle import CornerForce, VehicleSim, degradation_factor, load_vehicle, load_vehicle_tree
+from ..excitation import SampledMotion
+from .profile import CORNERS, ISO8608_BAND, Coherence, PaperRoad, RoadStream
+from .vehicle import CornerForce, VehicleSim, degradation_factor, load_vehicle, load_vehicle_tree, paper_gains, CONTROLS
 
-__all__ = ["DriveResult", "run_drive", "check_drive_inputs", "SOLVERS", "damper_force_law"]
+__all__ = ["DriveResult", "run_drive", "check_drive_inputs", "SOLVERS", "damper_force_law", "StreamedMotion",
+           "LIFT_OFF_WARNING"]
 
 SOLVERS = ("windowed", "resolved")
 
@@ -108,6 +110,7 @@ class _Corner:
     on_steps: float = 0.0
     lift_off_steps: float = 0.0
     beyond_steps: float = 0.0
+    stop_steps: list = field(default_factory=lambda: [0.0, 0.0])  # rebound, compression
     v2: float = 0.0
 
 
@@ -121,6 +124,7 @@ class DriveResult:
     road_t: np.ndarray
     power_t: np.ndarray  # (nb,) bin centres [s]
     info: dict
+    motion_files: dict = field(default_factory=dict)  # {corner: CSV path} with record_motion (a temporary folder)
 
     def corner(self, name):
         for c in self.corners:
@@ -179,6 +183,9 @@ class DriveResult:
                 "x_range_m": list(c.motion.x_seen),
                 "tyre_lift_off_s": c.lift_off_steps * self.info["step_s"],
                 "beyond_tyre_range_s": c.beyond_steps * self.info["step_s"],
+                "stops_s": (c.stop_steps[0] + c.stop_steps[1]) * self.info["step_s"],
+                "rebound_stop_s": c.stop_steps[0] * self.info["step_s"],
+                "compression_stop_s": c.stop_steps[1] * self.info["step_s"],
             })
             energy[c.name] = self.energy(c)
         keys = ("work_J", "heat_received_J", "not_received_J", "gas_work_J", "stored_body_J", "stored_fluid_J",
@@ -194,9 +201,11 @@ class DriveResult:
             "energy": {"dampers": energy, "total": total},
             "road": {"class": self.road_spec.road, "speed_m_s": self.road_spec.speed, "seed": self.info["seed"],
                      "harmonics": int(len(self.road_spec.bins)), "rms_m": self.road_spec.rms,
-                     "description": self.road_spec.describe()},
+                     "description": self.road_spec.describe(), **self.info.get("road", {})},
             "vehicle": self.info["vehicle"],
             "duration_s": dur,
+            "duration_requested_s": self.info.get("duration_requested_s", dur),
+            "thermal_step_s": self.info.get("thermal_step_s"),
             "solver": self.info["solver"],
             "wall_s": self.info["wall_s"],
             "notes": self.info["notes"],
@@ -211,9 +220,15 @@ def _add(acc: dict, new: dict):
 def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0, mileage: float = 0.0,
               duration: float = 60.0, road: str = "C", seed: int = 0, solver: str = "windowed",
               corner_configs: dict | None = None, window: float | None = None, step: float | None = None,
-              output_interval: float = 10.0, progress=None) -> DriveResult:
+              output_interval: float = 10.0, progress=None, ageing_in_dynamics: bool | None = None,
+              coherence: bool | None = None, record_motion: bool = False, stream: bool = True) -> DriveResult:
     """Drive the car (``vehicle``: a TOML path, a tree dict or None for the default) with the damper ``cfg``
-    at every corner (``corner_configs`` = {corner: cfg} replaces it at some). See the module docstring."""
+    at every corner (``corner_configs`` = {corner: cfg} replaces it at some). See the module docstring.
+
+    ``ageing_in_dynamics`` and ``coherence`` override the vehicle file's ``damping.degradation_in_dynamics`` and
+    ``road.coherence.enabled``; ``record_motion`` keeps each corner's displacement, velocity and force on the
+    thermal grid (in a temporary folder, :attr:`DriveResult.motion_files`); ``stream = False`` holds the whole
+    drive's road and motion in memory (the reference the streamed drive equals, to round-off)."""
     from .. import solvers as sv
 
     if solver == "windowed":
@@ -224,7 +239,6 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
                                  "available in this version; use --solver resolved") from None
     from ..damper.config import load_config
     from ..damper.model import build_model
-    from ..excitation import SampledMotion
 
     wall0 = time.perf_counter()
     tree = load_vehicle_tree(None if isinstance(vehicle, dict) else vehicle, vehicle if isinstance(vehicle, dict) else None)
@@ -246,26 +260,41 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
     air = float(corner_d.get("air_speed_factor", 0.5))
     if not (math.isfinite(air) and air >= 0):
         raise ConfigError(f"corner.air_speed_factor = {air!r}: allowed: >= 0")
-    sim = VehicleSim(car, dt=dt, control=damping.get("control", "skyhook"), off_fraction=float(damping.get("off_fraction", 0.0)),
-                     control_period=damping.get("control_period_s"), degradation=k,
-                     degradation_in_dynamics=bool(damping.get("degradation_in_dynamics", True)))
+    in_dyn = bool(damping.get("degradation_in_dynamics", True)) if ageing_in_dynamics is None else bool(ageing_in_dynamics)
     m = 1 if solver == "resolved" else max(1, int(round(float(drive_d.get("thermal_step_s", 0.005)) / dt)))
     n_total = m * int(round(duration / (m * dt)))
     if n_total < m:
         raise ConfigError(f"--duration {duration!r} s: allowed: at least one thermal step of {m * dt:g} s")
+    notes = []
+    if abs(n_total * dt - duration) > 1e-9 * max(duration, 1.0):
+        notes.append(f"duration {duration:g} s rounded to {n_total * dt:g} s (a whole number of thermal steps of "
+                     f"{m * dt:g} s)")
     # windows in thermal steps: the averaging windows (s_in thermal steps each) tile every drive window
     s_in = max(1, int(round(min(float(drive_d.get("average_window_s", 5.0)), W) / (m * dt))))
     s_search = max(1, int(round(float(drive_d.get("closure_search_s", 1.0)) / (m * dt))))
     n_win = m * s_in * max(1, int(round(W / (m * dt * s_in))))
-    # the road for the whole drive, at half steps (RK4's stages)
-    paper_d = tree.get("road", {}).get("paper", {}) or {}
+    # the road, at half steps (RK4's stages), streamed in blocks
+    road_d = tree.get("road", {}) or {}
+    paper_d = road_d.get("paper", {}) or {}
     allowed = {"n_harmonics", "f_min_Hz", "f_max_Hz", "A0", "B0"}
     if not isinstance(paper_d, dict) or set(paper_d) - allowed:
         raise ConfigError(f"[road.paper] unknown key(s) {sorted(set(paper_d) - allowed)}; allowed: {sorted(allowed)}")
     paper = PaperRoad(**paper_d)
-    spec = road_spectrum(road, speed=float(speed), h=0.5 * dt, n_samples=2 * n_total + 1, seed=int(seed),
-                         wheelbase=car.wheelbase, paper=paper)
-    z_road = spec.synthesize()
+    coh = _coherence(road_d.get("coherence", {}) or {}, car, coherence)
+    block_s = road_d.get("block_s", 600.0)
+    if isinstance(block_s, bool) or not isinstance(block_s, (int, float)) or not (math.isfinite(block_s) and block_s >= 10):
+        raise ConfigError(f"road.block_s = {block_s!r} s: allowed: a number >= 10")
+    n_road = 2 * n_total + 1
+    streamed = RoadStream(road, speed=float(speed), h=0.5 * dt, n_samples=n_road, seed=int(seed),
+                          block=int(round(2 * block_s / dt)) if stream else n_road + 1, wheelbase=car.wheelbase,
+                          paper=paper, coherence=coh)
+    spec = streamed.spec
+    if road != "paper":
+        f_top = spec.frequencies.max()
+        if ISO8608_BAND[1] * float(speed) > 1.0 / (8.0 * 0.5 * dt) * (1 + 1e-12):
+            notes.append(f"ISO 8608 band capped at {1.0 / (4.0 * dt):.4g} Hz (8 samples per period at the car's half "
+                         f"step): spatial frequencies above {1.0 / (4.0 * dt) / float(speed):.3g} cycle/m (of the "
+                         f"standard's {ISO8608_BAND[1]}) are left out; top harmonic {f_top:.4g} Hz")
     # one thermal model per corner
     base = cfg if cfg is not None and not isinstance(cfg, (str, bytes)) else load_config(cfg)
     corner_configs = dict(corner_configs or {})
@@ -273,92 +302,301 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
     if unknown:
         raise ConfigError(f"corner(s) {sorted(unknown)}: allowed: {', '.join(CORNERS)}")
     corners = []
-    for name in CORNERS:
+    stops_at = np.zeros((2, 4))
+    for i, name in enumerate(CORNERS):
         c_cfg = corner_configs.get(name, base)
         if isinstance(c_cfg, (str, bytes)) or c_cfg is None:
             c_cfg = load_config(c_cfg)
         c_cfg = c_cfg.with_overrides(**{"heat_transfer.fan_air_speed_m_s": air * float(speed),
                                         "test.duration_s": float(duration)})
-        motion = SampledMotion(0.0, m * dt, n_total // m, x0=offset)
+        n_th = n_total // m
+        motion = (StreamedMotion(0.0, m * dt, n_th, x0=offset) if stream else SampledMotion(0.0, m * dt, n_th, x0=offset))
         try:
             model = build_model(c_cfg, excitation=motion)
         except ConfigError as exc:
             raise ConfigError(f"corner {name}: corner.stroke_offset_m = {offset!r} or the damper: {exc}") from None
-        motion.set_limits(*_stroke(model))
+        lo, hi = _stroke(model)
+        motion.set_limits(lo, hi)
+        if car.stops is not None:
+            st = car.stops
+            x_r, x_c = hi - st.rebound_length, lo + st.compression_length
+            if not (x_c < offset < x_r):
+                raise ConfigError(f"corner {name}: at static ride height (corner.stroke_offset_m = {offset!r} m) the "
+                                  f"damper sits on a stop (stroke [{lo:.4g}, {hi:.4g}] m, stops from {x_c:.4g} and "
+                                  f"{x_r:.4g} m); allowed: {x_c:.4g} < offset < {x_r:.4g} m, or shorter stops")
+            stops_at[:, i] = ((x_r - offset) / mr, (x_c - offset) / mr)
         system = model.compile()
         T0 = np.full(system.n, float(model.T_initial))
         corners.append(_Corner(name, c_cfg, model, motion, system, T0, system.M0.copy(), M0_build=system.M0))
-    notes = []
+    if car.stops is not None:
+        from dataclasses import replace
+
+        car = replace(car, stops=car.stops.in_wheel_frame(mr))
+    control = damping.get("control", "skyhook")
+    sim = VehicleSim(car, dt=dt, control=control, off_fraction=float(damping.get("off_fraction", 0.0)),
+                     control_period=damping.get("control_period_s"), degradation=k, degradation_in_dynamics=in_dyn,
+                     gains=paper_gains(damping), stops_at=stops_at if car.stops is not None else None)
     if not _kernel_compiled():
         notes.append("numba is not installed: the car ran as pure Python (pip install 'fvthermal[road]' for speed)")
+    spool = _MotionSpool(corners, m * dt, mr) if record_motion else None
     t_vehicle = t_thermal = 0.0
     bin_s = 1.0
     power_bins_t = []
+    # the road kept for road.png over the whole drive: every 10 ms, or coarser so that at most ~20 000 points are kept
+    road_dec = max(1, int(round(max(0.01, n_total * dt / 20000.0) / (0.5 * dt))))
+    road_keep = []
     step0 = 0
-    while step0 < n_total:
-        n = min(n_win, n_total - step0)
-        t0, t1 = step0 * dt, (step0 + n) * dt
-        forces = []
+    try:
+        while step0 < n_total:
+            n = min(n_win, n_total - step0)
+            t0, t1 = step0 * dt, (step0 + n) * dt
+            forces = []
+            for c in corners:
+                forces.append(damper_force_law(c.model, *_force_temperatures(c.model, c.T), mr))
+            z = streamed.window(2 * step0, 2 * (step0 + n) + 1)
+            first = (-(2 * step0)) % road_dec
+            road_keep.append(z[:, first:-1:road_dec] if first < z.shape[1] - 1 else z[:, :0])
+            tv = time.perf_counter()
+            wm = sim.advance(z, forces)
+            t_vehicle += time.perf_counter() - tv
+            P = wm.work_steps / dt  # (n, 4) [W]
+            nb = max(1, int(round(bin_s / dt)))
+            edges = list(range(0, n, nb))
+            for i, c in enumerate(corners):
+                x_c, F_c, lost = _thermal_signal(offset + mr * wm.deflection[:, i], wm.work_steps[:, i], m, m * dt)
+                try:
+                    c.motion.fill(step0 // m, x_c, F_c)
+                except ConfigError as exc:
+                    why = ("the stops are fully compressed (metal on metal: the stops' length or stiffness are too "
+                           "small for this road)" if car.stops is not None else "the car has no stops ([stops] "
+                           "enabled = false)")
+                    flying = (c.lift_off_steps + float(wm.lift_off_steps[i])) / (step0 + n)
+                    if flying > LIFT_OFF_WARNING:
+                        why += f"; the tyre was off the ground {100 * flying:.0f} % of the time (the road throws the car)"
+                    hint = ("a higher speed: the paper road's amplitudes grow as 1/v" if road == "paper" else
+                            "a smoother road, a lower speed")
+                    raise FvthermalError(f"corner {c.name}: the damper's stroke is exceeded on road {road!r} at "
+                                         f"{speed:g} m/s (load {load:g}): {exc}; {why}; allowed are drives within the "
+                                         f"stroke ({hint}, a longer stroke or corner.motion_ratio)") from None
+                c.work += float(wm.work[i])
+                c.unrepresented += lost
+                c.on_steps += float(wm.on_fraction[i]) * n
+                c.lift_off_steps += float(wm.lift_off_steps[i])
+                c.beyond_steps += float(wm.beyond_tyre_range_steps[i])
+                c.stop_steps[0] += float(wm.rebound_stop_steps[i])
+                c.stop_steps[1] += float(wm.compression_stop_steps[i])
+                c.v2 += float(np.sum(wm.velocity[:, i] ** 2))
+                c.power_bins.extend(np.add.reduceat(P[:, i], edges) / np.diff(edges + [n]))
+                if spool is not None:
+                    spool.add(i, step0 // m, x_c, wm.force[:, i])
+            power_bins_t.extend(t0 + (np.array(edges) + 0.5 * np.diff(edges + [n])) * dt)
+            tt = time.perf_counter()
+            n_out = max(1, int(math.ceil((t1 - t0) / output_interval)))
+            t_eval = np.linspace(t0, t1, n_out + 1)
+            for c in corners:
+                if solver == "resolved":
+                    c.system.M0 = c.M  # the liquid masses at the window's start carry over
+                    sol = sv.solve_implicit(c.system, (t0, t1), c.T, dt, t_eval, method="backward_euler",
+                                            save_heat_rates=False, name="road-resolved")
+                    _book(c, sol, sol.M[-1])
+                    c.k = (step0 + n) // m
+                else:
+                    _advance_windowed(c, windowed, (step0 + n) // m, step0 + n == n_total, s_in, s_search)
+                if stream:
+                    c.motion.discard(c.k - 2)  # the step owning t_k is k - 1 (SampledMotion)
+            t_thermal += time.perf_counter() - tt
+            step0 += n
+            if progress:
+                progress(t1, n_total * dt)
+    except BaseException:
+        if spool is not None:
+            spool.remove()
+        raise
+    finally:
         for c in corners:
-            forces.append(damper_force_law(c.model, *_force_temperatures(c.model, c.T), mr))
-        tv = time.perf_counter()
-        wm = sim.advance(z_road[:, 2 * step0: 2 * (step0 + n) + 1], forces)
-        t_vehicle += time.perf_counter() - tv
-        P = wm.work_steps / dt  # (n, 4) [W]
-        nb = max(1, int(round(bin_s / dt)))
-        edges = list(range(0, n, nb))
-        for i, c in enumerate(corners):
-            x_c, F_c, lost = _thermal_signal(offset + mr * wm.deflection[:, i], wm.work_steps[:, i], m, m * dt)
-            try:
-                c.motion.fill(step0 // m, x_c, F_c)
-            except ConfigError as exc:
-                raise FvthermalError(f"corner {c.name}: the damper's stroke is exceeded on road {road!r} at {speed:g} m/s "
-                                     f"(load {load:g}): {exc}; the car has no bump stops: allowed are drives within the "
-                                     "stroke (a smoother road, a lower speed, a longer stroke or corner.motion_ratio)") from None
-            c.work += float(wm.work[i])
-            c.unrepresented += lost
-            c.on_steps += float(wm.on_fraction[i]) * n
-            c.lift_off_steps += float(wm.lift_off_steps[i])
-            c.beyond_steps += float(wm.beyond_tyre_range_steps[i])
-            c.v2 += float(np.sum(wm.velocity[:, i] ** 2))
-            c.power_bins.extend(np.add.reduceat(P[:, i], edges) / np.diff(edges + [n]))
-        power_bins_t.extend(t0 + (np.array(edges) + 0.5 * np.diff(edges + [n])) * dt)
-        tt = time.perf_counter()
-        n_out = max(1, int(math.ceil((t1 - t0) / output_interval)))
-        t_eval = np.linspace(t0, t1, n_out + 1)
-        for c in corners:
-            if solver == "resolved":
-                c.system.M0 = c.M  # the liquid masses at the window's start carry over
-                sol = sv.solve_implicit(c.system, (t0, t1), c.T, dt, t_eval, method="backward_euler", save_heat_rates=False,
-                                        name="road-resolved")
-                _book(c, sol, sol.M[-1])
-            else:
-                _advance_windowed(c, windowed, (step0 + n) // m, step0 + n == n_total, s_in, s_search)
-        t_thermal += time.perf_counter() - tt
-        step0 += n
-        if progress:
-            progress(t1, n_total * dt)
-    for c in corners:
-        c.system.M0 = c.M0_build  # the compiled model as built
-    lift = [f"{c.name} {c.lift_off_steps * dt:.3g} s" for c in corners if c.lift_off_steps]
+            c.system.M0 = c.M0_build  # the compiled model as built
+    road_keep.append(z[:, -1:] if (2 * n_total) % road_dec == 0 else z[:, :0])
+    lift = [f"{c.name} {c.lift_off_steps * dt:.3g} s ({100 * c.lift_off_steps / n_total:.2g} %)" for c in corners
+            if c.lift_off_steps]
     if lift:
-        notes.append(f"tyre lift-off (force clipped at the static load): {', '.join(lift)}")
+        share = max(c.lift_off_steps for c in corners) / n_total
+        if share > LIFT_OFF_WARNING:
+            notes.append(f"WARNING: the tyres left the ground more than {100 * LIFT_OFF_WARNING:g} % of the time "
+                         f"(force clipped at the static load): {', '.join(lift)}; the heat load is computed in a "
+                         "lift-off regime (a smoother road or another speed)")
+        else:
+            notes.append(f"tyre lift-off (force clipped at the static load): {', '.join(lift)}")
     deep = [f"{c.name} {c.beyond_steps * dt:.3g} s" for c in corners if c.beyond_steps]
     if deep:
-        notes.append(f"tyre compressed beyond its polynomial's range (tyre.linear_below_m, continued linearly): {', '.join(deep)}")
-    road_dec = max(1, int(round(0.01 / (0.5 * dt))))
+        notes.append("tyre beyond its polynomial's range (tyre.linear_below_m / linear_above_m, continued "
+                     f"linearly): {', '.join(deep)}")
+    on_stops = [f"{c.name} {(c.stop_steps[0] + c.stop_steps[1]) * dt:.3g} s" for c in corners if sum(c.stop_steps)]
+    if on_stops:
+        notes.append(f"on the end stops (rebound + compression): {', '.join(on_stops)}")
     info = {
         "duration_s": n_total * dt, "steps": n_total, "step_s": dt, "window_s": n_win * dt, "seed": int(seed),
-        "solver": solver,
+        "solver": solver, "thermal_step_s": m * dt, "duration_requested_s": float(duration),
         "vehicle": {"load": float(load), "mileage_km": float(mileage), "k_percent": 100.0 * k,
                     "control": sim.control, "off_fraction": float(sim.off[0]), "motion_ratio": mr,
                     "stroke_offset_m": offset, "air_speed_m_s": air * float(speed),
-                    "degradation_in_dynamics": sim.k_dynamics, "sprung_mass_kg": car.sprung_mass},
+                    "degradation_in_dynamics": sim.k_dynamics, "sprung_mass_kg": car.sprung_mass,
+                    "tyre_law": car.tyre_law, "stops": car.stops is not None},
+        "road": {"coherence": coh is not None, "blocks": streamed.blocks, "block_s": streamed.block * 0.5 * dt,
+                 "band_Hz": [float(spec.frequencies.min()), float(spec.frequencies.max())]},
         "wall_s": {"vehicle": t_vehicle, "thermal": t_thermal, "total": time.perf_counter() - wall0},
         "notes": notes,
     }
-    return DriveResult(corners, spec, z_road[:, ::road_dec].copy(), np.arange(z_road.shape[1])[::road_dec] * 0.5 * dt,
-                       np.asarray(power_bins_t), info)
+    road_sample = np.concatenate(road_keep, axis=1)
+    res = DriveResult(corners, spec, road_sample, np.arange(road_sample.shape[1]) * road_dec * 0.5 * dt,
+                      np.asarray(power_bins_t), info)
+    if spool is not None:
+        res.motion_files = spool.close()
+    return res
+
+
+#: The share of the drive with a tyre off the ground above which a drive's result says WARNING.
+LIFT_OFF_WARNING = 0.02
+
+
+def _coherence(d: dict, car, override):
+    """The left/right coherence of ``[road.coherence]`` (``enabled``, ``a``, ``w``, ``p``), or None."""
+    if not isinstance(d, dict):
+        raise ConfigError("[road.coherence] must be a table")
+    allowed = {"enabled", "a", "w", "p"}
+    if set(d) - allowed:
+        raise ConfigError(f"[road.coherence] unknown key(s) {sorted(set(d) - allowed)}; allowed: {sorted(allowed)}")
+    on = d.get("enabled", False) if override is None else override
+    if not isinstance(on, bool):
+        raise ConfigError(f"road.coherence.enabled = {on!r}: allowed: true or false")
+    if not on:
+        return None
+    return Coherence(0.5 * (car.track[0] + car.track[1]), **{k: d[k] for k in ("a", "w", "p") if k in d})
+
+
+class StreamedMotion(SampledMotion):
+    """A :class:`~fvthermal.excitation.SampledMotion` that holds only the steps not yet consumed: filled in order,
+    :meth:`discard` drops the steps before a given one (memory independent of the drive's duration). Reads by
+    time within the held steps are those of the full motion, exactly."""
+
+    def __init__(self, t0: float, dt: float, n_steps: int, x_range=None, x0: float = 0.0):
+        super().__init__(t0, dt, 1, x_range=x_range, x0=x0)
+        self.n = int(n_steps)
+        self.base = 0  # the global index of the first held step (its start point is self._x[0])
+        self._x = np.array([float(x0)])
+        self._v = np.zeros(0)
+        self._F = np.zeros(0)
+        self._vmax = 0.0
+
+    def fill(self, step: int, x, force) -> None:
+        x = np.asarray(x, dtype=float)
+        F = np.asarray(force, dtype=float)
+        m = len(F)
+        if step != self.base + len(self._F) or x.shape != (m + 1,) or step + m > self.n:
+            raise ConfigError(f"streamed motion: fill of {m} steps at {step}; allowed: the next steps in order, "
+                              f"within {self.n}")
+        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(F))):
+            raise ConfigError("sampled motion: non-finite displacement or force")
+        lo, hi = float(x.min()), float(x.max())
+        if lo < self.limits[0] - 1e-12 or hi > self.limits[1] + 1e-12:
+            raise ConfigError(f"sampled motion: x reaches [{lo:.4g}, {hi:.4g}] m between t = {self.t0 + step * self.dt:g} "
+                              f"and {self.t0 + (step + m) * self.dt:g} s; allowed within [{self.limits[0]:.4g}, {self.limits[1]:.4g}] m")
+        v = np.diff(x) / self.dt
+        self._x = np.concatenate([self._x[:-1], x])
+        self._v = np.concatenate([self._v, v])
+        self._F = np.concatenate([self._F, F])
+        self.filled = step + m
+        self.x_seen = (min(self.x_seen[0], lo), max(self.x_seen[1], hi))
+        if m:
+            self._vmax = max(self._vmax, float(np.max(np.abs(v))))
+
+    def discard(self, before: int) -> None:
+        """Drop the steps before global step ``before`` (keeping its start point)."""
+        cut = min(max(0, int(before) - self.base), len(self._F))
+        if cut:
+            self._x, self._v, self._F = self._x[cut:].copy(), self._v[cut:].copy(), self._F[cut:].copy()
+            self.base += cut
+
+    def xs(self, a: int, b: int) -> np.ndarray:
+        """Points ``a .. b - 1`` (global indices) of the displacement."""
+        return self._x[a - self.base:b - self.base]
+
+    def vs(self, a: int, b: int) -> np.ndarray:
+        return self._v[a - self.base:b - self.base]
+
+    def _local(self, j):
+        j = np.asarray(j) - self.base
+        if np.any(j < 0) or np.any(j > len(self._F)):
+            raise FvthermalError(f"streamed motion: a read at step {int(np.min(j)) + self.base} outside the held "
+                                 f"steps {self.base}..{self.base + len(self._F)}")
+        return j
+
+    def x(self, t):
+        t = np.asarray(t, dtype=float)
+        u = np.clip((t - self.t0) / self.dt, 0.0, float(self.n))
+        j = np.minimum(np.floor(u).astype(np.int64), self.n - 1)
+        w = u - j
+        jl = self._local(j)
+        jl1 = np.minimum(jl + 1, len(self._x) - 1)
+        return (1.0 - w) * self._x[jl] + w * self._x[jl1]
+
+    def _held(self, t):
+        jl = self._local(self._step(t))
+        return np.minimum(jl, max(len(self._F) - 1, 0))
+
+    def v(self, t):
+        return self._v[self._held(t)]
+
+    def force(self, t):
+        return self._F[self._held(t)]
+
+    def max_speed(self):
+        return self._vmax
+
+
+def _xs(mot, a, b):
+    return mot.xs(a, b) if hasattr(mot, "xs") else mot._x[a:b]
+
+
+def _vs(mot, a, b):
+    return mot.vs(a, b) if hasattr(mot, "vs") else mot._v[a:b]
+
+
+class _MotionSpool:
+    """Each corner's damper displacement, velocity and force on the thermal grid, appended window by window to
+    CSV files in a temporary folder (constant memory); :meth:`close` returns {corner: path}."""
+
+    def __init__(self, corners, step: float, mr: float):
+        import tempfile
+        from pathlib import Path
+
+        self.dir = Path(tempfile.mkdtemp(prefix="fvthermal-road-motion-"))
+        self.step, self.mr, self.names = step, mr, [c.name for c in corners]
+        self.paths = {n: self.dir / f"motion_{n}.csv" for n in self.names}
+        self.fh = {n: p.open("w", encoding="utf-8") for n, p in self.paths.items()}
+        for f in self.fh.values():
+            f.write("time_s,x_m,v_m_s,F_N\n")
+
+    def add(self, i: int, k0: int, x_c, F_car):
+        """Thermal steps from ``k0``: x at the step's end, the step-mean velocity and damper force (the car's
+        step-mean force at the wheel over MR)."""
+        m = (len(F_car)) // (len(x_c) - 1)
+        F = np.asarray(F_car, float).reshape(-1, m).mean(axis=1) / self.mr
+        v = np.diff(x_c) / self.step
+        t = (k0 + 1 + np.arange(len(F))) * self.step
+        rows = np.column_stack([t, x_c[1:], v, F])
+        np.savetxt(self.fh[self.names[i]], rows, fmt="%.10g", delimiter=",")
+
+    def close(self) -> dict:
+        for f in self.fh.values():
+            f.close()
+        return dict(self.paths)
+
+    def remove(self):
+        import shutil
+
+        for f in self.fh.values():
+            f.close()
+        shutil.rmtree(self.dir, ignore_errors=True)
 
 
 def _check_options(damping: dict, corner: dict, drive: dict) -> None:
@@ -384,8 +622,8 @@ def _check_options(damping: dict, corner: dict, drive: dict) -> None:
     for key in ("degradation_in_dynamics",):
         if key in damping and not isinstance(damping[key], bool):
             raise ConfigError(f"damping.{key} = {damping[key]!r}: allowed: true or false")
-    if "control" in damping and damping["control"] not in ("skyhook", "passive"):
-        raise ConfigError(f"damping.control = {damping['control']!r}: allowed: 'skyhook', 'passive'")
+    if "control" in damping and damping["control"] not in CONTROLS:
+        raise ConfigError(f"damping.control = {damping['control']!r}: allowed: {', '.join(map(repr, CONTROLS))}")
 
 
 def _force_temperatures(model, T) -> tuple:
@@ -459,7 +697,6 @@ def _advance_windowed(c, windowed, k_end: int, final: bool, s_in: int, s_search:
     temperatures lag the car's by at most ``s_in + s_search`` steps); the drive's last window ends at ``k_end``.
     """
     mot = c.motion
-    x = mot._x
     while c.k < k_end:
         ks = c.k
         target = ks + s_in
@@ -468,7 +705,7 @@ def _advance_windowed(c, windowed, k_end: int, final: bool, s_in: int, s_search:
         elif target + s_search > k_end:
             return
         else:
-            ke = target + int(np.argmin(np.abs(x[target:target + s_search + 1] - x[ks])))
+            ke = target + int(np.argmin(np.abs(_xs(mot, target, target + s_search + 1) - _xs(mot, ks, ks + 1)[0])))
         S = ke - ks
         t0, t1 = mot.t0 + ks * mot.dt, mot.t0 + ke * mot.dt
         c.system.M0 = c.M  # the liquid masses at the window's start
@@ -492,20 +729,20 @@ def _end_masses(c, sol, t1: float, inner: float):
     mot = c.motion
     k1 = int(round(t1 / mot.dt))
     k0 = k1 - int(round(inner / mot.dt))
-    xs = mot._x[k0:k1 + 1]
+    xs = _xs(mot, k0, k1 + 1)
     x_mean = float(np.mean(0.5 * (xs[:-1] + xs[1:])))  # exact mean of the piecewise-linear x
     # the flows per unit velocity (mdot / v) at a step with motion; they follow the oil's density, so they are
     # re-evaluated when the mean temperature has moved by 2 K (alpha = 7e-4 /K: 0.14 % of a small correction)
     T_now = float(np.mean(sol.T[-1]))
     cached = c.stats.get("_flow_per_v")
     if cached is None or abs(cached[0] - T_now) > 2.0:
-        j = k0 + int(np.argmax(np.abs(mot._v[k0:k1])))
-        v = float(mot._v[j])
+        j = k0 + int(np.argmax(np.abs(_vs(mot, k0, k1))))
+        v = float(_vs(mot, j, j + 1)[0])
         if v == 0.0:
             return M_mean
         tj = mot.t0 + (j + 0.5) * mot.dt
         md = sysm.coefficients_mean(np.array([tj]), sol.T[-1], want_mdot=True).samples["mdot"][0]
         cached = (T_now, np.asarray(md, float) / v)
         c.stats["_flow_per_v"] = cached
-    moved = cached[1] * (float(mot._x[k1]) - x_mean)
+    moved = cached[1] * (float(_xs(mot, k1, k1 + 1)[0]) - x_mean)
     return M_mean + np.asarray(sysm.Dm @ moved).ravel()

@@ -48,6 +48,8 @@ __all__ = [
     "ROAD_CLASSES",
     "PaperRoad",
     "RoadSpectrum",
+    "RoadStream",
+    "Coherence",
     "road_spectrum",
     "spectral_amplitudes",
     "CORNERS",
@@ -70,7 +72,7 @@ class PaperRoad:
     n_harmonics: int = 100
     f_min_Hz: float = 0.015
     f_max_Hz: float = 35.0
-    A0: float = 0.010
+    A0: float = 0.005
     B0: float = 0.0
 
     def __post_init__(self):
@@ -100,6 +102,7 @@ class RoadSpectrum:
     amplitudes: np.ndarray
     phases: np.ndarray
     delay: float
+    right_amplitudes: np.ndarray | None = None  # with a left/right coherence: the right track's amplitudes
 
     @property
     def frequencies(self) -> np.ndarray:
@@ -117,10 +120,11 @@ class RoadSpectrum:
         w = 2 * np.pi * self.frequencies
         out = np.empty((4, self.n_samples))
         for track in (0, 1):
+            amp = self.amplitudes if (track == 0 or self.right_amplitudes is None) else self.right_amplitudes
             for rear in (0, 1):
                 phase = self.phases[track] - (w * self.delay if rear else 0.0) - 0.5 * np.pi
                 X = np.zeros(n // 2 + 1, dtype=complex)
-                X[self.bins] = 0.5 * n * self.amplitudes * np.exp(1j * phase)
+                X[self.bins] = 0.5 * n * amp * np.exp(1j * phase)
                 out[2 * rear + track] = np.fft.irfft(X, n)[: self.n_samples]
         return out
 
@@ -160,11 +164,14 @@ def _fft_length(n: int) -> int:
 
 
 def road_spectrum(road: str, *, speed: float, h: float, n_samples: int, seed: int, wheelbase: float = 3.1,
-                  paper: PaperRoad | None = None, band=ISO8608_BAND, f_max_Hz: float | None = None) -> RoadSpectrum:
+                  paper: PaperRoad | None = None, band=ISO8608_BAND, f_max_Hz: float | None = None,
+                  coherence=None) -> RoadSpectrum:
     """The harmonics of road ``road`` (``"A"``..``"H"`` or ``"paper"``) at ``speed`` [m/s], sampled every ``h`` [s].
 
     ``seed`` fixes the phases (same seed, same road, bit for bit). ``f_max_Hz`` caps the temporal band
     (default: an eighth of the sampling rate ``1/h``, so that every harmonic has >= 8 samples per period).
+    ``coherence`` (a :class:`Coherence`, or None: independent tracks, the default) correlates the right track
+    with the left.
     """
     if road not in ROAD_CLASSES:
         raise ConfigError(f"--road {road!r}: unknown road class; allowed: {', '.join(ROAD_CLASSES)}")
@@ -208,4 +215,124 @@ def road_spectrum(road: str, *, speed: float, h: float, n_samples: int, seed: in
         n = bins * dn
         amp = np.sqrt(2.0 * ISO8608_GD_N0[road] * (n / ISO8608_N0) ** -2.0 * dn)
     phases = 2.0 * np.pi * (rng.random((2, len(bins))) - 0.5)  # eq. (22), left and right independent
-    return RoadSpectrum(road, float(speed), float(h), int(n_samples), int(n_fft), bins, amp, phases, delay)
+    amps = None
+    if coherence is not None:
+        gamma = coherence(bins / (n_fft * h) / speed)  # the coherence at each harmonic's spatial frequency
+        phases, amps = _cohere(amp, phases, gamma)
+    return RoadSpectrum(road, float(speed), float(h), int(n_samples), int(n_fft), bins, amp, phases, delay,
+                        right_amplitudes=amps)
+
+
+def _cohere(amp, phases, gamma):
+    """The right track as ``gamma`` times the left plus ``sqrt(1 - gamma^2)`` times an independent track (both with
+    the class's amplitudes and uniform phases): its expected PSD is the left's and its coherence with the left
+    (``|S_LR|/S``, harmonic by harmonic in expectation) is ``gamma`` (docs/model.md §10)."""
+    g = np.clip(np.asarray(gamma, float), 0.0, 1.0)
+    c = g * np.exp(1j * phases[0]) + np.sqrt(1.0 - g * g) * np.exp(1j * phases[1])
+    return np.vstack([phases[0], np.angle(c)]), amp * np.abs(c)
+
+
+@dataclass(frozen=True)
+class Coherence:
+    """A left/right coherence function of the spatial frequency ``n`` [cycle/m] (docs/model.md §10).
+
+    ``gamma(n) = (1 + (n B / a)^w)^(-p)`` with the track ``B``: a coherence of the kind measured on parallel
+    wheel paths (Bogsjö, K., *Coherence of road roughness in left and right wheel-path*, Vehicle System Dynamics
+    46 (2008); Johannesson, Podgórski & Rychlik 2014): the tracks coherent at long wavelengths (little roll
+    excitation), independent at short ones. The form and its defaults are [A] (not fitted here): a = 0.1
+    (cycles per track width), w = 2, p = 0.5, so the coherence is 1/sqrt(2) at n = a/B (0.065 cycle/m,
+    15 m wavelength, on a 1.55 m track)."""
+
+    track_m: float
+    a: float = 0.1
+    w: float = 2.0
+    p: float = 0.5
+
+    def __post_init__(self):
+        for name in ("track_m", "a", "w", "p"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0):
+                raise ConfigError(f"road.coherence.{name} = {v!r}: allowed: a finite number > 0")
+
+    def __call__(self, n):
+        return (1.0 + (np.asarray(n, float) * self.track_m / self.a) ** self.w) ** (-self.p)
+
+
+class RoadStream:
+    """The road at the wheels delivered window by window in constant memory (docs/model.md §10).
+
+    A drive of at most ``block`` samples is one harmonic sum over the whole drive (:func:`road_spectrum`, exact,
+    as synthesised at once). A longer one is a sequence of independent blocks of ``block`` samples (their own
+    seeds from ``seed``), overlapped by half and cross-faded with ``sin`` / ``cos`` windows (``w_1^2 + w_2^2 = 1``:
+    the variance stays that of the class, the PSD is the class's convolved with the window's spectrum, of width
+    ``1 / (block h)``); the rear wheels read the same cross-faded road ``L/v`` later, exactly (each block's
+    rear track is its front delayed by the phase shift, with the window delayed too). At most three blocks are
+    held at a time, whatever the drive's duration. :meth:`window` is the same whether it is asked in one piece or
+    in many (to round-off: the same arithmetic per sample).
+    """
+
+    def __init__(self, road, *, speed, h, n_samples, seed, block, **kw):
+        if int(block) != block or block < 16:
+            raise ConfigError(f"road.block_s: {block!r} samples; allowed: >= 16")
+        self.road, self.speed, self.h, self.n = road, float(speed), float(h), int(n_samples)
+        self.seed, self.kw = int(seed), kw
+        self.delay = float(kw.get("wheelbase", 3.1)) / self.speed
+        self.single = self.n <= int(block)
+        self._cache = {}
+        if self.single:
+            self.spec = road_spectrum(road, speed=speed, h=h, n_samples=self.n, seed=self.seed, **kw)
+            self.block = self.n
+        else:
+            B = int(block) + (int(block) % 2)
+            self.block, self.hop = B, B // 2
+            self.lag = int(math.ceil(self.delay / self.h)) + 1
+            self.spec = self._spectrum(0)
+
+    @property
+    def blocks(self) -> int:
+        return 1 if self.single else int(math.ceil(self.n / self.hop)) + 1
+
+    def _spectrum(self, b: int) -> RoadSpectrum:
+        sub = int(np.random.SeedSequence([self.seed, b + 1]).generate_state(1)[0])
+        return road_spectrum(self.road, speed=self.speed, h=self.h, n_samples=self.block + self.lag, seed=sub,
+                             **self.kw)
+
+    def _block(self, b: int) -> np.ndarray:
+        """Block ``b`` (from -1) windowed: (4, block + lag) samples from its start ``b hop`` (front: the first
+        ``block``; rear: shifted by the delay, windowed with the delayed window)."""
+        if b not in self._cache:
+            z = self._spectrum(b).synthesize()
+            tau = np.arange(z.shape[1]) * self.h
+            Bt = self.block * self.h
+            front = np.where(tau < Bt, np.sin(np.pi * tau / Bt), 0.0)
+            tr = tau - self.delay
+            rear = np.where((tr >= 0) & (tr < Bt), np.sin(np.pi * np.clip(tr, 0.0, Bt) / Bt), 0.0)
+            z[:2] *= front
+            z[2:] *= rear
+            self._cache[b] = z
+        return self._cache[b]
+
+    def window(self, j0: int, j1: int) -> np.ndarray:
+        """The elevations [m] at the wheels (fl, fr, rl, rr) at samples ``j0 .. j1 - 1``, shape (4, j1 - j0)."""
+        if not (0 <= j0 < j1 <= self.n):
+            raise ConfigError(f"road window [{j0}, {j1}) outside the drive's {self.n} samples")
+        if self.single:
+            if "all" not in self._cache:
+                self._cache["all"] = self.spec.synthesize()
+            return self._cache["all"][:, j0:j1]
+        out = np.zeros((4, j1 - j0))
+        width = self.block + self.lag
+        b_lo = (j0 - width) // self.hop
+        b_hi = (j1 - 1) // self.hop
+        for b in range(max(b_lo, -1), b_hi + 1):
+            s = b * self.hop
+            a, e = max(j0, s), min(j1, s + width)
+            if a < e:
+                out[:, a - j0:e - j0] += self._block(b)[:, a - s:e - s]
+        for b in [k for k in self._cache if k < max(b_lo, -1)]:
+            del self._cache[b]  # a block the drive has passed
+        return out
+
+    def synthesize(self) -> np.ndarray:
+        """The whole drive at once (4, n): the unstreamed road, for tests and short drives."""
+        return self.window(0, self.n)

@@ -36,9 +36,11 @@ from . import _kernel
 from .profile import CORNERS
 
 __all__ = ["Vehicle", "CornerForce", "VehicleSim", "WindowMotion", "load_vehicle", "degradation_factor", "CORNERS",
-           "DEFAULT_VEHICLE"]
+           "DEFAULT_VEHICLE", "Stops", "PAPER_GAINS", "paper_gains", "TYRE_LAWS", "CONTROLS"]
 
 DEFAULT_VEHICLE = "vehicle_default.toml"
+TYRE_LAWS = ("stiffening", "literal")
+CONTROLS = ("skyhook", "passive", "paper")
 DEGRADATION_PER_KM = 8.5e-5  # paper eq. (24), % per km
 
 
@@ -69,6 +71,9 @@ class Vehicle:
     lift_off: bool
     spring_k1: tuple  # (front, rear)
     spring_k3: tuple
+    tyre_linear_above: float = math.inf
+    tyre_law: str = "literal"
+    stops: "Stops | None" = None
     gravity: float = 9.80665
     load: float = 1.0
     extra: dict = field(default_factory=dict, compare=False)
@@ -91,20 +96,63 @@ class Vehicle:
         rear = 0.5 * m * g * self.a / L + self.wheel_mass[1] * g
         return np.array([front, front, rear, rear])
 
-    def corner_array(self, scale=1.0) -> np.ndarray:
-        """The kernel's (12, 4) corner data (see :mod:`fvthermal.road._kernel`)."""
+    @property
+    def tyre_coefficients(self) -> tuple:
+        """``(c1, c2, c3)`` of the kernel's ``P(e) = c1 e + c2 e^2 - c3 e^3`` on the tyre's extension ``e``.
+
+        ``tyre.law = "stiffening"`` (the default) reads eq. (18) on the tyre's *compression* ``-e``, so that the
+        paper's positive ``c2`` stiffens the tyre as it is compressed (``P'(e) = c1 - 2 c2 e - 3 c3 e^2``: 253 kN/m
+        at 30 mm of compression, 25 kN/m at 30 mm of extension, towards lift-off); ``"literal"`` takes eq. (18)
+        on the extension as printed (it softens in compression: 24.7 kN/m at -30 mm, zero at -33 mm)."""
+        c1, c2, c3 = self.tyre
+        return (c1, -c2, c3) if self.tyre_law == "stiffening" else (c1, c2, c3)
+
+    def tyre_force(self, e):
+        """The tyre's dynamic force [N] on its extension ``e`` [m] from static (positive: unloads), as the kernel
+        computes it: the polynomial inside ``[linear_below, linear_above]``, linear with its end stiffness
+        beyond; without the lift-off clip."""
+        c1, c2, c3 = self.tyre_coefficients
+        e = np.asarray(e, float)
+        lo, hi = self.tyre_linear_below, self.tyre_linear_above
+
+        def poly(x):
+            return c1 * x + c2 * x**2 - c3 * x**3
+
+        def slope(x):
+            return c1 + 2 * c2 * x - 3 * c3 * x**2
+        out = poly(e)
+        out = np.where(e < lo, poly(lo) + slope(lo) * (e - lo), out)
+        if math.isfinite(hi):
+            out = np.where(e > hi, poly(hi) + slope(hi) * (e - hi), out)
+        return out
+
+    def corner_array(self, scale=1.0, report_scale=None, stops_at=None) -> np.ndarray:
+        """The kernel's (24, 4) corner data (see :mod:`fvthermal.road._kernel`): ``scale`` multiplies the valve force
+        that acts on the car, ``report_scale`` (default ``scale``) the one reported; ``stops_at`` = (rebound,
+        compression) contact deflections [m] per corner (wheel frame), with the laws of :attr:`stops`."""
         fr = (0, 0, 1, 1)
-        cor = np.zeros((12, 4))
+        cor = np.zeros((24, 4))
         cor[0] = [self.a, self.a, -self.b, -self.b]
         cor[1] = [0.5 * self.track[0], -0.5 * self.track[0], 0.5 * self.track[1], -0.5 * self.track[1]]
         cor[2] = [self.wheel_mass[j] for j in fr]
         cor[3] = [self.spring_k1[j] for j in fr]
         cor[4] = [self.spring_k3[j] for j in fr]
         cor[5] = self.static_wheel_loads()
-        cor[6:9] = np.array(self.tyre)[:, None]
+        cor[6:9] = np.array(self.tyre_coefficients)[:, None]
         cor[9] = self.tyre_linear_below
         cor[10] = scale
         cor[11] = 1.0 if self.lift_off else 0.0
+        cor[12] = self.tyre_linear_above
+        cor[13] = scale if report_scale is None else report_scale
+        cor[14], cor[17] = math.inf, -math.inf
+        if stops_at is not None and self.stops is not None:
+            st = self.stops
+            cor[14] = np.asarray(stops_at[0], float)
+            cor[17] = np.asarray(stops_at[1], float)
+            cor[15], cor[16] = st.rebound_k1, st.rebound_k3
+            cor[18], cor[19] = st.compression_k1, st.compression_k3
+            cor[20], cor[21] = st.solid_fraction * st.rebound_length, st.solid_k
+            cor[22], cor[23] = st.solid_fraction * st.compression_length, st.solid_k
         return cor
 
     def body_array(self) -> np.ndarray:
@@ -128,12 +176,15 @@ _SECTIONS = {
     "vehicle": {"sprung_mass_kg", "inertia_x_kgm2", "inertia_y_kgm2", "inertia_z_kgm2", "front_wheel_mass_kg",
                 "rear_wheel_mass_kg", "wheelbase_m", "cg_to_front_m", "cg_to_rear_m", "front_track_m", "rear_track_m",
                 "gravity_m_s2"},
-    "tyre": {"c1_N_m", "c2_N_m2", "c3_N_m3", "linear_below_m", "lift_off"},
+    "tyre": {"c1_N_m", "c2_N_m2", "c3_N_m3", "linear_below_m", "linear_above_m", "lift_off", "law"},
     "spring": {"front_k1_N_m", "front_k3_N_m3", "rear_k1_N_m", "rear_k3_N_m3"},
-    "damping": {"control", "off_fraction", "control_period_s", "degradation_per_km", "degradation_in_dynamics"},
+    "damping": {"control", "off_fraction", "control_period_s", "degradation_per_km", "degradation_in_dynamics",
+                "paper"},
+    "stops": {"enabled", "rebound_length_m", "rebound_k1_N_m", "rebound_k3_N_m3", "compression_length_m",
+              "compression_k1_N_m", "compression_k3_N_m3", "solid_fraction", "solid_k_N_m"},
     "corner": {"motion_ratio", "stroke_offset_m", "air_speed_factor"},
     "drive": {"step_s", "window_s", "thermal_step_s", "average_window_s", "closure_search_s"},
-    "road": {"paper"},
+    "road": {"paper", "coherence"},
 }
 
 
@@ -179,6 +230,9 @@ def load_vehicle(path=None, tree: dict | None = None) -> Vehicle:
     lift = t.get("lift_off", True)
     if not isinstance(lift, bool):
         raise ConfigError(f"tyre.lift_off = {lift!r}: allowed: true or false")
+    law = t.get("law", "stiffening")
+    if law not in TYRE_LAWS:
+        raise ConfigError(f"tyre.law = {law!r}: allowed: {', '.join(map(repr, TYRE_LAWS))}")
     return Vehicle(
         sprung_mass=_num(v, "sprung_mass_kg", "vehicle", 0, lo_open=True),
         inertia=tuple(_num(v, k, "vehicle", 0, lo_open=True) for k in ("inertia_x_kgm2", "inertia_y_kgm2", "inertia_z_kgm2")),
@@ -191,8 +245,91 @@ def load_vehicle(path=None, tree: dict | None = None) -> Vehicle:
         spring_k1=(_num(s, "front_k1_N_m", "spring", 0, lo_open=True), _num(s, "rear_k1_N_m", "spring", 0, lo_open=True)),
         spring_k3=(_num(s, "front_k3_N_m3", "spring", 0), _num(s, "rear_k3_N_m3", "spring", 0)),
         gravity=_num(v, "gravity_m_s2", "vehicle", 0, lo_open=True) if "gravity_m_s2" in v else 9.80665,
+        tyre_linear_above=_num(t, "linear_above_m", "tyre", lo=0.0) if "linear_above_m" in t else math.inf,
+        tyre_law=law,
+        stops=_stops(data.get("stops", {})),
         extra={k: dict(data.get(k, {})) for k in ("damping", "corner", "drive", "road")},
     )
+
+
+#: The paper control chain's gains (docs/model.md §10): the paper gives none of its x[1..10] [A].
+PAPER_GAINS = {"heave_P_N_m": 10000.0, "heave_D_N_s_m": 9000.0, "roll_P_N_m_rad": 5000.0,
+               "roll_D_N_m_s_rad": 4900.0, "pitch_P_N_m_rad": 15000.0, "pitch_D_N_m_s_rad": 13600.0,
+               "threshold_N": 20.0}
+
+
+def paper_gains(damping: dict) -> np.ndarray:
+    """The kernel's (10,) gains of the paper's control chain from ``[damping.paper]`` (defaults
+    :data:`PAPER_GAINS`): K_z, D_z, K_phi, D_phi, K_theta, D_theta and the four corners' thresholds."""
+    d = damping.get("paper", {}) or {}
+    if not isinstance(d, dict):
+        raise ConfigError("[damping.paper] must be a table")
+    unknown = set(d) - set(PAPER_GAINS)
+    if unknown:
+        raise ConfigError(f"[damping.paper] unknown key(s) {sorted(unknown)}; allowed: {sorted(PAPER_GAINS)}")
+    g = {k: _num({**PAPER_GAINS, **d}, k, "damping.paper", lo=0.0) for k in PAPER_GAINS}
+    return np.array([g["heave_P_N_m"], g["heave_D_N_s_m"], g["roll_P_N_m_rad"], g["roll_D_N_m_s_rad"],
+                     g["pitch_P_N_m_rad"], g["pitch_D_N_m_s_rad"]] + [g["threshold_N"]] * 4)
+
+
+@dataclass(frozen=True)
+class Stops:
+    """Elastic end stops of each damper (docs/model.md §10): a rebound stop of ``rebound_length`` [m] inside the
+    damper at full extension, a compression (jounce) bumper of ``compression_length`` at full compression, each
+    with the force ``k1 s + k3 s^3`` [N] on its compression ``s`` (damper frame), up to its solid compression
+    ``solid_fraction`` times its length, beyond which it is stiffer by ``solid_k`` [N/m] (the elastomer nearly
+    solid). Contact ``length`` before the stroke's end; the stroke's end itself (metal on metal) is refused."""
+
+    rebound_length: float
+    rebound_k1: float
+    rebound_k3: float
+    compression_length: float
+    compression_k1: float
+    compression_k3: float
+    solid_fraction: float = 1.0
+    solid_k: float = 0.0
+
+    def in_wheel_frame(self, motion_ratio: float) -> "Stops":
+        """The laws on the wheel's travel: the damper strokes MR times it and pushes MR times its force."""
+        mr = float(motion_ratio)
+        return replace(self, rebound_length=self.rebound_length / mr, compression_length=self.compression_length / mr,
+                       rebound_k1=self.rebound_k1 * mr**2, rebound_k3=self.rebound_k3 * mr**4,
+                       compression_k1=self.compression_k1 * mr**2, compression_k3=self.compression_k3 * mr**4,
+                       solid_k=self.solid_k * mr**2)
+
+    def force(self, s, which: str = "compression"):
+        """The stop's force [N] at its compression ``s`` >= 0 [m] (same frame as the laws)."""
+        k1, k3, L = ((self.rebound_k1, self.rebound_k3, self.rebound_length) if which == "rebound" else
+                     (self.compression_k1, self.compression_k3, self.compression_length))
+        s = np.asarray(s, float)
+        ss = self.solid_fraction * L
+        return np.where(s <= ss, k1 * s + k3 * s**3, k1 * ss + k3 * ss**3 + (k1 + self.solid_k) * (s - ss))
+
+    def energy(self, s, which: str = "compression"):
+        """The elastic energy [J] stored at compression ``s`` >= 0 (the integral of :meth:`force`)."""
+        k1, k3, L = ((self.rebound_k1, self.rebound_k3, self.rebound_length) if which == "rebound" else
+                     (self.compression_k1, self.compression_k3, self.compression_length))
+        s = np.asarray(s, float)
+        ss = self.solid_fraction * L
+        inner = 0.5 * k1 * np.minimum(s, ss) ** 2 + 0.25 * k3 * np.minimum(s, ss) ** 4
+        over = np.maximum(s - ss, 0.0)
+        return inner + (k1 * ss + k3 * ss**3) * over + 0.5 * (k1 + self.solid_k) * over**2
+
+
+def _stops(d) -> "Stops | None":
+    if not isinstance(d, dict):
+        raise ConfigError("[stops] must be a table")
+    on = d.get("enabled", True)
+    if not isinstance(on, bool):
+        raise ConfigError(f"stops.enabled = {on!r}: allowed: true or false")
+    if not on or not d:
+        return None
+    keys = ("rebound_length_m", "rebound_k1_N_m", "rebound_k3_N_m3", "compression_length_m", "compression_k1_N_m",
+            "compression_k3_N_m3")
+    vals = [_num(d, k, "stops", 0.0, lo_open=k.endswith("length_m")) for k in keys]
+    frac = _num(d, "solid_fraction", "stops", 0.0, 1.0, lo_open=True) if "solid_fraction" in d else 1.0
+    ks = _num(d, "solid_k_N_m", "stops", 0.0) if "solid_k_N_m" in d else 0.0
+    return Stops(*vals, solid_fraction=frac, solid_k=ks)
 
 
 @dataclass(frozen=True)
@@ -268,6 +405,8 @@ class WindowMotion:
     on_fraction: np.ndarray  # (4,)
     lift_off_steps: np.ndarray  # (4,)
     beyond_tyre_range_steps: np.ndarray  # (4,)
+    rebound_stop_steps: np.ndarray = None  # (4,) steps with the rebound stop in contact
+    compression_stop_steps: np.ndarray = None  # (4,) steps with the compression stop in contact
 
     @property
     def velocity(self) -> np.ndarray:
@@ -281,12 +420,18 @@ class WindowMotion:
 
 
 class VehicleSim:
-    """The car integrated window after window (state kept), RK4 at ``dt`` [s] (the paper: 0.001 s)."""
+    """The car integrated window after window (state kept), RK4 at ``dt`` [s] (the paper: 0.001 s).
+
+    ``control``: ``"skyhook"`` (the on-off law of eq. 16), ``"passive"`` (always on) or ``"paper"`` (the paper's
+    control chain, eqs. 9-15, with ``gains``: :func:`paper_gains`). ``stops_at`` = (rebound, compression) contact
+    deflections [m] per corner in the wheel frame (from the dampers' strokes) switch the vehicle's
+    :attr:`Vehicle.stops` on (their laws already in the wheel frame)."""
 
     def __init__(self, vehicle: Vehicle, *, dt: float = 1e-3, control: str = "skyhook", off_fraction: float = 0.0,
-                 control_period: float | None = None, degradation: float = 1.0, degradation_in_dynamics: bool = True):
-        if control not in ("skyhook", "passive"):
-            raise ConfigError(f"damping.control = {control!r}: allowed: 'skyhook', 'passive'")
+                 control_period: float | None = None, degradation: float = 1.0, degradation_in_dynamics: bool = True,
+                 gains=None, stops_at=None):
+        if control not in CONTROLS:
+            raise ConfigError(f"damping.control = {control!r}: allowed: {', '.join(map(repr, CONTROLS))}")
         if not (math.isfinite(dt) and 0 < dt <= 0.01):
             raise ConfigError(f"drive.step_s = {dt!r} s: allowed: 0 < step <= 0.01")
         if not (math.isfinite(off_fraction) and 0 <= off_fraction <= 1):
@@ -302,11 +447,17 @@ class VehicleSim:
         self.off = np.full(4, float(off_fraction))
         self.k = float(degradation)
         self.k_dynamics = bool(degradation_in_dynamics)
+        self.gains = paper_gains({}) if gains is None else np.asarray(gains, float)
+        if self.gains.shape != (10,):
+            raise ConfigError(f"paper control gains of shape {self.gains.shape}: allowed (10,)")
         self.y = np.zeros(14)
         self.e = np.ones(4)  # the on-off state, held between control samples
         self.steps = 0
         self._body = vehicle.body_array()
-        self._cor = vehicle.corner_array(self.k if self.k_dynamics else 1.0)
+        # the valve force ages; the one acting on the car is aged only with degradation_in_dynamics (the paper's
+        # Table 2: the aged force on the new dampers' motion); the seal friction never ages (docs/model.md §10)
+        self._cor = vehicle.corner_array(self.k if self.k_dynamics else 1.0, self.k, stops_at)
+        self._mode = {"passive": 0, "skyhook": 1, "paper": 2}[control]
 
     @property
     def t(self) -> float:
@@ -332,22 +483,45 @@ class VehicleSim:
                 sv = np.asarray(f.speeds, float)
                 extra = sv[-1] + (sv[-1] - sv[-2]) * np.arange(1, nb - m + 1)
                 vb[i, m:] = extra
-                Fr[i, m:] = f(extra)
-                Fc[i, m:] = -f(-extra)
+                Fr[i, m:] = f(extra) - f.friction
+                Fc[i, m:] = -f(-extra) - f.friction
         fric = np.array([float(f.friction) for f in forces])
         d_out = np.empty((n + 1, 4))
         F_out = np.empty((n, 4))
         W_out = np.empty((n, 4))
         on = np.zeros(4)
-        stat = np.zeros((2, 4))
+        stat = np.zeros((4, 4))
         t0 = self.t
+        y_start = self.y.copy()
         _kernel.integrate(self.y, self.e, road, self.dt, n, self._body, self._cor, vb, Fr, Fc, fric, self.off,
-                          self.control == "skyhook", self.ctrl_every, self.steps, d_out, F_out, W_out, on, stat)
+                          self._mode, self.gains, self.ctrl_every, self.steps, d_out, F_out, W_out, on, stat)
         if not np.all(np.isfinite(self.y)):
-            raise ConfigError(f"the vehicle's motion diverged in the window starting at t = {t0:g} s "
-                              "(non-finite state); allowed: a smoother road, a finer drive.step_s")
-        if not self.k_dynamics:
-            F_out *= self.k  # the paper's Table 2: the aged force on the new dampers' motion
-            W_out *= self.k
+            raise ConfigError(self._divergence(t0, y_start, road, d_out, stat, n))
         self.steps += n
-        return WindowMotion(t0, self.dt, d_out, F_out, W_out, on / n, stat[0].copy(), stat[1].copy())
+        return WindowMotion(t0, self.dt, d_out, F_out, W_out, on / n, stat[0].copy(), stat[1].copy(), stat[2].copy(),
+                            stat[3].copy())
+
+    def _divergence(self, t0, y_start, road, d_out, stat, n) -> str:
+        """The divergence message: where, and what the car was doing when it happened (the cause)."""
+        ok = np.all(np.isfinite(d_out), axis=1)
+        j_bad = int(np.argmin(ok)) if not ok.all() else n
+        t_bad = t0 + j_bad * self.dt
+        dz = np.abs(np.diff(road, axis=1)) / (0.5 * self.dt)
+        v_road = float(np.nanmax(dz)) if dz.size else 0.0
+        causes = []
+        lift = float(np.max(stat[0])) / max(n, 1)
+        if lift > 0.02:
+            causes.append(f"the tyres left the ground {100 * lift:.0f} % of the window's steps (the road is too rough "
+                          "for the car: its wheels fly)")
+        dd = d_out[:j_bad]
+        if dd.size and np.nanmax(np.abs(dd)) > 0.3:
+            causes.append(f"the suspension deflection reached {1e3 * float(np.nanmax(np.abs(dd))):.0f} mm (beyond any "
+                          "stroke: the body tumbles)")
+        if v_road * self.dt > 0.02:
+            causes.append(f"the road rises at up to {v_road:.3g} m/s ({1e3 * v_road * self.dt:.1f} mm per car step: "
+                          "too coarse a step for the road)")
+        if not causes:
+            causes.append("the car step is too coarse for the stiffest element (stops, tyre): try a finer drive.step_s")
+        return (f"the vehicle's motion diverged at t = {t_bad:.4g} s (in the window from t = {t0:g} s; non-finite "
+                f"state); cause: {'; '.join(causes)}; allowed: a smoother road or a higher speed on the paper road, "
+                "a finer drive.step_s")

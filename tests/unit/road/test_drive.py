@@ -54,9 +54,11 @@ def test_same_seed_same_drive_bit_for_bit(windowed):
 
 
 def test_aged_linear_damper_power_is_k_times_the_new_one():
-    """A linear damper without fade (no temperature feedback), the aged force on the new dampers' motion."""
+    """A linear damper without fade (no temperature feedback) nor seal friction (which does not age), the aged
+    force on the new dampers' motion."""
     cfg = load_config().with_overrides(**{"force.velocity_m_s": [0.0, 1.0], "force.rebound_N": [0.0, 2500.0],
-                                          "force.compression_N": [0.0, 2500.0], "force.fade": "none"})
+                                          "force.compression_N": [0.0, 2500.0], "force.fade": "none",
+                                          "force.friction_N": 0.0})
     car = {"damping": {"degradation_in_dynamics": False}}
     new = run_drive(cfg, vehicle=car, duration=3.0, road="B", seed=2, mileage=0.0)
     old = run_drive(cfg, vehicle=car, duration=3.0, road="B", seed=2, mileage=200000.0)
@@ -100,24 +102,37 @@ def test_a_stroke_too_short_for_the_road_is_an_error():
     from fvthermal.errors import FvthermalError
 
     with pytest.raises(FvthermalError, match=r"corner (fl|fr|rl|rr): the damper's stroke is exceeded on road 'E' at 20 "
-                                             r"m/s .*allowed within \[-0.09, 0.09\] m"):
-        run_drive(None, speed=20.0, duration=3.0, road="E", seed=1, window=3.0)
+                                             r"m/s .*allowed within \[-0.09, 0.09\] m; the car has no stops"):
+        run_drive(None, speed=20.0, duration=3.0, road="E", seed=1, window=3.0, vehicle={"stops": {"enabled": False}})
+    # with its stops (the default) the car takes the same road; the time on the stops is reported
+    s = run_drive(None, speed=20.0, duration=3.0, road="E", seed=1, window=3.0).summary()
+    assert max(d["stops_s"] for d in s["dampers"]) > 0.0
+    for d in s["dampers"]:
+        assert d["stops_s"] == pytest.approx(d["rebound_stop_s"] + d["compression_stop_s"], rel=1e-12)
 
 
 def test_paper_mode_reproduces_the_papers_trends():
     """Demić & Diligenski's Table 2 trends on their road: less heat at higher speed (their amplitudes fall as 1/v),
-    less with 75 % load, and 17 % less with 200 000 km dampers (their Table 2 ratios: k = 0.83)."""
+    less with 75 % load (all dampers together: a weak trend in their Table 2 too), and 17 % less with 200 000 km
+    dampers (their Table 2 ratios: k = 0.83) where all the force ages; the seal friction does not age, so with it
+    the aged dampers lose less."""
     paper_car = {"damping": {"degradation_in_dynamics": False}}
 
-    def powers(**kw):
+    def powers(cfg=None, **kw):
         args = dict(speed=5.0, load=1.0, mileage=0.0, duration=4.0, road="paper", seed=1, vehicle=paper_car)
         args.update(kw)
-        return np.array([d["mean_power_W"] for d in run_drive(None, **args).summary()["dampers"]])
+        s = run_drive(cfg, **args).summary()
+        if not kw and cfg is None:  # the paper road keeps the tyres on the ground (< 2 % of the time)
+            assert max(d["tyre_lift_off_s"] for d in s["dampers"]) < 0.02 * 4.0
+        return np.array([d["mean_power_W"] for d in s["dampers"]])
 
     base = powers()
     assert np.all(powers(speed=30.0) < 0.5 * base)
-    assert np.all(powers(load=0.75) < base)
-    np.testing.assert_allclose(powers(mileage=200000.0) / base, 0.83, rtol=0.01)  # not exact: the oil warms less
+    assert powers(load=0.75).sum() < base.sum()
+    aged = powers(mileage=200000.0) / base
+    assert np.all((aged > 0.835) & (aged < 1.0))  # the friction's share does not age
+    frictionless = load_config().with_overrides(**{"force.friction_N": 0.0})
+    np.testing.assert_allclose(powers(frictionless, mileage=200000.0) / powers(frictionless), 0.83, rtol=0.01)
 
 
 @pytest.mark.parametrize("tree, match", [

@@ -14,7 +14,7 @@ STILL = np.zeros((4, 2 * 2000 + 1))
 
 
 def _car(**vehicle):
-    tree = {"tyre": {"lift_off": False, "linear_below_m": -1.0}}
+    tree = {"tyre": {"lift_off": False, "linear_below_m": -1.0, "linear_above_m": 1.0}}
     if vehicle:
         tree["vehicle"] = vehicle
     return load_vehicle(tree=tree)
@@ -26,7 +26,7 @@ def _energy(car, y):
     z, ph, th = y[0], y[1], y[2]
     cor = car.corner_array()
     E = 0.5 * car.sprung_mass * y[7] ** 2 + 0.5 * (Ix * y[8] ** 2 + (Iy * math.cos(ph) ** 2 + Iz * math.sin(ph) ** 2) * y[9] ** 2)
-    c1, c2, c3 = car.tyre
+    c1, c2, c3 = car.tyre_coefficients
     for i in range(4):
         D = z + cor[0, i] * math.sin(th) + cor[1, i] * math.sin(ph) * math.cos(th)
         d = D - y[3 + i]
@@ -84,7 +84,7 @@ def test_rk4_converges_with_step_size(law, min_order):
     """Observed order of the car's state after 1 s of the same road at dt = 2, 1, 0.5 ms against 0.125 ms.
 
     RK4 is fourth order for a smooth force law; a piecewise-linear table (kinks in F(v)) costs it orders."""
-    car = load_vehicle()
+    car = load_vehicle(tree={"tyre": {"linear_below_m": -1.0, "linear_above_m": 1.0, "law": "literal"}})  # the trajectory the table law's order was measured on
     spec = road_spectrum("paper", speed=20.0, h=1e-4, n_samples=20001, seed=2,
                          paper=PaperRoad(n_harmonics=40, f_min_Hz=0.5, f_max_Hz=25.0, A0=0.01))
     if law == "linear":
