@@ -16,7 +16,7 @@ ROADS = ("A", "B", "C", "D", "E", "F", "G", "H", "paper")
 CORNER_NAMES = ("fl", "fr", "rl", "rr")
 DESCRIPTION = """\
 Drive the 7-degree-of-freedom car of Demić & Diligenski (2016) with semi-active
-on-off dampers over a road (ISO 8608 class A-H, or the paper's polyharmonic
+dampers (the on-off law, or the paper's control chain) and elastic end stops over a road (ISO 8608 class A-H, or the paper's polyharmonic
 profile) and feed each damper's motion and force into its thermal model (the
 CONFIG.toml damper at every corner, or --corner fl=OTHER.toml). Prints per damper
 the mean power, the work, the final and peak probe temperatures, and the energy
@@ -31,7 +31,9 @@ engine's windowed averaging (--solver windowed) or resolve every car step
 
 Examples:
   fvthermal road --speed 20 --road C --duration 1200          # 20 minutes at 72 km/h on an average road
-  fvthermal road --road paper --speed 5 --mileage 200000      # the paper's case: aged dampers, 5 m/s
+  fvthermal road --road paper --speed 5 --mileage 200000      # the paper's case: aged dampers, 5 m/s (aged force on the car)
+  fvthermal road --road paper --speed 5 --mileage 200000 --no-ageing-in-dynamics   # ... the paper's Table 2 choice
+  fvthermal road --road D --control paper                     # a rough road, the paper's control chain
   fvthermal road --load 0.75 --json --quiet > drive.json      # 75 % load, one JSON object (kelvin, joules)
   fvthermal road my_damper.toml --corner rl=rear.toml --plot  # other dampers at the rear left, with plots"""
 
@@ -74,6 +76,16 @@ def add_arguments(parser) -> None:
     parser.add_argument("--road", default="C", metavar="CLASS|paper",
                         help=f"road: ISO 8608 class A-H or 'paper' (allowed: {', '.join(ROADS)})")
     parser.add_argument("--seed", type=_whole("--seed"), default=0, metavar="N", help="seed of the road's random phases")
+    parser.add_argument("--control", choices=("skyhook", "passive", "paper"), default=None,
+                        help="damping control: the on-off law of eq. (16) ('skyhook', the vehicle file's default), "
+                             "always on ('passive'), or the paper's control chain of eqs. (9)-(15) ('paper')")
+    parser.add_argument("--ageing-in-dynamics", dest="ageing_in_dynamics", action=argparse.BooleanOptionalAction,
+                        default=None,
+                        help="with --mileage: the aged valve force acts on the car (the default: a weaker damper "
+                             "strokes more) or, with --no-ageing-in-dynamics, is applied to the new dampers' motion "
+                             "(the paper's Table 2: heat ratios exactly k); overrides damping.degradation_in_dynamics")
+    parser.add_argument("--coherence", action=argparse.BooleanOptionalAction, default=None,
+                        help="left/right tracks coherent at long wavelengths (road.coherence); default: independent")
     parser.add_argument("--solver", choices=("windowed", "resolved"), default="windowed",
                         help="thermal solver: windowed averaging, or every car step resolved (the reference)")
     parser.add_argument("--corner", type=_corner, action="append", metavar="CORNER=CONFIG.toml",
@@ -84,7 +96,8 @@ def add_arguments(parser) -> None:
                         help="write road.png, power.png and probes.png into the result folder (needs matplotlib)")
     parser.add_argument("--vtk", action="store_true", help="write each damper's ParaView series (paraview/<corner>/)")
     parser.add_argument("--out", metavar="DIR",
-                        help="result folder, created new (default with --plot/--vtk: fvthermal-results/road-<time>)")
+                        help="result folder, created new (default with --plot/--vtk: fvthermal-results/road-<time>); "
+                             "it also holds each corner's displacement, velocity and force on the thermal grid")
     parser.add_argument("--force", action="store_true", help="replace an existing result folder")
 
 
@@ -123,13 +136,25 @@ def run(args) -> int:
         if name in corners:
             raise FvthermalError(f"--corner {name}=...: given twice; allowed: once per corner")
         corners[name] = load_config(path)
-    res = run_drive(cfg, vehicle=args.vehicle, speed=args.speed, load=args.load, mileage=args.mileage,
+    vehicle = args.vehicle
+    if args.control is not None:
+        from ..road.vehicle import _merge
+
+        base_tree = load_vehicle_tree(args.vehicle)
+        vehicle = _merge(base_tree, {"damping": {"control": args.control}})
+    want_folder = bool(args.plot or args.vtk or args.out)
+    res = run_drive(cfg, vehicle=vehicle, speed=args.speed, load=args.load, mileage=args.mileage,
                     duration=args.duration, road=args.road, seed=args.seed, solver=args.solver, corner_configs=corners,
-                    progress=progress(args, "road"))
+                    progress=progress(args, "road"), ageing_in_dynamics=args.ageing_in_dynamics,
+                    coherence=args.coherence, record_motion=want_folder)
     summary = res.summary()
     out = None
-    if args.plot or args.vtk or args.out:
-        out = write_drive_folder(res, args.out or default_out("road"), plot=args.plot, vtk=args.vtk, force=args.force)
+    if want_folder:
+        try:
+            out = write_drive_folder(res, args.out or default_out("road"), plot=args.plot, vtk=args.vtk,
+                                     force=args.force)
+        finally:
+            res.discard_motion()
         summary["out"] = str(out)
     if args.json:
         print(json.dumps(jsonable(summary), indent=2, allow_nan=False))

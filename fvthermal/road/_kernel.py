@@ -27,9 +27,8 @@ together) give
 with ``S_i = k1 d + k3 d^3 + F_i(d') + B_i(d)`` on the deflection ``d = Delta_i - w_i``
 (rebound positive): the spring (eq. 17), the damper ``F_i = g_i a_i V_i(d') + f_i sign(d')`` (valve table
 ``V_i`` times the on-off gain ``g_i`` and the ageing factor ``a_i``; the seal friction ``f_i`` apart, never
-switched nor aged) and the elastic end stops ``B_i`` (``b1 s + b3 s^3`` on the penetration ``s`` past the
-rebound or compression stop's contact deflection, stiffer by ``b_solid`` beyond its solid compression;
-docs/model.md §10). The tyre's dynamic force
+switched nor aged) and the elastic end stops ``B_i`` (``b1 s + F_e (exp(s/lambda) - 1 - s/lambda)`` on the penetration
+``s`` past the rebound or compression stop's contact deflection: smooth, ever stiffer; docs/model.md §10). The tyre's dynamic force
 ``P(e) = c1 e + c2 e^2 - c3 e^3`` on ``e = w_i - z0_i`` (the paper's eq. 18, ``c2`` with the sign that makes
 it stiffen in compression, chosen by :mod:`fvthermal.road.vehicle`), continued linearly with its end
 stiffness below ``e_lo`` and above ``e_hi``, clipped at the static wheel load (lift-off) when asked.
@@ -92,12 +91,11 @@ def _friction(v, fric):
 
 
 @_jit
-def _stop(s, k1, k3, s_solid, k_solid):
-    """An end stop's elastic force [N] at its compression ``s`` > 0: ``k1 s + k3 s^3`` up to its solid
-    compression ``s_solid``, then ``k_solid`` more per metre (the compressed elastomer, nearly solid)."""
-    if s <= s_solid:
-        return k1 * s + k3 * s * s * s
-    return k1 * s_solid + k3 * s_solid * s_solid * s_solid + (k1 + k_solid) * (s - s_solid)
+def _stop(s, k1, Fe, lam):
+    """An end stop's elastic force [N] at its compression ``s`` > 0: ``k1 s + Fe (exp(s/lam) - 1 - s/lam)``,
+    smooth and ever stiffer (its stiffness ``k1 + Fe/lam (exp(s/lam) - 1)`` is continuous, k1 at contact)."""
+    u = s / lam
+    return k1 * s + Fe * (math.exp(u) - 1.0 - u)
 
 
 @_jit
@@ -151,10 +149,10 @@ def _derivs(y, z0, e, body, cor, vb, Fr, Fc, fric, gain_off, acc, F, V, stat):
         S = cor[3, i] * d + cor[4, i] * d * d * d + Fd
         # the elastic end stops (rebound: d above cor[14]; compression: d below cor[17])
         if d > cor[14, i]:
-            S += _stop(d - cor[14, i], cor[15, i], cor[16, i], cor[20, i], cor[21, i])
+            S += _stop(d - cor[14, i], cor[15, i], cor[16, i], cor[20, i])
             stat[2, i] = 1.0
         elif d < cor[17, i]:
-            S -= _stop(cor[17, i] - d, cor[18, i], cor[19, i], cor[22, i], cor[23, i])
+            S -= _stop(cor[17, i] - d, cor[18, i], cor[19, i], cor[22, i])
             stat[3, i] = 1.0
         # tyre: dynamic force on the extension from static, et > 0 unloads the tyre
         P, beyond = _tyre(y[3 + i] - z0[i], cor[6, i], cor[7, i], cor[8, i], cor[9, i], cor[12, i])

@@ -41,6 +41,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -125,6 +126,15 @@ class DriveResult:
     power_t: np.ndarray  # (nb,) bin centres [s]
     info: dict
     motion_files: dict = field(default_factory=dict)  # {corner: CSV path} with record_motion (a temporary folder)
+
+    def discard_motion(self) -> None:
+        """Remove the temporary folder of the recorded motion (after the result folder has copied it)."""
+        import shutil
+
+        dirs = {Path(p).parent for p in self.motion_files.values()}
+        for d in dirs:
+            shutil.rmtree(d, ignore_errors=True)
+        self.motion_files = {}
 
     def corner(self, name):
         for c in self.corners:
@@ -286,9 +296,9 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
         raise ConfigError(f"road.block_s = {block_s!r} s: allowed: a number >= 10")
     n_road = 2 * n_total + 1
     streamed = RoadStream(road, speed=float(speed), h=0.5 * dt, n_samples=n_road, seed=int(seed),
-                          block=int(round(2 * block_s / dt)) if stream else n_road + 1, wheelbase=car.wheelbase,
-                          paper=paper, coherence=coh)
+                          block=int(round(2 * block_s / dt)), wheelbase=car.wheelbase, paper=paper, coherence=coh)
     spec = streamed.spec
+    z_all = None if stream else streamed.synthesize()  # unstreamed: the same road, all of it at once
     if road != "paper":
         f_top = spec.frequencies.max()
         if ISO8608_BAND[1] * float(speed) > 1.0 / (8.0 * 0.5 * dt) * (1 + 1e-12):
@@ -353,7 +363,8 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
             forces = []
             for c in corners:
                 forces.append(damper_force_law(c.model, *_force_temperatures(c.model, c.T), mr))
-            z = streamed.window(2 * step0, 2 * (step0 + n) + 1)
+            z = (streamed.window(2 * step0, 2 * (step0 + n) + 1) if z_all is None else
+                 z_all[:, 2 * step0:2 * (step0 + n) + 1])
             first = (-(2 * step0)) % road_dec
             road_keep.append(z[:, first:-1:road_dec] if first < z.shape[1] - 1 else z[:, :0])
             tv = time.perf_counter()

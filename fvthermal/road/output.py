@@ -2,8 +2,11 @@
 
 The folder (``fvthermal road --out DIR``, ``--plot`` or ``--vtk``) is written atomically (a hidden sibling,
 then one rename) and holds ``summary.json`` (the ``--json`` object), ``power.csv`` (each corner's mean
-power per second [W]), ``probes_<corner>.csv`` (probe temperatures [K] over the drive), with ``--plot``
-``road.png``, ``power.png`` and ``probes.png``, and with ``--vtk`` ``paraview/<corner>/damper.pvd``.
+power per second [W]), ``probes_<corner>.csv`` (probe temperatures [K] over the drive),
+``motion_<corner>.csv`` (the damper's extension [m] at the end of each thermal step, the step's mean velocity
+[m/s] and mean damper force [N], on the thermal grid: drives recorded with ``record_motion``), with ``--plot``
+``road.png`` (the whole drive and its first 10 s), ``power.png`` and ``probes.png``, and with ``--vtk``
+``paraview/<corner>/damper.pvd``.
 """
 
 from __future__ import annotations
@@ -27,13 +30,17 @@ def summary_text(summary: dict) -> str:
     probes = list(d0["probes_K"])
     veh = summary["vehicle"]
     lines = [f"{summary['road']['description']}; {summary['duration_s']:g} s, load {veh['load']:g}, "
-             f"{veh['mileage_km']:g} km (k = {veh['k_percent']:.2f} %), {veh['control']} damping, solver {summary['solver']}"]
-    head = f"{'corner':<7}{'power [W]':>10}{'work [kJ]':>11}{'on':>6}" + "".join(
+             f"{veh['mileage_km']:g} km (k = {veh['k_percent']:.2f} %"
+             + (f", aged force {'on the car' if veh.get('degradation_in_dynamics', True) else 'on the new motion'}"
+                if veh['mileage_km'] else "")
+             + f"), {veh['control']} damping, solver {summary['solver']}"]
+    head = f"{'corner':<7}{'power [W]':>10}{'work [kJ]':>11}{'on':>6}{'stops [s]':>10}" + "".join(
         f"{p + ' [°C]':>13}{'peak':>7}" for p in probes)
     lines += [head, "-" * len(head)]
     for d in summary["dampers"]:
         cells = "".join(f"{d['probes_K'][p] - 273.15:>13.2f}{d['peak_probes_K'][p] - 273.15:>7.2f}" for p in probes)
-        lines.append(f"{d['corner']:<7}{d['mean_power_W']:>10.2f}{d['work_J'] / 1e3:>11.3f}{d['on_fraction']:>6.2f}{cells}")
+        lines.append(f"{d['corner']:<7}{d['mean_power_W']:>10.2f}{d['work_J'] / 1e3:>11.3f}{d['on_fraction']:>6.2f}"
+                     f"{d.get('stops_s', 0.0):>10.3g}{cells}")
     tot = summary["energy"]["total"]
     lines.append("")
     lines.append(f"energy (eq. 1 of Demić & Diligenski), all dampers: work {tot['work_J'] / 1e3:.4g} kJ = "
@@ -71,19 +78,23 @@ def _plots(result, tmp: Path) -> list:
 
     Figure, Canvas = _mpl()
     out = []
-    # the road at the four wheels over the first 10 s
-    fig = Figure(figsize=(7.5, 4.2))
+    # the road at the four wheels over the whole drive (top) and its first 10 s (bottom)
+    fig = Figure(figsize=(7.5, 6.0))
     Canvas(fig)
-    ax = fig.add_subplot(111)
-    sel = result.road_t <= min(10.0, result.road_t[-1])
     from .profile import CORNERS
 
+    top, bottom = fig.add_subplot(211), fig.add_subplot(212)
+    sel = result.road_t <= min(10.0, result.road_t[-1])
     for i, name in enumerate(CORNERS):
-        ax.plot(result.road_t[sel], 1e3 * result.road_sample[i, sel], lw=0.8, label=name)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("road elevation [mm]")
-    ax.set_title(result.road_spec.describe(), fontsize=9)
-    ax.legend(fontsize=8)
+        top.plot(result.road_t, 1e3 * result.road_sample[i], lw=0.5, label=name)
+        bottom.plot(result.road_t[sel], 1e3 * result.road_sample[i, sel], lw=0.8, label=name)
+    step = result.road_t[1] - result.road_t[0] if len(result.road_t) > 1 else 0.0
+    top.set_title(f"{result.road_spec.describe()}\nthe whole drive (every {1e3 * step:.3g} ms)", fontsize=9)
+    bottom.set_title("the first 10 s", fontsize=9)
+    for ax in (top, bottom):
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("road elevation [mm]")
+    top.legend(fontsize=8, ncol=4)
     fig.tight_layout()
     fig.savefig(tmp / "road.png", dpi=120)
     out.append("road.png")
@@ -135,6 +146,8 @@ def write_drive_folder(result, out, *, plot: bool = False, vtk: bool = False, fo
         for c in result.corners:
             hist = result.probe_history(c)
             _csv(tmp / f"probes_{c.name}.csv", ["time_s"] + [f"{p}_K" for p in hist], zip(c.t_hist, *hist.values()))
+        for name, path in (getattr(result, "motion_files", None) or {}).items():
+            shutil.copyfile(path, tmp / f"motion_{name}.csv")
         if plot:
             _plots(result, tmp)
         if vtk:

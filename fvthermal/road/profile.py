@@ -131,8 +131,9 @@ class RoadSpectrum:
     def describe(self) -> str:
         f = self.frequencies
         kind = "paper polyharmonic" if self.road == "paper" else f"ISO 8608 class {self.road}"
+        coh = "; left/right coherent at long wavelengths" if self.right_amplitudes is not None else ""
         return (f"{kind} road at {self.speed:g} m/s: {len(f)} harmonics, {f.min():.3g}-{f.max():.3g} Hz, "
-                f"rms {1e3 * self.rms:.3g} mm per track")
+                f"rms {1e3 * self.rms:.3g} mm per track{coh}")
 
 
 def spectral_amplitudes(z, bins) -> np.ndarray:

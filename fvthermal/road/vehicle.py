@@ -126,6 +126,25 @@ class Vehicle:
             out = np.where(e > hi, poly(hi) + slope(hi) * (e - hi), out)
         return out
 
+    def tyre_energy(self, e):
+        """The tyre's elastic energy [J] at extension ``e`` [m] from static (the integral of :meth:`tyre_force` from 0):
+        with the static load's work it is the tyre's share of the car's mechanical energy about equilibrium."""
+        c1, c2, c3 = self.tyre_coefficients
+        e = np.asarray(e, float)
+        lo, hi = self.tyre_linear_below, self.tyre_linear_above
+
+        def prim(x):
+            return 0.5 * c1 * x**2 + c2 * x**3 / 3.0 - 0.25 * c3 * x**4
+
+        def lin(x, a):
+            P = c1 * a + c2 * a**2 - c3 * a**3
+            k = c1 + 2 * c2 * a - 3 * c3 * a**2
+            return prim(a) + P * (x - a) + 0.5 * k * (x - a) ** 2
+        out = np.where(e < lo, lin(e, lo), prim(e))
+        if math.isfinite(hi):
+            out = np.where(e > hi, lin(e, hi), out)
+        return out
+
     def corner_array(self, scale=1.0, report_scale=None, stops_at=None) -> np.ndarray:
         """The kernel's (24, 4) corner data (see :mod:`fvthermal.road._kernel`): ``scale`` multiplies the valve force
         that acts on the car, ``report_scale`` (default ``scale``) the one reported; ``stops_at`` = (rebound,
@@ -149,10 +168,8 @@ class Vehicle:
             st = self.stops
             cor[14] = np.asarray(stops_at[0], float)
             cor[17] = np.asarray(stops_at[1], float)
-            cor[15], cor[16] = st.rebound_k1, st.rebound_k3
-            cor[18], cor[19] = st.compression_k1, st.compression_k3
-            cor[20], cor[21] = st.solid_fraction * st.rebound_length, st.solid_k
-            cor[22], cor[23] = st.solid_fraction * st.compression_length, st.solid_k
+            cor[15], cor[16], cor[20] = st.rebound_k1, st.rebound_Fe, st.rebound_lambda
+            cor[18], cor[19], cor[22] = st.compression_k1, st.compression_Fe, st.compression_lambda
         return cor
 
     def body_array(self) -> np.ndarray:
@@ -180,11 +197,11 @@ _SECTIONS = {
     "spring": {"front_k1_N_m", "front_k3_N_m3", "rear_k1_N_m", "rear_k3_N_m3"},
     "damping": {"control", "off_fraction", "control_period_s", "degradation_per_km", "degradation_in_dynamics",
                 "paper"},
-    "stops": {"enabled", "rebound_length_m", "rebound_k1_N_m", "rebound_k3_N_m3", "compression_length_m",
-              "compression_k1_N_m", "compression_k3_N_m3", "solid_fraction", "solid_k_N_m"},
+    "stops": {"enabled", "rebound_length_m", "rebound_k1_N_m", "rebound_Fe_N", "rebound_lambda_m",
+              "compression_length_m", "compression_k1_N_m", "compression_Fe_N", "compression_lambda_m"},
     "corner": {"motion_ratio", "stroke_offset_m", "air_speed_factor"},
     "drive": {"step_s", "window_s", "thermal_step_s", "average_window_s", "closure_search_s"},
-    "road": {"paper", "coherence"},
+    "road": {"paper", "coherence", "block_s"},
 }
 
 
@@ -274,46 +291,46 @@ def paper_gains(damping: dict) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Stops:
-    """Elastic end stops of each damper (docs/model.md §10): a rebound stop of ``rebound_length`` [m] inside the
-    damper at full extension, a compression (jounce) bumper of ``compression_length`` at full compression, each
-    with the force ``k1 s + k3 s^3`` [N] on its compression ``s`` (damper frame), up to its solid compression
-    ``solid_fraction`` times its length, beyond which it is stiffer by ``solid_k`` [N/m] (the elastomer nearly
-    solid). Contact ``length`` before the stroke's end; the stroke's end itself (metal on metal) is refused."""
+    """Elastic end stops of each damper (docs/model.md §10): a rebound stop making contact ``rebound_length`` [m]
+    before full extension, a compression (jounce) bumper ``compression_length`` before full compression, each
+    with the force ``k1 s + Fe (exp(s/lambda) - 1 - s/lambda)`` [N] on its compression ``s`` (damper frame):
+    soft at contact (k1), then ever stiffer (an elastomer that nears its solid height; smooth, so that RK4 keeps
+    its order). The stroke's end itself (metal on metal) is refused."""
 
     rebound_length: float
     rebound_k1: float
-    rebound_k3: float
+    rebound_Fe: float
+    rebound_lambda: float
     compression_length: float
     compression_k1: float
-    compression_k3: float
-    solid_fraction: float = 1.0
-    solid_k: float = 0.0
+    compression_Fe: float
+    compression_lambda: float
 
     def in_wheel_frame(self, motion_ratio: float) -> "Stops":
         """The laws on the wheel's travel: the damper strokes MR times it and pushes MR times its force."""
         mr = float(motion_ratio)
         return replace(self, rebound_length=self.rebound_length / mr, compression_length=self.compression_length / mr,
-                       rebound_k1=self.rebound_k1 * mr**2, rebound_k3=self.rebound_k3 * mr**4,
-                       compression_k1=self.compression_k1 * mr**2, compression_k3=self.compression_k3 * mr**4,
-                       solid_k=self.solid_k * mr**2)
+                       rebound_k1=self.rebound_k1 * mr**2, compression_k1=self.compression_k1 * mr**2,
+                       rebound_Fe=self.rebound_Fe * mr, compression_Fe=self.compression_Fe * mr,
+                       rebound_lambda=self.rebound_lambda / mr, compression_lambda=self.compression_lambda / mr)
+
+    def _law(self, which):
+        if which == "rebound":
+            return self.rebound_k1, self.rebound_Fe, self.rebound_lambda
+        return self.compression_k1, self.compression_Fe, self.compression_lambda
 
     def force(self, s, which: str = "compression"):
         """The stop's force [N] at its compression ``s`` >= 0 [m] (same frame as the laws)."""
-        k1, k3, L = ((self.rebound_k1, self.rebound_k3, self.rebound_length) if which == "rebound" else
-                     (self.compression_k1, self.compression_k3, self.compression_length))
-        s = np.asarray(s, float)
-        ss = self.solid_fraction * L
-        return np.where(s <= ss, k1 * s + k3 * s**3, k1 * ss + k3 * ss**3 + (k1 + self.solid_k) * (s - ss))
+        k1, Fe, lam = self._law(which)
+        u = np.asarray(s, float) / lam
+        return k1 * lam * u + Fe * (np.exp(u) - 1.0 - u)
 
     def energy(self, s, which: str = "compression"):
         """The elastic energy [J] stored at compression ``s`` >= 0 (the integral of :meth:`force`)."""
-        k1, k3, L = ((self.rebound_k1, self.rebound_k3, self.rebound_length) if which == "rebound" else
-                     (self.compression_k1, self.compression_k3, self.compression_length))
+        k1, Fe, lam = self._law(which)
         s = np.asarray(s, float)
-        ss = self.solid_fraction * L
-        inner = 0.5 * k1 * np.minimum(s, ss) ** 2 + 0.25 * k3 * np.minimum(s, ss) ** 4
-        over = np.maximum(s - ss, 0.0)
-        return inner + (k1 * ss + k3 * ss**3) * over + 0.5 * (k1 + self.solid_k) * over**2
+        u = s / lam
+        return 0.5 * k1 * s**2 + Fe * lam * (np.exp(u) - 1.0 - u - 0.5 * u * u)
 
 
 def _stops(d) -> "Stops | None":
@@ -324,12 +341,10 @@ def _stops(d) -> "Stops | None":
         raise ConfigError(f"stops.enabled = {on!r}: allowed: true or false")
     if not on or not d:
         return None
-    keys = ("rebound_length_m", "rebound_k1_N_m", "rebound_k3_N_m3", "compression_length_m", "compression_k1_N_m",
-            "compression_k3_N_m3")
-    vals = [_num(d, k, "stops", 0.0, lo_open=k.endswith("length_m")) for k in keys]
-    frac = _num(d, "solid_fraction", "stops", 0.0, 1.0, lo_open=True) if "solid_fraction" in d else 1.0
-    ks = _num(d, "solid_k_N_m", "stops", 0.0) if "solid_k_N_m" in d else 0.0
-    return Stops(*vals, solid_fraction=frac, solid_k=ks)
+    keys = ("rebound_length_m", "rebound_k1_N_m", "rebound_Fe_N", "rebound_lambda_m", "compression_length_m",
+            "compression_k1_N_m", "compression_Fe_N", "compression_lambda_m")
+    vals = [_num(d, k, "stops", 0.0, lo_open=k.endswith("_m") and not k.endswith("N_m")) for k in keys]
+    return Stops(*vals)
 
 
 @dataclass(frozen=True)
@@ -513,10 +528,9 @@ class VehicleSim:
         if lift > 0.02:
             causes.append(f"the tyres left the ground {100 * lift:.0f} % of the window's steps (the road is too rough "
                           "for the car: its wheels fly)")
-        dd = d_out[:j_bad]
-        if dd.size and np.nanmax(np.abs(dd)) > 0.3:
-            causes.append(f"the suspension deflection reached {1e3 * float(np.nanmax(np.abs(dd))):.0f} mm (beyond any "
-                          "stroke: the body tumbles)")
+        dd = np.abs(d_out[np.isfinite(d_out).all(axis=1)])
+        if dd.size and dd.max() > 0.3:
+            causes.append("the suspension deflection passed 300 mm (beyond any stroke: the body tumbles)")
         if v_road * self.dt > 0.02:
             causes.append(f"the road rises at up to {v_road:.3g} m/s ({1e3 * v_road * self.dt:.1f} mm per car step: "
                           "too coarse a step for the road)")
