@@ -11,7 +11,7 @@ duration) and the short drive's real-time factor (issue 14/22: >= 100 for the 20
 what the streaming saves.
 
 Hook for benchmarks/run.py: ``bench_road_memory(mode, report)`` fills ``report["road_memory"]``; it reads
-``mode["road_memory_s"]`` = (short, long) durations [s] if present (default (1200, 28800); ``--quick``: (120, 960)).
+``mode["road_memory_s"]`` = (short, long) durations [s] if present (default (1200, 28800); ``--quick``: (320, 960), both streamed in blocks).
 """
 
 from __future__ import annotations
@@ -80,13 +80,13 @@ def bench_road_memory(mode: dict, report: dict, unstreamed: bool = False) -> Non
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="120 s against 960 s (a quick check, not for quoting)")
+    ap.add_argument("--quick", action="store_true", help="320 s against 960 s (a quick check, not for quoting)")
     ap.add_argument("--short", type=float, default=None, help="the short drive [s] (default 1200)")
     ap.add_argument("--long", type=float, default=None, help="the long drive [s] (default 28800: 8 hours)")
     ap.add_argument("--unstreamed", action="store_true", help="also the unstreamed drives (whole road in memory)")
     ap.add_argument("--json", action="store_true", help="print the section as JSON")
     args = ap.parse_args(argv)
-    short, long_ = (120.0, 960.0) if args.quick else (1200.0, 28800.0)
+    short, long_ = (320.0, 960.0) if args.quick else (1200.0, 28800.0)
     mode = {"road_memory_s": (args.short or short, args.long or long_)}
     t0 = time.perf_counter()
     report = {}

@@ -291,7 +291,7 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
         raise ConfigError(f"[road.paper] unknown key(s) {sorted(set(paper_d) - allowed)}; allowed: {sorted(allowed)}")
     paper = PaperRoad(**paper_d)
     coh = _coherence(road_d.get("coherence", {}) or {}, car, coherence)
-    block_s = road_d.get("block_s", 600.0)
+    block_s = road_d.get("block_s", 300.0)
     if isinstance(block_s, bool) or not isinstance(block_s, (int, float)) or not (math.isfinite(block_s) and block_s >= 10):
         raise ConfigError(f"road.block_s = {block_s!r} s: allowed: a number >= 10")
     n_road = 2 * n_total + 1
@@ -366,7 +366,7 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
             z = (streamed.window(2 * step0, 2 * (step0 + n) + 1) if z_all is None else
                  z_all[:, 2 * step0:2 * (step0 + n) + 1])
             first = (-(2 * step0)) % road_dec
-            road_keep.append(z[:, first:-1:road_dec] if first < z.shape[1] - 1 else z[:, :0])
+            road_keep.append(z[:, first:-1:road_dec].copy())  # a copy: a view would keep the whole window alive
             tv = time.perf_counter()
             wm = sim.advance(z, forces)
             t_vehicle += time.perf_counter() - tv
@@ -426,7 +426,7 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
     finally:
         for c in corners:
             c.system.M0 = c.M0_build  # the compiled model as built
-    road_keep.append(z[:, -1:] if (2 * n_total) % road_dec == 0 else z[:, :0])
+    road_keep.append(z[:, -1:].copy() if (2 * n_total) % road_dec == 0 else z[:, :0])
     lift = [f"{c.name} {c.lift_off_steps * dt:.3g} s ({100 * c.lift_off_steps / n_total:.2g} %)" for c in corners
             if c.lift_off_steps]
     if lift:

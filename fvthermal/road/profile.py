@@ -267,8 +267,8 @@ class RoadStream:
     seeds from ``seed``), overlapped by half and cross-faded with ``sin`` / ``cos`` windows (``w_1^2 + w_2^2 = 1``:
     the variance stays that of the class, the PSD is the class's convolved with the window's spectrum, of width
     ``1 / (block h)``); the rear wheels read the same cross-faded road ``L/v`` later, exactly (each block's
-    rear track is its front delayed by the phase shift, with the window delayed too). At most three blocks are
-    held at a time, whatever the drive's duration. :meth:`window` is the same whether it is asked in one piece or
+    rear track is its front delayed by the phase shift, with the window delayed too). Only the blocks the window
+    asked for overlaps are held (two for windows shorter than half a block), whatever the drive's duration. :meth:`window` is the same whether it is asked in one piece or
     in many (to round-off: the same arithmetic per sample).
     """
 
@@ -330,10 +330,13 @@ class RoadStream:
             a, e = max(j0, s), min(j1, s + width)
             if a < e:
                 out[:, a - j0:e - j0] += self._block(b)[:, a - s:e - s]
-        for b in [k for k in self._cache if k < max(b_lo, -1)]:
-            del self._cache[b]  # a block the drive has passed
+        for b in [k for k in self._cache if k * self.hop + width <= j0]:
+            del self._cache[b]  # a block the drive has passed (windows are asked in order)
         return out
 
     def synthesize(self) -> np.ndarray:
         """The whole drive at once (4, n): the unstreamed road, for tests and short drives."""
-        return self.window(0, self.n)
+        z = self.window(0, self.n)
+        if not self.single:
+            self._cache.clear()
+        return z

@@ -68,3 +68,45 @@ def test_plot_and_vtk(capsys, tmp_path):
     assert main(["road", "--duration", "2", "--plot", "--vtk", "--out", str(out), "--quiet"]) == 0
     for f in ("road.png", "power.png", "probes.png", "paraview/fl/damper.pvd", "paraview/rr/damper.pvd"):
         assert (out / f).stat().st_size > 0, f
+
+
+def test_folder_holds_each_corners_motion_on_the_thermal_grid(capsys, tmp_path):
+    """motion_<corner>.csv: the damper's extension, velocity and force every 5 ms; its F v dt is the work the
+    summary reports (to the thermal grid's quadrature of the car's step-mean force)."""
+    import tempfile
+    from pathlib import Path
+
+    import numpy as np
+
+    spools = set(Path(tempfile.gettempdir()).glob("fvthermal-road-motion-*"))
+    out = tmp_path / "drive"
+    assert main(["road", "--duration", "3", "--road", "C", "--out", str(out), "--quiet", "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    for d in s["dampers"]:
+        m = np.loadtxt(out / f"motion_{d['corner']}.csv", delimiter=",", skiprows=1)
+        assert m.shape == (600, 4)
+        np.testing.assert_allclose(np.diff(m[:, 0]), 0.005, rtol=1e-9)
+        np.testing.assert_allclose(m[1:, 2], np.diff(m[:, 1]) / 0.005, rtol=1e-6, atol=1e-9)
+        assert np.sum(m[:, 2] * m[:, 3]) * 0.005 == pytest.approx(d["work_J"], rel=0.05)
+    assert s["thermal_step_s"] == pytest.approx(0.005)
+    assert set(Path(tempfile.gettempdir()).glob("fvthermal-road-motion-*")) <= spools  # the spool is removed
+
+
+def test_ageing_choice_control_and_rounding_on_the_command_line(capsys):
+    args = ["road", "--duration", "2.0031", "--road", "paper", "--speed", "5", "--mileage", "200000", "--json",
+            "--quiet", "--control", "paper", "--no-ageing-in-dynamics"]
+    assert main(args) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["vehicle"]["degradation_in_dynamics"] is False and s["vehicle"]["control"] == "paper"
+    assert s["duration_s"] == pytest.approx(2.005) and s["duration_requested_s"] == pytest.approx(2.0031)
+    assert any("rounded to 2.005 s" in n for n in s["notes"])
+    assert all("stops_s" in d for d in s["dampers"])
+    assert main(args[:-1] + ["--ageing-in-dynamics"]) == 0
+    assert json.loads(capsys.readouterr().out)["vehicle"]["degradation_in_dynamics"] is True
+
+
+def test_iso_band_cap_is_stated(capsys):
+    assert main(["road", "--duration", "1", "--road", "A", "--speed", "100", "--json", "--quiet"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert any("capped at 250 Hz" in n for n in s["notes"])
+    assert s["road"]["band_Hz"][1] <= 250.0
