@@ -1,8 +1,10 @@
 """Road-driven heat load (issue 14; docs/model.md §10): road profiles, the 7-DOF car, drives of damper models.
 
-* :mod:`fvthermal.road.profile` — ISO 8608 road classes and the paper's polyharmonic micro-profile;
-* :mod:`fvthermal.road.vehicle` — the car with cubic springs, polynomial tyres, on-off damping, degradation,
-  load factor (knows nothing of dampers' insides);
+* :mod:`fvthermal.road.profile` — ISO 8608 road classes and the paper's polyharmonic micro-profile, streamed in
+  blocks (:class:`~fvthermal.road.profile.RoadStream`), with an optional left/right coherence;
+* :mod:`fvthermal.road.vehicle` — the car with cubic springs, tyres that stiffen in compression, elastic end
+  stops, the on-off law or the paper's control chain, seal friction apart, degradation, load factor (knows
+  nothing of dampers' insides);
 * :mod:`fvthermal.road.drive` — the coupling to one damper thermal model per corner and the energy ledger.
 
 Importing this package imports neither numba nor the damper composition; :func:`run_drive` does.

@@ -1,9 +1,11 @@
 """The paper's 7-degree-of-freedom car with semi-active on-off dampers (docs/model.md §10).
 
 Demić & Diligenski (2016): sprung-mass heave, roll and pitch, four wheel hops;
-cubic springs (eq. 17), tyres with a polynomial stiffness (eq. 18), the
-on-off law of eq. (16) and the damping degradation with mileage
-``k = 100 - 8.5e-5 S`` [%] (eqs. 24–25). The equations of motion are derived
+cubic springs (eq. 17), tyres with a polynomial stiffness (eq. 18, read so that
+it stiffens in compression), elastic end stops at each damper's stroke ends, the
+on-off law of eq. (16) or the control chain of eqs. (9)–(15), and the valve
+force's degradation with mileage ``k = 100 - 8.5e-5 S`` [%] (eqs. 24–25; the
+seal friction is apart, never switched nor aged; docs/model.md §10). The equations of motion are derived
 anew in :mod:`fvthermal.road._kernel` (the paper's eqs. 3–6 have typos).
 
 The car knows nothing about a damper's insides. Each corner hands out its

@@ -162,3 +162,19 @@ def test_one_corner_can_carry_another_damper():
     a, b = same.summary(), mixed.summary()
     assert b["dampers"][2]["work_J"] != a["dampers"][2]["work_J"]
     assert abs(b["energy"]["total"]["residual"]) < 1e-9
+
+
+def test_failures_name_their_cause():
+    """The paper road at 0.5 m/s (its amplitudes grow as 1/v) throws the car: the refusal says the tyres flew and
+    that a higher speed helps; a car step too coarse for the stops diverges, and the message says so."""
+    from fvthermal.errors import FvthermalError
+    from fvthermal.road.vehicle import CornerForce, VehicleSim, load_vehicle
+
+    with pytest.raises(FvthermalError, match=r"off the ground \d+ % of the time .*a higher speed: the paper road's "
+                                             r"amplitudes grow as 1/v"):
+        run_drive(None, speed=0.5, duration=3.0, road="paper", seed=1, window=3.0)
+    sim = VehicleSim(load_vehicle(), dt=1e-2, control="passive", stops_at=(np.full(4, 0.01), np.full(4, -0.01)))
+    sim.y[7] = -2.0
+    with pytest.raises(ConfigError, match=r"diverged at t = .* cause: the car step is too coarse for the stiffest "
+                                          r"element \(stops, tyre\)"):
+        sim.advance(np.zeros((4, 2 * 500 + 1)), [CornerForce.linear(0.0)] * 4)
