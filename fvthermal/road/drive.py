@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import math
 import time
+from array import array
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -107,7 +108,7 @@ class _Corner:
     stats: dict = field(default_factory=dict)
     t_hist: list = field(default_factory=list)
     T_hist: list = field(default_factory=list)
-    power_bins: list = field(default_factory=list)
+    power_bins: array = field(default_factory=lambda: array("d"))  # 1-s mean powers [W] (8 bytes each)
     on_steps: float = 0.0
     lift_off_steps: float = 0.0
     beyond_steps: float = 0.0
@@ -351,7 +352,7 @@ def run_drive(cfg=None, *, vehicle=None, speed: float = 20.0, load: float = 1.0,
     spool = _MotionSpool(corners, m * dt, mr) if record_motion else None
     t_vehicle = t_thermal = 0.0
     bin_s = 1.0
-    power_bins_t = []
+    power_bins_t = array("d")
     # the road kept for road.png over the whole drive: every 10 ms, or coarser so that at most ~20 000 points are kept
     road_dec = max(1, int(round(max(0.01, n_total * dt / 20000.0) / (0.5 * dt))))
     road_keep = []
