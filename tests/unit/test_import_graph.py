@@ -134,8 +134,6 @@ def test_no_circle_outside_the_solver_modules():
     assert found == []
 
 
-@pytest.mark.xfail(strict=False, reason="esdirk <-> solvers and periodic <-> ripple: the solver-module circles of "
-                                        "issue 19, removed by the stepper refactor (perf)")
 def test_no_circle_at_all():
     assert circles(import_graph(ROOT)) == []
 

@@ -146,5 +146,5 @@ def test_one_vocabulary_of_groups_and_the_constants_for_the_schema():
     assert {get_method(n).group for n in method_names()} <= set(groups)
     consts = method_constants()
     assert {"internal_C", "internal_m", "external_C", "external_m", "fan_air_speed_m_s", "gas_gap"} <= set(consts)
-    with pytest.raises(ConfigError, match=r"heat_transfer.scale.extrnal: unknown group; allowed: internal, disc"):
+    with pytest.raises(ConfigError, match=r"heat_transfer\.scale\.extrnal.*did you mean 'external'.*allowed here: disc, external, free, gas_gap, internal"):
         build_model(load_config().with_overrides(**{"heat_transfer.scale": {"extrnal": 2.0}}))
