@@ -46,6 +46,10 @@ in, and only then the old one deleted, so a failed run never loses an earlier
 result. ``force`` replaces only an earlier result folder (or an empty one),
 never an arbitrary directory.
 
+This module writes; the folder checks live in :mod:`fvthermal._results_folder`, the reading back in
+:mod:`fvthermal._results_read`, the JSON and TOML text in :mod:`fvthermal._results_text`; every name is
+imported from here.
+
 >>> text = toml_dumps({"title": "a", "geometry": {"rod": {"d_m": 0.022}}, "probe": [{"name": "T_top"}]})
 >>> print(text)
 title = "a"
@@ -65,16 +69,25 @@ import dataclasses
 import json
 import math
 import os
-import re
 import shutil
-import tomllib
 import uuid
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .solution import EnergyLedger, Solution, SolverStats
+from ._results_folder import (
+    _FAILED,
+    _MARKER,
+    OutputNotWritableError,
+    ResultExistsError,
+    _is_result_dir,  # noqa: F401 (re-exported: this module's name before the split)
+    _remove_stale_temporaries,
+    check_output_dir,
+    check_writable,
+)
+from ._results_read import CorruptResultError, IncompleteResultError, LoadedResult, _load_files, load_result
+from ._results_text import JSON_INDENT_MAX_ITEMS, _json_text, jsonable, toml_dumps  # noqa: F401 (re-exported)
+from .solution import Solution, SolverStats
 
 __all__ = [
     "FORMAT",
@@ -102,8 +115,6 @@ __all__ = [
 FORMAT = 1
 #: Without ``full_history``, the full history is written when it holds at most this many temperatures.
 HISTORY_AUTO_VALUES = 2_000_000
-_MARKER = "COMPLETE"
-_FAILED = "FAILED"
 #: The largest relative energy residual of a run that is not failed (issue 20; the solvers close it to ~1e-12).
 LEDGER_TOLERANCE = 1e-6
 
@@ -118,183 +129,6 @@ def ledger_failure(solution, tolerance: float = LEDGER_TOLERANCE) -> str | None:
         return None
     return (f"the energy ledger does not close: relative residual {r:.3g}; allowed: |residual| <= {tolerance:g} "
             "(the numbers of this run are not trustworthy: refine the model or the step, or report it)")
-
-
-class ResultExistsError(FileExistsError):
-    """The output folder exists (and ``force`` was not given, or it is not a result folder)."""
-
-
-class IncompleteResultError(ValueError):
-    """A folder without the ``COMPLETE`` marker: a run that did not finish, or not a result."""
-
-
-# ---------------------------------------------------------------------------------------- JSON
-def jsonable(obj):
-    """``obj`` as plain JSON types: numpy scalars and arrays converted, non-finite floats -> ``None``.
-
-    >>> jsonable({"t": np.array([0.0, np.inf]), "n": np.int64(3), (1, 2): True})
-    {'t': [0.0, None], 'n': 3, '(1, 2)': True}
-    """
-    if isinstance(obj, dict):
-        out = {}
-        for k, v in obj.items():  # plain values as they are (a 10^5-volume ledger: one call, not 10^5)
-            t = type(v)
-            out[k if type(k) is str else str(k)] = v if (t is str or t is int or t is bool or v is None or
-                                                         (t is float and math.isfinite(v))) else jsonable(v)
-        return out
-    if isinstance(obj, (list, tuple)):
-        kinds = {type(v) for v in obj}
-        if kinds <= _PLAIN and (float not in kinds or all(math.isfinite(v) for v in obj if type(v) is float)):
-            return list(obj)  # a long list of plain numbers or names (a refined part's profile): as it is
-        return [jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        if obj.dtype.kind == "f" and obj.size and bool(np.isfinite(obj).all()):
-            return obj.tolist()
-        return jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return jsonable(obj.item())
-    if isinstance(obj, bool) or obj is None or isinstance(obj, (int, str)):
-        return obj
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, Path):
-        return str(obj)
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return jsonable(dataclasses.asdict(obj))
-    raise TypeError(f"cannot write {type(obj).__name__} {obj!r} to JSON")
-
-
-_PLAIN = {float, int, str, bool, type(None)}
-#: documents with more entries than this are written without indentation (json's C encoder: ~10x faster; an
-#: indented dump of a 10^5-volume ledger or profile takes seconds in the pure-Python encoder)
-JSON_INDENT_MAX_ITEMS = 20_000
-
-
-def _count_items(obj, limit: int) -> int:
-    """The number of entries of a JSON document, counted up to ``limit`` (the top levels' lengths)."""
-    n = 0
-    stack = [obj]
-    while stack and n <= limit:
-        o = stack.pop()
-        if isinstance(o, dict):
-            n += len(o)
-            stack.extend(v for v in o.values() if isinstance(v, (dict, list, tuple)))
-        elif isinstance(o, (list, tuple)):
-            n += len(o)
-            if o and isinstance(o[0], (dict, list, tuple)):
-                stack.extend(v for v in o if isinstance(v, (dict, list, tuple)))
-    return n
-
-
-def _json_text(obj) -> str:
-    data = jsonable(obj)
-    if _count_items(data, JSON_INDENT_MAX_ITEMS) > JSON_INDENT_MAX_ITEMS:
-        return json.dumps(data, allow_nan=False, ensure_ascii=False, separators=(",", ":")) + "\n"
-    return json.dumps(data, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
-
-
-# ---------------------------------------------------------------------------------------- TOML
-_BARE = re.compile(r"[A-Za-z0-9_-]+")
-_ESC = {"\\": "\\\\", '"': '\\"', "\b": "\\b", "\t": "\\t", "\n": "\\n", "\f": "\\f", "\r": "\\r"}
-
-
-def _toml_str(s: str) -> str:
-    out = []
-    for ch in s:
-        if ch in _ESC:
-            out.append(_ESC[ch])
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\u{ord(ch):04x}")
-        else:
-            out.append(ch)
-    return '"' + "".join(out) + '"'
-
-
-def _toml_key(k) -> str:
-    if not isinstance(k, str):
-        raise TypeError(f"TOML keys must be strings, not {type(k).__name__} {k!r}")
-    return k if _BARE.fullmatch(k) else _toml_str(k)
-
-
-def _plain(v):
-    if isinstance(v, np.ndarray):
-        return v.tolist()
-    if isinstance(v, np.generic):
-        return v.item()
-    if isinstance(v, tuple):
-        return list(v)
-    return v
-
-
-def _toml_value(v, where: str) -> str:
-    v = _plain(v)
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if math.isnan(v):
-            return "nan"
-        if math.isinf(v):
-            return "inf" if v > 0 else "-inf"
-        return repr(v)
-    if isinstance(v, str):
-        return _toml_str(v)
-    if isinstance(v, list):
-        return "[" + ", ".join(_toml_value(x, f"{where}[{i}]") for i, x in enumerate(v)) + "]"
-    if isinstance(v, dict):
-        items = [f"{_toml_key(k)} = {_toml_value(x, f'{where}.{k}')}" for k, x in v.items() if x is not None]
-        return "{" + ", ".join(items) + "}"
-    if v is None:
-        raise ValueError(f"{where}: None cannot be written to TOML (it has no null) inside an array")
-    raise TypeError(f"{where}: cannot write {type(v).__name__} {v!r} to TOML")
-
-
-def _is_table_array(v) -> bool:
-    v = _plain(v)
-    return isinstance(v, list) and len(v) > 0 and all(isinstance(x, dict) for x in v)
-
-
-def _emit(table: dict, path: list, lines: list) -> None:
-    subs = []
-    for k, v in table.items():
-        v = _plain(v)
-        if v is None:
-            continue  # TOML has no null: a missing key stands for "not given"
-        if isinstance(v, dict) or _is_table_array(v):
-            subs.append((k, v))
-        else:
-            lines.append(f"{_toml_key(k)} = {_toml_value(v, '.'.join([*path, str(k)]))}")
-    for k, v in subs:
-        sub = [*path, k]
-        header = ".".join(_toml_key(p) for p in sub)
-        if isinstance(v, dict):
-            plain = any(_plain(x) is not None and not (isinstance(_plain(x), dict) or _is_table_array(x)) for x in v.values())
-            if plain or not v:  # a table of tables only needs no header of its own
-                lines.extend(["", f"[{header}]"])
-            _emit(v, sub, lines)
-        else:
-            for item in v:
-                lines.extend(["", f"[[{header}]]"])
-                _emit(item, sub, lines)
-
-
-def toml_dumps(data: dict) -> str:
-    """A nested dict as TOML text that :func:`tomllib.loads` reads back equal.
-
-    Values: str, int, float (``inf``/``nan`` included), bool, lists of those,
-    nested dicts (tables) and lists of dicts (arrays of tables); numpy scalars
-    and arrays are converted. TOML has no null: keys whose value is ``None``
-    are left out (a ``None`` inside an array is refused). Within each table the
-    plain keys come before its sub-tables (dict order otherwise kept).
-    """
-    if not isinstance(data, dict):
-        raise TypeError(f"a TOML document is a table (dict), not {type(data).__name__}")
-    lines: list = []
-    _emit(data, [], lines)
-    while lines and lines[0] == "":
-        lines.pop(0)
-    return "\n".join(lines) + "\n"
 
 
 # ---------------------------------------------------------------------------------------- checks
@@ -331,82 +165,6 @@ def _check_solution(solution: Solution, probes: dict | None) -> None:
         if not np.all(np.isfinite(v)):
             raise ValueError(f"probe {name!r} has non-finite temperatures; refusing to write the result")
 
-
-def _is_result_dir(p: Path) -> bool:
-    return (p / _MARKER).is_file()
-
-
-def check_output_dir(out_dir, force: bool = False) -> Path:
-    """Refuse ``out_dir`` early (before a long run) if :func:`write_result` would refuse it.
-
-    Raises :class:`ResultExistsError` if it exists and ``force`` is false, or
-    if it exists and is neither an earlier result folder nor empty.
-    Returns the path.
-    """
-    out = Path(out_dir)
-    if str(out_dir) == "" or out.name in ("", ".", ".."):
-        raise ResultExistsError(f"result folder {str(out_dir)!r}: allowed: a folder name (e.g. --out results/run1), "
-                                "not empty, '.' or '..'")
-    check_writable(out)
-    if out.exists() or out.is_symlink():
-        if not force:
-            raise ResultExistsError(f"result folder {str(out)!r} already exists; choose another folder or use --force to replace it")
-        if out.is_symlink() or not out.is_dir():
-            raise ResultExistsError(f"{str(out)!r} exists and is not a folder; --force replaces only an earlier result folder")
-        if not _is_result_dir(out) and any(out.iterdir()):
-            raise ResultExistsError(f"{str(out)!r} exists and is not an fvthermal result folder (no {_MARKER} marker); "
-                                    f"--force replaces only an earlier result: remove it yourself or choose another folder")
-    return out
-
-
-class OutputNotWritableError(PermissionError):
-    """The result folder cannot be created where asked (a read-only or missing-permission parent)."""
-
-
-def check_writable(out, what: str = "result folder") -> None:
-    """Refuse (before a long run) an ``out`` whose first existing ancestor is not a folder we can create in."""
-    out = Path(out)
-    a = out.parent
-    while not (a.exists() or a.is_symlink()) and a != a.parent:
-        a = a.parent
-    if not a.is_dir():
-        raise OutputNotWritableError(f"{what} {str(out)!r}: {str(a)!r} is not a folder; allowed: a path under a folder")
-    probe = a / f".fvthermal-write-test-{os.getpid()}-{uuid.uuid4().hex[:8]}"
-    try:
-        os.mkdir(probe)
-        os.rmdir(probe)
-    except OSError as exc:
-        raise OutputNotWritableError(f"{what} {str(out)!r}: cannot create it in {str(a)!r} "
-                                     f"({exc.strerror or exc}); allowed: a folder you can write to") from None
-
-
-_TMP_RE = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)-[0-9a-f]{12}\.tmp$")
-
-
-def _remove_stale_temporaries(out: Path) -> list:
-    """Delete the hidden temporary folders a killed run left next to ``out`` (their process is gone)."""
-    removed = []
-    try:
-        entries = list(out.parent.iterdir())
-    except OSError:
-        return removed
-    for e in entries:
-        m = _TMP_RE.match(e.name)
-        if not m or m["name"] != out.name or not e.is_dir() or e.is_symlink():
-            continue
-        pid = int(m["pid"])
-        if pid == os.getpid():
-            continue
-        try:
-            os.kill(pid, 0)
-            continue  # still running (a concurrent writer)
-        except ProcessLookupError:
-            pass
-        except OSError:
-            continue  # alive, another user's
-        shutil.rmtree(e, ignore_errors=True)
-        removed.append(e)
-    return removed
 
 
 # ---------------------------------------------------------------------------------------- writer steps
@@ -648,173 +406,6 @@ def _install(tmp: Path, out: Path, force: bool) -> None:
         _rename(old, out)
         raise
     shutil.rmtree(old, ignore_errors=True)
-
-
-# ---------------------------------------------------------------------------------------- reading
-@dataclass
-class LoadedResult:
-    """A result folder read back.
-
-    Attributes
-    ----------
-    path : Path
-    solution : Solution
-        Rebuilt from ``solution.npz``: the same numbers, bit for bit.
-    summary : dict
-        ``summary.json`` (non-finite numbers read back as ``None``).
-    config : dict
-        ``config.toml``.
-    probes : dict of str -> ndarray
-        Probe histories [K] from ``probes.csv`` ({} if none).
-    profiles : dict
-        ``profiles.json`` ({} if none).
-    """
-
-    path: Path
-    solution: Solution
-    summary: dict
-    config: dict
-    probes: dict = field(default_factory=dict)
-    profiles: dict = field(default_factory=dict)
-
-    @property
-    def probes_C(self) -> dict:
-        """Probe histories [°C]."""
-        return {k: v - 273.15 for k, v in self.probes.items()}
-
-    @property
-    def failed(self) -> str | None:
-        """Why the run failed (``"failed"`` of ``summary.json``), or None for a sound result."""
-        return self.summary.get("failed") if isinstance(self.summary, dict) else None
-
-
-def _names(arr) -> list:
-    return [str(x) for x in arr.tolist()]
-
-
-class CorruptResultError(IncompleteResultError):
-    """A file of a result folder cannot be read back (truncated, empty, bit-flipped, not what it should be)."""
-
-
-def _corrupt(path: Path, what: str) -> CorruptResultError:
-    return CorruptResultError(f"result file {str(path)!r} is corrupt ({what}); allowed: the file as 'fvthermal run' "
-                              "wrote it: run the case again")
-
-
-def _read_bytes(path: Path) -> bytes:
-    try:
-        return path.read_bytes()
-    except OSError as exc:
-        raise _corrupt(path, f"cannot be read: {exc.strerror or exc}") from None
-
-
-def _read_text(path: Path) -> str:
-    data = _read_bytes(path)
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise _corrupt(path, f"byte {data[exc.start]:#04x} at offset {exc.start} is not UTF-8") from None
-
-
-def _read_json(path: Path):
-    try:
-        return json.loads(_read_text(path))
-    except json.JSONDecodeError as exc:
-        raise _corrupt(path, f"not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
-
-
-def _read_solution(path: Path) -> Solution:
-    import io
-    import zipfile
-
-    data = _read_bytes(path)
-    if not data:
-        raise _corrupt(path, "empty")
-    if not zipfile.is_zipfile(io.BytesIO(data)):
-        raise _corrupt(path, f"{len(data)} bytes that are not a numpy .npz archive (truncated or overwritten)")
-    try:
-        with np.load(io.BytesIO(data), allow_pickle=False) as z:
-            led = json.loads(str(z["ledger"][()]))
-            st = json.loads(str(z["stats"][()]))
-            meta = json.loads(str(z["meta"][()]))
-            sol = Solution(
-                t=z["t"], T=z["T"], names=_names(z["names"]), M=z["M"], path_names=_names(z["path_names"]),
-                Q=z["Q"] if "Q" in z.files else None, source_names=_names(z["source_names"]),
-                source_Q=z["source_Q"] if "source_Q" in z.files else None,
-                ledger=EnergyLedger(**led), stats=SolverStats(**st), boundary_names=_names(z["boundary_names"]), meta=meta,
-            )
-    except (zipfile.BadZipFile, EOFError, KeyError, ValueError, TypeError, OSError, AttributeError) as exc:
-        msg = str(exc).split("\n")[0]
-        if "pickle" in msg:
-            msg = "an array stored as a Python object"
-        raise _corrupt(path, f"{type(exc).__name__}: {msg}") from None
-    except Exception as exc:  # zlib.error and the like: a damaged archive, never a traceback
-        raise _corrupt(path, f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}") from None
-    T = np.asarray(sol.T)
-    if T.ndim != 2 or T.shape != (len(sol.t), len(sol.names)):
-        raise _corrupt(path, f"temperatures of shape {T.shape} for {len(sol.t)} times and {len(sol.names)} volumes")
-    return sol
-
-
-def _read_probes(path: Path) -> dict:
-    rows = list(csv.reader(_read_text(path).splitlines()))
-    if not rows or len(rows[0]) < 1 or rows[0][0] != "time_s":
-        raise _corrupt(path, "no header time_s,<probe>_K,...")
-    header, data = rows[0], rows[1:]
-    n = (len(header) - 1) // 2
-    try:
-        cols = np.array([[float(v) for v in r] for r in data], dtype=float).reshape(len(data), len(header))
-    except ValueError as exc:
-        raise _corrupt(path, str(exc).splitlines()[0]) from None
-    return {header[1 + j][:-2]: cols[:, 1 + j].copy() for j in range(n)}
-
-
-def _load_files(p: Path) -> LoadedResult:
-    """The folder's files read (each failure one :class:`CorruptResultError` naming the file), without the marker."""
-    solution = _read_solution(p / "solution.npz")
-    summary = _read_json(p / "summary.json")
-    if not isinstance(summary, dict):
-        raise _corrupt(p / "summary.json", f"a JSON {type(summary).__name__}, not an object")
-    try:
-        config = tomllib.loads(_read_text(p / "config.toml"))
-    except tomllib.TOMLDecodeError as exc:
-        raise _corrupt(p / "config.toml", f"not valid TOML: {exc}") from None
-    probes = _read_probes(p / "probes.csv") if (p / "probes.csv").is_file() else {}
-    profiles = _read_json(p / "profiles.json") if (p / "profiles.json").is_file() else {}
-    if not isinstance(profiles, dict):
-        raise _corrupt(p / "profiles.json", f"a JSON {type(profiles).__name__}, not an object")
-    return LoadedResult(p, solution, summary, config, probes, profiles)
-
-
-def load_result(path) -> LoadedResult:
-    """Read a result folder written by :func:`write_result`.
-
-    Raises
-    ------
-    FileNotFoundError
-        ``path`` does not exist.
-    IncompleteResultError
-        ``path`` has no ``COMPLETE`` marker (a run that did not finish, or not a
-        result folder) or misses a file the marker lists; :class:`CorruptResultError` (a subclass) when a
-        file cannot be read back (truncated, empty, damaged), naming the file.
-    """
-    p = Path(path)
-    if not p.exists():
-        raise FileNotFoundError(f"result folder {str(p)!r} does not exist")
-    if not p.is_dir():
-        raise NotADirectoryError(f"{str(p)!r} is not a result folder (it is a file)")
-    if not _is_result_dir(p):
-        raise IncompleteResultError(f"{str(p)!r} is not a complete fvthermal result: it has no {_MARKER} marker "
-                                    f"(the run that wrote it did not finish, or it is not a result folder); run it again")
-    try:
-        marker = _read_json(p / _MARKER)
-        listed = list(marker["files"])
-    except (KeyError, TypeError) as exc:
-        raise IncompleteResultError(f"{str(p)!r}: unreadable {_MARKER} marker ({exc})") from None
-    missing = [f for f in listed if not (p / f).is_file()]
-    if missing:
-        raise IncompleteResultError(f"{str(p)!r}: file(s) {', '.join(missing)} listed in {_MARKER} are missing")
-    return _load_files(p)
 
 
 # ---------------------------------------------------------------------------------------- damper convenience
