@@ -15,7 +15,8 @@
 * :func:`solve_ivp_reference` — :func:`scipy.integrate.solve_ivp` (BDF/Radau)
   with the sparse Jacobian pattern, an independent cross-check.
 
-The periodic (cycle-averaged) solver lives in :mod:`fvthermal.periodic`.
+The periodic (cycle-averaged) solver lives in :mod:`fvthermal.periodic`; :func:`solve_steady` in
+:mod:`fvthermal.steady` and :func:`solve_ivp_reference` in :mod:`fvthermal.ivp_reference` (both imported from here).
 
 Energy bookkeeping: every method advances the cumulative boundary heats and
 source inputs with the same linear formula it applies to the stored energies,
@@ -29,7 +30,6 @@ from dataclasses import dataclass
 from typing import Callable, Literal
 
 import numpy as np
-import scipy.sparse as sps
 
 from .errors import SolverError
 from .solution import Solution, SolverStats
@@ -37,6 +37,8 @@ from .stepping import _Progress, _Recorder, _as_system, _check_finite, _default_
 from .explicit import explicit_stable_step, solve_explicit  # noqa: F401  (re-exported)
 from .linalg import LinearSolver  # noqa: F401  (re-exported)
 from .coefficient_sources import CoefficientSource, LaggedSource
+from .steady import solve_steady  # noqa: F401  (re-exported)
+from .ivp_reference import solve_ivp_reference  # noqa: F401  (re-exported)
 
 __all__ = ["solve_explicit", "solve_implicit", "solve_steady", "solve_ivp_reference", "LinearSolver", "explicit_stable_step"]
 
@@ -434,171 +436,3 @@ def solve_implicit(
     prog(t1, force=True)
     ns = len(system.source_names) + len(system.gas_names)
     return _make_solution(system, rec, (cur.L[:ns], cur.L[ns:]), stats, M, T, E0, system.M0)
-
-
-# ---------------------------------------------------------------- steady state
-def solve_steady(
-    system,
-    T_guess=None,
-    *,
-    t: float = 0.0,
-    tol: float = 1e-9,
-    max_iter: int = 50,
-    source: CoefficientSource | None = None,
-) -> tuple:
-    """Steady state ``dE/dt(t, T) = 0`` by sparse Newton with coefficients re-evaluated each iteration.
-
-    Each Newton step is globalised by a backtracking line search on the
-    residual (full step first): a linear network with static coefficients is
-    solved by its one full step (returned after one iteration); a nonlinear one (radiation, coefficients
-    that depend on T) takes full steps once close. Returns ``(T, info)`` with
-    ``info = {"iterations", "residual_W", "factorizations", "backtracks"}``.
-    A network without a boundary has no steady state and is refused. Raises
-    :class:`SolverError` if Newton does not converge. Loads must be
-    time-independent (or evaluated at the fixed ``t``). ``source``: the coefficients (default: the network's own;
-    the periodic steady state passes its period means, :mod:`fvthermal.coefficient_sources`).
-    """
-    system = _as_system(system)
-    if system.nb == 0:
-        raise SolverError(f"steady state: network {system.title!r} has no boundary (an adiabatic system); it has no steady "
-                          "state under a net input and its Jacobian is singular: integrate it in time instead")
-    coef_fn = source.at if source is not None else system.coefficients
-    exact_linear = (source is None or source.own) and system.linear_in_T and system.all_static
-    T = _initial(system, 293.15 if T_guess is None else T_guess)
-    bT = system.boundary_T(t)
-    lin = LinearSolver()
-
-    def residual(Tv):
-        coefs_ = coef_fn(t, Tv)
-        Tx_ = np.concatenate([Tv, bT]) if system.nb else Tv
-        return coefs_, Tx_, system.energy_rate(coefs_, Tx_)[0]
-
-    coefs, Tx, dE = residual(T)
-    big = np.inf
-    backtracks = 0
-    for it in range(1, max_iter + 1):
-        J = system.jacobian(coefs, Tx)
-        lin.factor(J.tocsc())
-        delta = -lin.solve(dE)
-        if not np.all(np.isfinite(delta)):
-            raise SolverError("steady state: Newton produced non-finite temperatures (singular Jacobian?)")
-        big = float(np.max(np.abs(delta)))
-        if big <= tol:
-            return T, {"iterations": it, "residual_W": float(np.max(np.abs(dE))), "factorizations": lin.factorizations,
-                       "backtracks": backtracks}
-        # backtracking line search on the residual norm (Armijo; full Newton step first, so a linear network
-        # converges in one step and the next iteration only confirms it)
-        f0 = float(np.dot(dE, dE))
-        lam = 1.0
-        while True:
-            Tn = T + lam * delta
-            if np.all(Tn > 0):
-                try:
-                    c_n, Tx_n, dE_n = residual(Tn)
-                except SolverError:
-                    c_n = None
-                if c_n is not None and np.all(np.isfinite(dE_n)) and float(np.dot(dE_n, dE_n)) <= (1.0 - 1e-4 * lam) * f0:
-                    break
-            lam *= 0.5
-            backtracks += 1
-            if lam < 1e-6:
-                if np.all(Tn > 0) and c_n is not None:
-                    break  # accept the tiny step: the iteration count limit decides
-                raise SolverError("steady state: Newton left the physical range (T <= 0 K) and the line search could not recover")
-        T, coefs, Tx, dE = Tn, c_n, Tx_n, dE_n
-        # a linear network with coefficients that depend on neither T nor t: the full Newton step solves the linear
-        # system exactly (to the round-off of one LU solve); no confirming iteration is needed
-        if big * lam <= tol or (exact_linear and lam == 1.0):
-            return T, {"iterations": it, "residual_W": float(np.max(np.abs(dE))), "factorizations": lin.factorizations,
-                       "backtracks": backtracks}
-    raise SolverError(f"steady state: Newton did not converge in {max_iter} iterations (last correction {big:.3g} K)")
-
-
-# ---------------------------------------------------------------- solve_ivp cross-check
-def solve_ivp_reference(
-    system,
-    t_span,
-    T0,
-    t_eval=None,
-    *,
-    method: Literal["BDF", "Radau", "LSODA"] = "BDF",
-    rtol: float = 1e-6,
-    atol: float = 1e-6,
-    max_step: float = np.inf,
-    save_heat_rates: bool = True,
-    name: str | None = None,
-) -> Solution:
-    """Integrate with :func:`scipy.integrate.solve_ivp` and the sparse Jacobian pattern.
-
-    The state is the temperatures, the liquid masses and the cumulative
-    ledger integrals (so the ledger of this independent path is computed by
-    the same integrator). An independent cross-check of the engine's own
-    solvers, not a fast path.
-    """
-    from scipy.integrate import solve_ivp
-
-    system = _as_system(system)
-    if system.junction.any():
-        raise SolverError("solve_ivp needs every volume to store heat; this network has junctions")
-    n = system.n
-    T = _initial(system, T0)
-    M0 = system.M0.copy()
-    liq = np.flatnonzero(system.liquid)
-    nl = len(liq)
-    ns = len(system.source_names) + len(system.gas_names)
-    nL = ns + system.nb
-    t_eval = _default_t_eval(t_span) if t_eval is None else np.asarray(t_eval, float)
-    stats = SolverStats(name or f"solve_ivp-{method}")
-
-    def unpack(y):
-        Tv = y[:n]
-        M = M0.copy()
-        M[liq] = y[n:n + nl]
-        return Tv, M
-
-    def rhs(t, y):
-        Tv, M = unpack(y)
-        coefs = system.coefficients(t, Tv)
-        Tx = system.extended(t, Tv)
-        dE, Q = system.energy_rate(coefs, Tx)
-        dM = system.mass_rate(coefs)
-        d = Tv - system.Tr
-        u = system.c0 * d + 0.5 * system.c1 * d * d
-        dT = (dE - u * dM) / (M * system.specific_heat(Tv))
-        return np.concatenate([dT, dM[liq], _ledger_rates(system, coefs, Q, Tv)])
-
-    # sparsity: T block from the Jacobian pattern, T rows on own mass, ledger rows dense on T
-    pat = sps.csc_matrix((np.ones(len(system._pat_indices)), system._pat_indices, system._pat_indptr), shape=(n, n))
-    N = n + nl + nL
-    blocks = sps.lil_matrix((N, N))
-    blocks[:n, :n] = pat
-    for j, i in enumerate(liq):
-        blocks[i, n + j] = 1
-        blocks[n + j, :n] = pat[i, :]  # mass flow may depend on temperatures through density
-    if nL:
-        blocks[n + nl:, :n] = 1
-    y0 = np.concatenate([T, M0[liq], np.zeros(nL)])
-    wall0 = time.perf_counter()
-    res = solve_ivp(rhs, t_span, y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-                    jac_sparsity=blocks.tocsc() if method != "LSODA" else None, max_step=max_step)
-    stats.wall_s = time.perf_counter() - wall0
-    if not res.success:
-        raise SolverError(f"solve_ivp ({method}) failed: {res.message}")
-    stats.steps = int(res.t.size if t_eval is None else getattr(res, "nfev", 0))
-    stats.rhs_evaluations = int(res.nfev)
-    stats.factorizations = int(res.nlu)
-    stats.extra["njev"] = int(res.njev)
-    Y = res.y.T
-    Ts = Y[:, :n]
-    _check_finite(system, Ts[-1], t_span[1])
-    Ms = np.tile(M0, (len(res.t), 1))
-    Ms[:, liq] = Y[:, n:n + nl]
-    rec = _Recorder(system, t_eval, save_heat_rates)
-    for k, tk in enumerate(res.t):
-        coefs = system.coefficients(tk, Ts[k])
-        Q = system.path_rates(coefs, system.extended(tk, Ts[k])) if save_heat_rates else None
-        rec.push(tk, Ts[k], Ms[k], Q, coefs.source)
-    rec.done()
-    L = Y[-1, n + nl:]
-    E0 = system.energy(M0, T)
-    return _make_solution(system, rec, (L[:ns], L[ns:]), stats, Ms[-1], Ts[-1], E0, M0)
