@@ -11,7 +11,9 @@ The compiled system evaluates, for a time ``t`` and volume temperatures ``T``:
   from the templates' symbolic derivatives into a fixed CSC pattern.
 
 Energy of volume i: ``E_i = M_i u_i(T_i)``, ``u_i = c0_i (T - Tr_i) + c1_i/2 (T - Tr_i)^2``
-(see :mod:`fvthermal.network`). Build time is linear in the number of paths.
+(see :mod:`fvthermal.network`). Build time is linear in the number of paths. The coefficients' time means
+(:meth:`~CompiledNetwork.coefficients_mean`, :meth:`~CompiledNetwork.coefficient_samples`) live in
+:mod:`fvthermal.compiled_means`, a base class.
 """
 
 from __future__ import annotations
@@ -24,14 +26,13 @@ import scipy.sparse as sps
 from .errors import NetworkError, SolverError
 from .elements import Gas, Junction, Liquid, Solid, Source
 from .coefficients import Coefs, TimePartCache, _CoefArray
+from .compiled_means import _EXCHANGE, CoefficientMeans, _sample_mean  # noqa: F401 (_sample_mean: re-exported)
 from .symbolic import TEMPLATES
 
 __all__ = ["CompiledNetwork", "compile_network", "Coefs", "TimePartCache"]
 
-_EXCHANGE = ("conduction", "convection", "radiation", "advection")
 
-
-class CompiledNetwork:
+class CompiledNetwork(CoefficientMeans):
     """Arrays and sparse operators of a validated :class:`~fvthermal.network.Network`."""
 
     def __init__(self, network):
@@ -222,120 +223,6 @@ class CompiledNetwork:
         out = self._finish(ex, src, gas, mdot)
         out.static = self.all_static
         return out
-
-    def coefficients_mean(self, ts, T, *, want_mdot: bool = False, weights=None) -> Coefs:
-        """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, docs/model.md §8.1).
-
-        Evaluated in chunks of times so that memory stays bounded for large
-        networks. With ``want_mdot`` the per-sample mass flows of the same
-        evaluation are returned in ``samples["mdot"]`` (K, n_adv), so that a
-        caller who integrates them does not evaluate the signals again.
-        ``weights`` (K,), summing to 1, replaces the plain mean by a weighted
-        one (the windowed solver weights windows by their overlap with a step).
-        """
-        ts = np.asarray(ts, dtype=float)
-        K = len(ts)
-        if weights is not None:
-            weights = np.asarray(weights, dtype=float)
-            if weights.shape != (K,) or not np.all(np.isfinite(weights)) or abs(weights.sum() - 1.0) > 1e-9:
-                raise SolverError(f"coefficients_mean: weights of shape {weights.shape}, allowed: ({K},), finite, summing to 1")
-        if self._mean_plan() is not None:
-            out = self._coefficients_mean_grouped(ts, T, want_mdot, weights)
-            if out is not None:
-                return out
-        per = max(1, int(2e7 // max(1, 2 * self.n_exchange + len(self.source_names) + 1)))
-        if K <= per:
-            return self._coefficients_mean(ts, T, want_mdot, weights)
-        chunks = [slice(i, min(K, i + per)) for i in range(0, K, per)]
-        if weights is None:
-            parts = [(self._coefficients_mean(ts[c], T, want_mdot), (c.stop - c.start) / K) for c in chunks]
-        else:
-            parts = []
-            for c in chunks:
-                ws = float(weights[c].sum())
-                if ws > 0:
-                    parts.append((self._coefficients_mean(ts[c], T, want_mdot, weights[c] / ws), ws))
-        w = np.array([wi for _, wi in parts], dtype=float)
-        first = parts[0][0]
-        ex = {}
-        for k in _EXCHANGE:
-            ex[k] = tuple(
-                sum(wi * c.exchange[k][j] for (c, _), wi in zip(parts, w)) if j < (2 if k == "advection" else len(first.exchange[k])) else first.exchange[k][j]
-                for j in range(len(first.exchange[k]))
-            )
-        src = sum(wi * c.source for (c, _), wi in zip(parts, w))
-        gas = first.gas[:3] + (sum(wi * c.gas[3] for (c, _), wi in zip(parts, w)),)
-        mdot = sum(wi * c.mdot for (c, _), wi in zip(parts, w))
-        samples = {"mdot": np.concatenate([c.samples["mdot"] for c, _ in parts])} if want_mdot else None
-        return Coefs(ex, src, gas, mdot, averaged=True, samples=samples)
-
-    def _coefficients_mean_grouped(self, ts, T, want_mdot, weights) -> Coefs:
-        """:meth:`coefficients_mean` through the groups' averagers (:class:`fvthermal.averaged.GroupMeans`): the same
-        means, each product asked of the group that knows its structure; None where a group declined."""
-        got = self._plan(ts, T, weights)
-        if got is None:
-            return None
-        ex, src, V, Vd, m = got
-        mean = _sample_mean(weights, len(ts))
-        exchange = {"conduction": ex["conduction"], "convection": (ex["convection"], np.ones(len(ex["convection"]))),
-                    "radiation": (ex["radiation"], np.ones(len(ex["radiation"])))}
-        c0, c1, Tr = self._adv_u
-        exchange["advection"] = (mean(np.maximum(m, 0)), mean(np.maximum(-m, 0)), c0, c1, Tr)
-        gas = (self._gas_m, self._gas_R, np.ones(V.shape[1]), mean(Vd / V))
-        samples = {"mdot": np.array(m, dtype=float, copy=True)} if want_mdot else None
-        return Coefs(exchange, src, gas, mean(m), averaged=True, samples=samples)
-
-    def _coefficients_mean(self, ts, T, want_mdot=False, weights=None) -> Coefs:
-        """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, docs/model.md §8.1).
-
-        Products that the templates form (h·A) and the split of a signed mass
-        flow into its positive and negative parts are averaged as products, so
-        the averaged network is the exact period mean of the linear operator.
-        """
-        cache = {"_time": self.time_cache}
-        mean = _sample_mean(weights, len(ts))
-        ex = {}
-        for k in _EXCHANGE:
-            vals = [c.many(ts, T, cache) for c in self._coef[k]]
-            if k == "convection":
-                ex[k] = (mean(vals[0] * vals[1]), np.ones(vals[0].shape[1]))
-            elif k == "radiation":
-                ex[k] = (mean(vals[0] * vals[1]), np.ones(vals[0].shape[1]))
-            elif k == "advection":
-                m = vals[0]
-                ex[k] = (m,)  # split below
-            else:
-                ex[k] = tuple(mean(v) for v in vals)
-        m = ex["advection"][0]
-        mp, mn, mdot = mean(np.maximum(m, 0)), mean(np.maximum(-m, 0)), mean(m)
-        src = mean(self._src.many(ts, T, cache))
-        V = self._gasV.many(ts, T, cache)
-        Vd = self._gasVd.many(ts, T, cache)
-        gas = (self._gas_m, self._gas_R, np.ones(V.shape[1]), mean(Vd / V))
-        c0, c1, Tr = self._adv_u
-        exchange = {k: ex[k] for k in ("conduction", "convection", "radiation")}
-        exchange["advection"] = (mp, mn, c0, c1, Tr)
-        samples = {"mdot": np.array(m, dtype=float, copy=True)} if want_mdot else None
-        return Coefs(exchange, src, gas, mdot, averaged=True, samples=samples)
-
-    def coefficient_samples(self, ts, T) -> dict:
-        """Per-sample coefficients at the times ``ts`` with ``T`` frozen, in template order.
-
-        Returns ``{"exchange": {kind: tuple of (K, n_kind) arrays}, "source": (K, n_src),
-        "gas": (m, R, V (K, n_gas), Vdot (K, n_gas)), "mdot": (K, n_adv)}``.
-        """
-        cache = {"_time": self.time_cache}
-        vals = {k: [c.many(ts, T, cache) for c in self._coef[k]] for k in _EXCHANGE}
-        m = vals["advection"][0]
-        c0, c1, Tr = self._adv_u
-        ex = {k: tuple(vals[k]) for k in ("conduction", "convection", "radiation")}
-        ex["advection"] = (np.maximum(m, 0.0), np.maximum(-m, 0.0), c0, c1, Tr)
-        return {
-            "exchange": ex,
-            "source": self._src.many(ts, T, cache),
-            "gas": (self._gas_m, self._gas_R, self._gasV.many(ts, T, cache), self._gasVd.many(ts, T, cache)),
-            "mdot": m,
-        }
 
     # ------------------------------------------------------------ exact mass transfer
     def transferred(self, t, T) -> np.ndarray:
@@ -546,12 +433,6 @@ class CompiledNetwork:
             rows.append((f"{name}.work", "gas work", "-", name, f"V = {V[j]:.4g} m3, dV/dt = {Vd[j]:.4g} m3/s"))
         return rows
 
-
-def _sample_mean(weights, K):
-    """The mean over K samples (axis 0) of an array (or of a row broadcast to them): plain, or weighted."""
-    if weights is None:
-        return lambda x: np.mean(x, axis=0)
-    return lambda x: weights @ np.broadcast_to(x, (K,) + np.shape(x)[1:])
 
 
 def compile_network(network) -> CompiledNetwork:
