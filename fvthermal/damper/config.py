@@ -14,16 +14,15 @@ the reference's value, so that a file can say only what differs.
 from __future__ import annotations
 
 import copy
-import difflib
 import math
 import tomllib
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 from ..errors import ConfigError
+from ._config_checks import _NUM, _check_keys, _check_value, _close, _typename, unknown_key_message  # noqa: F401
 from .solver_table import SOLVER_NAMES
 
 __all__ = ["DamperConfig", "load_config", "reference_config_text", "SCHEMA", "PRESET", "merge", "physics_preset",
@@ -43,8 +42,8 @@ class _Preset:
 #: Marks a default that comes from the physics preset (``physics = "paper"`` or ``"recommended"``).
 PRESET = _Preset()
 
-# The schema: section -> key -> (type, default or REQ, range or choices, doc)
-_NUM = (int, float)
+# The schema: section -> key -> (type, default or REQ, range or choices, doc); a value's and a table's keys are checked,
+# with their messages, in _config_checks.py
 SCHEMA: dict = {
     "title": (str, "damper", None, "free text"),
     "layout": (str, "twintube", None, "a built-in layout name (fvthermal layouts) or a layout .toml path"),
@@ -142,74 +141,6 @@ SCHEMA: dict = {
     "probe": "list",  # [[probe]] name, part (reserve_tube|rod), position_m
     "clamp": "list",  # [[clamp]] see clamping.clamp_from_dict
 }
-
-
-def _typename(t):
-    if t is _NUM:
-        return "a number"
-    if t is object:
-        return "a value"
-    return {str: "a string", bool: "true/false", list: "a list", int: "an integer", dict: "a table"}.get(t, str(t))
-
-
-def _check_value(key, spec, value):
-    typ, _, rng, _ = spec
-    if typ is _NUM:
-        if isinstance(value, bool) or not isinstance(value, _NUM):
-            raise ConfigError(f"{key} = {value!r}: must be a number")
-        if not math.isfinite(value):
-            raise ConfigError(f"{key} = {value!r}: must be finite")
-        if rng is not None:
-            lo, hi = rng
-            excl = lo == 0 and key.endswith("_m")  # dimensions must be > 0
-            if not ((lo < value <= hi) if excl else (lo <= value <= hi)):
-                raise ConfigError(f"{key} = {value!r}: outside the allowed range {'(' if excl else '['}{lo}, {hi}]")
-    elif typ is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise ConfigError(f"{key} = {value!r}: must be an integer")
-        lo, hi = rng
-        if not lo <= value <= hi:
-            raise ConfigError(f"{key} = {value!r}: outside the allowed range [{lo}, {hi}]")
-    elif typ is object:
-        return
-    elif not isinstance(value, typ):
-        raise ConfigError(f"{key} = {value!r}: must be {_typename(typ)}")
-    if typ is str and isinstance(rng, Sequence) and not isinstance(rng, str) and value not in rng:
-        raise ConfigError(f"{key} = {value!r}{_close(value, rng)}: allowed: {', '.join(map(repr, rng))}")
-
-
-def _close(key, allowed) -> str:
-    """`` (did you mean 'x'?)`` for the allowed name closest to ``key`` (case ignored first: a case slip such as
-    ``internal_c`` is the nearest of all), or ``""``."""
-    allowed = [str(a) for a in allowed]
-    lower = {a.lower(): a for a in allowed}
-    key = str(key)
-    close = [lower[key.lower()]] if key.lower() in lower else \
-        [lower[c] for c in difflib.get_close_matches(key.lower(), list(lower), n=1, cutoff=0.6)]
-    return f" (did you mean {close[0]!r}?)" if close else ""
-
-
-def unknown_key_message(full: str, key: str, allowed, where: str = "") -> str:
-    """``unknown key 'oil.nu40_cst' (did you mean 'nu40_cSt'?); allowed here: ...`` (difflib's close match)."""
-    allowed = sorted(map(str, allowed))
-    return f"unknown key {full!r}{where}{_close(key, allowed)}; allowed here: {', '.join(allowed)}"
-
-
-
-
-def _check_keys(where: str, d, allowed, required=(), *, named: str | None = None) -> None:
-    """A table's keys: each one known (a close match suggested), every required one present. ``named``: the
-    table's own name for the message (``clamp 'c': unknown key(s) 'lenght_m' ...``) instead of its path."""
-    if not isinstance(d, dict):
-        raise ConfigError(f"{named or where} must be a table")
-    for k in d:
-        if k not in allowed:
-            if named:
-                raise ConfigError(f"{named}: unknown key(s) {k!r}{_close(k, allowed)}; allowed keys: {', '.join(allowed)}")
-            raise ConfigError(unknown_key_message(f"{where}.{k}", k, allowed))
-    for k in required:
-        if k not in d:
-            raise ConfigError(f"missing required value {where}.{k}")
 
 
 def scale_groups() -> tuple:
