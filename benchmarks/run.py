@@ -60,6 +60,7 @@ from benchmarks.suite.targets import evaluate_targets  # noqa: E402,F401
 from benchmarks.suite.render import _jsonable, render  # noqa: E402,F401
 from benchmarks.suite.studies import bench_road, bench_sweep  # noqa: E402,F401
 from benchmarks.suite.floor import bench_floor  # noqa: E402,F401
+from benchmarks.suite.standalone import DEFAULT_STANDALONE, STANDALONE, bench_standalone  # noqa: E402,F401
 
 SCHEMA_VERSION = 1
 BASELINE_KEYS = ("solver", "wall_s", "steps", "max_dev_K", "speedup_vs_explicit")
@@ -91,6 +92,11 @@ def run(mode_name: str = "full", sections=SECTIONS, partial_out=None, mem_limit=
             _log(f"section {name}")
             fn(mode, doc)
             checkpoint()
+    for name in STANDALONE:  # the files that also run alone (benchmarks/suite/standalone.py)
+        if name in sections:
+            _log(f"section {name}")
+            bench_standalone(name, mode_name, mode, doc)
+            checkpoint()
     doc["targets"] = evaluate_targets(doc, mode_name)
     doc["total_wall_s"] = time.perf_counter() - t0
     try:
@@ -110,7 +116,9 @@ def main(argv=None):
     g.add_argument("--large", action="store_true", help="the 1e5-volume rod and a 20-min recorded signal (beyond the 10-min full run)")
     ap.add_argument("--json", action="store_true", help="print one JSON document instead of the table")
     ap.add_argument("--out", metavar="FILE", help="also write the JSON document to FILE")
-    ap.add_argument("--sections", default=",".join(SECTIONS), help=f"comma-separated subset of: {', '.join(SECTIONS)}")
+    ap.add_argument("--sections", default=None,
+                    help=f"comma-separated subset of: {', '.join((*SECTIONS, *STANDALONE))} (default: {', '.join(SECTIONS)}, "
+                         f"and in the full and large runs {', '.join(DEFAULT_STANDALONE)})")
     ap.add_argument("--from-json", metavar="FILE", help="print the table of a saved JSON document and exit")
     ap.add_argument("--mem-limit-GB", type=float, default=None,
                     help="address-space cap of the scaling cases (default: 90%% of the machine's memory in the full and quick modes)")
@@ -120,10 +128,13 @@ def main(argv=None):
         print(json.dumps(doc, indent=1) if a.json else render(doc))
         return doc
     mode = "quick" if a.quick else "smoke" if a.smoke else "large" if a.large else "full"
-    sections = tuple(s.strip() for s in a.sections.split(",") if s.strip())
-    bad = set(sections) - set(SECTIONS)
+    if a.sections is None:
+        sections = SECTIONS + (DEFAULT_STANDALONE if mode in ("full", "large") else ())
+    else:
+        sections = tuple(s.strip() for s in a.sections.split(",") if s.strip())
+    bad = set(sections) - set(SECTIONS) - set(STANDALONE)
     if bad:
-        ap.error(f"--sections: unknown {sorted(bad)}; allowed: {', '.join(SECTIONS)}")
+        ap.error(f"--sections: unknown {sorted(bad)}; allowed: {', '.join((*SECTIONS, *STANDALONE))}")
     doc = run(mode, sections, partial_out=a.out, mem_limit=None if a.mem_limit_GB is None else int(a.mem_limit_GB * 2**30))
     text = json.dumps(doc, indent=1)
     if a.out:

@@ -10,7 +10,7 @@ gives the same result as calling that function directly.
 from __future__ import annotations
 
 import importlib
-import time
+import sys
 import warnings
 
 import numpy as np
@@ -168,20 +168,36 @@ def test_every_entry_is_vectorised_and_broadcasts(name):
             assert out[i, j] == pytest.approx(scalar, rel=1e-13)
 
 
+def _calls(func, kwargs) -> int:
+    """How many Python and C function calls one evaluation makes (sys.setprofile: deterministic, no clock)."""
+    n = 0
+
+    def count(frame, event, arg):
+        nonlocal n
+        if event in ("call", "c_call"):
+            n += 1
+
+    sys.setprofile(count)
+    try:
+        func(**kwargs, check=False)
+    finally:
+        sys.setprofile(None)
+    return n
+
+
 @pytest.mark.parametrize("name", sorted(n for n, kw in VALID_INPUTS.items() if _numeric_keys(kw)))
-def test_every_entry_is_fast_on_large_arrays(name):
-    """No Python loop over elements: 10^5 elements in well under 50 ms."""
+def test_every_entry_is_vectorised_on_large_arrays(name):
+    """No Python loop over elements: 10^5 elements cost the same number of function calls as 10 (counted, not
+    timed: speed is measured in benchmarks/, never by a clock in a test)."""
     func = get_correlation(name).func
     kwargs = dict(VALID_INPUTS[name])
     keys = _numeric_keys(kwargs)
-    kwargs[keys[0]] = np.full(100_000, kwargs[keys[0]])
-    best = np.inf
-    for _ in range(3):
-        t0 = time.perf_counter()
-        out = func(**kwargs, check=False)
-        best = min(best, time.perf_counter() - t0)
-    assert out.shape == (100_000,)
-    assert best < 0.05
+    small, large = dict(kwargs), dict(kwargs)
+    small[keys[0]] = np.full(10, kwargs[keys[0]])
+    large[keys[0]] = np.full(100_000, kwargs[keys[0]])
+    assert func(**large, check=False).shape == (100_000,)
+    _calls(func, small)  # warm: first-call imports and caches
+    assert _calls(func, large) <= _calls(func, small) + 5
 
 
 def test_get_correlation_unknown_name_lists_the_known_names():
