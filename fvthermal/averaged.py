@@ -1,4 +1,4 @@
-"""Period means of a network's coefficients through the signal groups' own averagers (issue 13).
+"""Period means of a network's coefficients through the signal groups' own averagers (docs/model.md §8).
 
 The default averaging (:meth:`fvthermal.compiled.CompiledNetwork.coefficients_mean`) evaluates every signal at every
 sample of the period and forms the products the templates need (h·A) per sample and path: its cost is

@@ -1,4 +1,4 @@
-"""A fourth-order L-stable ESDIRK for networks that are linear with static coefficients (issue 13).
+"""A fourth-order L-stable ESDIRK for networks that are linear with static coefficients (docs/model.md §8).
 
 A network whose coefficients depend on neither time nor temperature, with
 constant specific heats (no radiation, ``c1 = 0``) and constant masses, obeys

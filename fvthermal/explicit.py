@@ -46,7 +46,7 @@ def solve_explicit(
 
     Advection paths that carry ``transferred`` (the antiderivative of their
     mass flow) move exactly ``m(t_{n+1}) - m(t_n)`` per step, so the liquid
-    masses follow it to round-off at any step (issue 11).
+    masses follow it to round-off at any step (docs/model.md §4).
     """
     system = _as_system(system)
     if system.junction.any():

@@ -1,4 +1,4 @@
-"""The explicit Euler step as a few dozen whole-array operations per step (issue 13), for :func:`fvthermal.explicit.solve_explicit`.
+"""The explicit Euler step as a few dozen whole-array operations per step (docs/model.md §8), for :func:`fvthermal.explicit.solve_explicit`.
 
 What does not depend on T or t is prepared once (:class:`_Plan`): where every
 coefficient comes from (:class:`_Gather`), one gather of the end temperatures,
@@ -107,7 +107,7 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
             zdr[:nr] = da_r(zF, zAr, Tra, Trb)
             zdr[nr:] = db_r(zF, zAr, Tra, Trb)
         if na:
-            if tr is not None and not last:  # the stream carries the moved mass m(t_n+1) - m(t_n) (issue 11)
+            if tr is not None and not last:  # the stream carries the moved mass m(t_n+1) - m(t_n) (docs/model.md §4)
                 m_next = tr(t_new, T)
                 np.subtract(m_next, m_cur, out=zms)
                 zms /= h

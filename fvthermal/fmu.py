@@ -1,4 +1,4 @@
-"""A damper thermal model as an FMI 2.0 co-simulation FMU (issue 21): the coupling and the export.
+"""A damper thermal model as an FMI 2.0 co-simulation FMU: the coupling and the export.
 
 A vehicle or rig model (Simulink, Dymola/OpenModelica, CarMaker, SIMPACK, FMPy) steps at ~1 ms; the damper's
 temperatures move over minutes. The FMU therefore does what ``fvthermal road`` does for its four corners

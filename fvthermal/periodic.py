@@ -1,4 +1,4 @@
-"""Solvers for periodic excitation that do not resolve every stroke (issue 6).
+"""Solvers for periodic excitation that do not resolve every stroke (docs/model.md §8).
 
 A thermal stability test strokes the damper at 1–15 Hz while its temperatures
 move over minutes. Over one period ``P`` of the excitation the temperatures

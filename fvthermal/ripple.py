@@ -1,4 +1,4 @@
-"""What a period's ripple does to the averaged network (issue 6, 13): the per-sample rates at frozen temperatures,
+"""What a period's ripple does to the averaged network (docs/model.md §8): the per-sample rates at frozen temperatures,
 the second-order ripple correction of :func:`ripple_correction` and the mean start of :func:`initial_mean_offset`.
 
 See :mod:`fvthermal.periodic` for the averaging they belong to (first-order averaging, Sanders, Verhulst &

@@ -1,4 +1,4 @@
-"""Windowed averaging for any known signal (issue 13).
+"""Windowed averaging for any known signal (docs/model.md §8).
 
 A recorded or generated displacement (a road drive, a measured test) is known
 in advance, so the network's fast coefficients can be averaged over *windows*

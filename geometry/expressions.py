@@ -7,7 +7,7 @@ bounds as short expressions over the configuration's values, e.g.
 functions given to the evaluator are allowed: a layout file is data, never
 code that runs.
 
-The evaluation is bounded, so that no expression hangs or exhausts memory (issue 20): at most
+The evaluation is bounded, so that no expression hangs or exhausts memory: at most
 :data:`MAX_LENGTH` characters and :data:`MAX_DEPTH` levels of nesting; integer powers beyond
 :data:`MAX_INT_BITS` bits are computed in floating point (``9**9**9`` overflows at once instead of
 computing a number of 370 million digits); a string may only be compared or joined (``+``) up to

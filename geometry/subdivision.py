@@ -29,7 +29,7 @@ __all__ = ["Uniform", "Graded", "Edges", "Subdivision", "Segments", "parse_subdi
 
 #: The shortest segment a subdivision may make [m] (1 µm: below it a control volume is no longer a piece of a
 #: part, its conductances span ~10^10 orders with the rest of the network and the solvers' energy balance
-#: degrades; ``rod = {n = 50, ratio = 1e30}`` made segments of 1e-31 m and a residual of 0.74, issue 20).
+#: degrades; ``rod = {n = 50, ratio = 1e30}`` made segments of 1e-31 m and a residual of 0.74).
 MIN_SEGMENT_M = 1e-6
 
 

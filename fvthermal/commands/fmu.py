@@ -1,4 +1,4 @@
-"""``fvthermal fmu``: export a damper as an FMI 2.0 co-simulation FMU (issue 21; needs the ``fmu`` extra)."""
+"""``fvthermal fmu``: export a damper as an FMI 2.0 co-simulation FMU (needs the ``fmu`` extra)."""
 
 from __future__ import annotations
 

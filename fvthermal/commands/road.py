@@ -1,4 +1,4 @@
-"""``fvthermal road``: a car drives four damper thermal models over a road (issue 14)."""
+"""``fvthermal road``: a car drives four damper thermal models over a road (docs/model.md §10)."""
 
 from __future__ import annotations
 

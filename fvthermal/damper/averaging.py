@@ -1,4 +1,4 @@
-"""Period means of the damper's coefficients at the cost of its chambers, not of its segments (issue 13).
+"""Period means of the damper's coefficients at the cost of its chambers, not of its segments (docs/model.md §8).
 
 Every area and sliding conductance of a compiled layout is ``multiplier × overlap(x)`` of two intervals whose ends move
 affinely with the extension x (docs/model.md §3), so as a function of x it is piecewise linear with at most six breaks

@@ -1,5 +1,5 @@
 """A compiled (numba) evaluation of the damper's convection coefficients at one time: the hot path of the resolved
-solvers' per-step signal (issue 24).
+solvers' per-step signal (docs/model.md §8).
 
 :meth:`fvthermal.damper.signal.DamperSignal.combine` at one time spends most of its time in the ~150 numpy calls of
 :meth:`~fvthermal.damper.signal.DamperSignal.context` and :meth:`fvthermal.damper.heat.ConvectionClasses.h` on a

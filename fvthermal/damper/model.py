@@ -142,7 +142,7 @@ class DamperModel:
             return idx[:1], np.ones(1)
         j = int(np.clip(np.searchsorted(z, probe.position, side="right") - 1, 0, len(z) - 2))
         # linear between the two nearest centres; beyond the first or last centre (near a part's end) the
-        # nearest centre's value, never an extrapolation outside the range of the volumes read (issue 20)
+        # nearest centre's value, never an extrapolation outside the range of the volumes read
         lam = min(1.0, max(0.0, (probe.position - z[j]) / (z[j + 1] - z[j])))
         return idx[j:j + 2], np.array([1.0 - lam, lam])
 

@@ -76,7 +76,7 @@ def _time_label(t: float) -> str:
 
 
 def _text(s) -> str:
-    """User text (a title, a probe name) drawn as written: a ``$`` is not mathtext (issue 20)."""
+    """User text (a title, a probe name) drawn as written: a ``$`` is not mathtext."""
     return str(s).replace("$", r"\$")
 
 

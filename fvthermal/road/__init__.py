@@ -1,4 +1,4 @@
-"""Road-driven heat load (issue 14; docs/model.md §10): road profiles, the 7-DOF car, drives of damper models.
+"""Road-driven heat load (docs/model.md §10): road profiles, the 7-DOF car, drives of damper models.
 
 * :mod:`fvthermal.road.profile` — ISO 8608 road classes and the paper's polyharmonic micro-profile, streamed in
   blocks (:class:`~fvthermal.road.profile.RoadStream`), with an optional left/right coherence;

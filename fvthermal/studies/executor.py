@@ -80,7 +80,7 @@ def _watch_parent(parent_pid: int, ppid0: int, period: float) -> None:
 
 
 def _worker_init(parent_pid: int, period: float = 0.5) -> None:
-    """In each pool worker: end with the sweep's process ``parent_pid`` (issue 20: a SIGKILLed local sweep left its
+    """In each pool worker: end with the sweep's process ``parent_pid`` (a SIGKILLed local sweep left its
     workers running for minutes, one at 10 GB). Linux: ``prctl(PR_SET_PDEATHSIG, SIGKILL)``, so the kernel kills the
     worker when its parent exits; everywhere: a daemon thread polling the parent every ``period`` s."""
     import signal
