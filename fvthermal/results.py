@@ -115,7 +115,7 @@ __all__ = [
 FORMAT = 1
 #: Without ``full_history``, the full history is written when it holds at most this many temperatures.
 HISTORY_AUTO_VALUES = 2_000_000
-#: The largest relative energy residual of a run that is not failed (issue 20; the solvers close it to ~1e-12).
+#: The largest relative energy residual of a run that is not failed (the solvers close it to ~1e-12).
 LEDGER_TOLERANCE = 1e-6
 
 

@@ -107,7 +107,7 @@ def solve_implicit(
 
     Advection paths that carry ``transferred`` move exactly the mass the
     antiderivative gives over each step (BDF2: its BDF derivative), so the
-    liquid masses equal ``M0 + D m(t)`` to round-off at any step (issue 11).
+    liquid masses equal ``M0 + D m(t)`` to round-off at any step (docs/model.md §4).
 
     ``source`` supplies the coefficients (:mod:`fvthermal.coefficient_sources`): the network's own, lagged
     (default, :class:`~fvthermal.coefficient_sources.LaggedSource`), or the period or window means of the

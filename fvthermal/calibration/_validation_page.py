@@ -100,7 +100,7 @@ def render(res: dict) -> str:
         L.append("")
     if "rig_finer_fit" in res:
         base = cases["rig, calibrated"]["fit"]
-        L.append("### The rig's fit: refinement and start (issue 23, \"Done when\")\n")
+        L.append("### The rig's fit: refinement and start\n")
         L.append("| fit | " + " | ".join(f"`{k}`" for k in base["fitted"]) + " | converged | identified |")
         L.append("|---|" + "---|" * (len(base["fitted"]) + 2))
         for name, rep in (("converged mesh, published start", base),

@@ -23,7 +23,7 @@ with m = n and no σ there is no residual to estimate the noise from, and
 the standard errors are reported as None. A fit that does not converge is
 reported as such, with its best point, and no calibrated file is written.
 
-Identification (issue 23): a positive coefficient (lower bound >= 0, start > 0)
+Identification: a positive coefficient (lower bound >= 0, start > 0)
 is fitted in u = log x (a step is a ratio; J and cov are in u, the standard
 error of x is x·σ_u, the delta method). A parameter at a bound, or with a
 relative standard error above 50 % (:data:`MAX_RELATIVE_STDERR`), is reported

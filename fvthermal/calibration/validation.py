@@ -4,7 +4,7 @@ Regenerate with one command (writes ``validation.md`` and its plots into the fol
 
     python -m fvthermal.calibration.validation [--out docs]
 
-Four configurations (docs/model.md §1, §7; issue 23), each with the four probes' relative differences
+Four configurations (docs/model.md §1, §7), each with the four probes' relative differences
 (T_exp − T_model)/(T_exp − T_ini), its fit (values, standard errors, ratio to the published correlation value,
 identified or not) and the paper's sensitivity study (each correlation group ×2):
 
@@ -126,7 +126,7 @@ def refinement_table(cfg, factors=LEVELS, sub: dict | None = None) -> dict:
     return {"levels": levels, "extrapolated_K": ext, "observed_order": order}
 
 
-#: What moves the reserve tube's axial shape (the investigation of issue 23): one change at a time at the calibrated
+#: What moves the reserve tube's axial shape (an investigation): one change at a time at the calibrated
 #: rig. The gas-gap group stands for a gas zone that is not a quiescent gas layer (oil film, splash, emulsion).
 SHAPE_CHANGES = (("gas-gap group ×10", {"heat_transfer.scale.gas_gap": 10.0}),
                  ("gas-gap group ×100", {"heat_transfer.scale.gas_gap": 100.0}),
