@@ -3,33 +3,8 @@
 The ``[limits]`` parser and the margins of a run live in :mod:`fvthermal.damper.limits` (re-exported here);
 this module holds the studies built on them.
 
-The configuration's ``[limits]`` table holds one named limit per sub-table::
-
-    [limits.seal]                  # the rod seal sits in the rod guide
-    part = "rod_guide"             # a part, a volume, a probe, "oil" or "gas"
-    max_K = 393.15                 # 120 °C
-    source = "NBR rod seal: continuous service limit of the seal maker's data sheet"
-
-    [limits.oil]
-    part = "oil"
-    max_K = 403.15
-    source = "damper oil: oxidation limit given by the oil supplier"
-
-Keys of a limit:
-
-* ``part`` (required): what the limit applies to —
-
-  - a segmented part of the model (``rod``, ``pressure_tube``, ``reserve_tube``,
-    ``rod_guide``: :meth:`DamperModel.part_volumes`), or
-  - ``"oil"``: the oil chambers (the liquids, ``rco``, ``bco``, ``reco``), or
-    ``"gas"``: the gas volume(s), or
-  - one volume by name (``"ptfe"``, ``"p"``, ``"g1"``...), or
-  - a probe by name (``"T_top"``...): its (interpolated) temperature;
-
-  the limit holds for the hottest of the volumes (or the probe);
-* ``max_K`` (required): the highest allowed temperature [K], in (0, 2000];
-* ``source`` (required): where the number comes from (a data sheet, a standard);
-* ``note`` (optional): free text.
+The ``[limits]`` table's format (one named limit per sub-table: ``part``, ``max_K``, ``source``, ``note``) is
+described once, in :mod:`fvthermal.damper.limits`.
 
 Temperatures are the solver's: for ``periodic`` and ``periodic-steady`` the
 period means, not the peaks within a stroke cycle (the gas swings by tens of
