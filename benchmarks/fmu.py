@@ -33,6 +33,7 @@ section is ``{"skipped": "..."}``.
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import os
 import shutil
@@ -180,6 +181,7 @@ def section(quick: bool = False, smoke: bool = False, duration: float | None = N
         if not smoke:
             out["simulate_fmu"] = _simulate_fmu(p, min(dur, 15.0), step)
     finally:
+        gc.collect()  # the freed instances, while pythonfmu's wrapper is alive (examples/fmu_drive.py)
         shutil.rmtree(td, ignore_errors=True)
     out["target"] = targets(out)
     return out

@@ -7,6 +7,7 @@ simulate_fmu sets it as the inputs x_m, v_m_s at every step. Prints the probes a
 thermal outputs refer to, the ledger residual and the real-time factor of the whole simulation.
 """
 
+import gc
 import sys
 import time
 
@@ -27,6 +28,10 @@ sig["time"], sig["x_m"], sig["v_m_s"], sig["T_amb_K"] = t, ex.x(t), ex.v(t), cfg
 wall = time.perf_counter()
 r = fmpy.simulate_fmu(path, start_time=0.0, stop_time=duration, output_interval=h, input=sig)
 wall = time.perf_counter() - wall
+# The freed FMU instance sits in reference cycles until the cyclic collector runs; left to the interpreter's
+# shutdown, that collection meets pythonfmu 0.7.0's wrapper half torn down and corrupts the heap (SIGABRT at exit,
+# about one run in three here). Collect now, while everything is alive.
+gc.collect()
 end = r[-1]
 probes = [n for n in r.dtype.names if n.endswith("_K") and n not in ("oil_mean_K",)]
 print(f"{path}: {duration:g} s at {h * 1e3:g} ms steps in {wall:.1f} s ({duration / wall:.1f}x real time)")

@@ -1,6 +1,7 @@
 """The damper FMU (issue 21) through a real FMI client, FMPy: validation, the match with ``fvthermal run`` on a
 recorded signal of the same motion, two instances in one process. Skipped without the ``fmu`` extra."""
 
+import gc
 import math
 import xml.etree.ElementTree as ET
 import zipfile
@@ -22,6 +23,14 @@ def test_the_variable_names_are_the_issue_contract():
     names = [r[0] for r in variable_table(["T_top", "T_rod"])]
     assert "T_top_K" in names and "T_rod_K" in names
     assert all(r[2] and r[3] for r in variable_table(["T_top"]))  # a unit and a description each
+
+
+@pytest.fixture(autouse=True)
+def _collect_freed_instances():
+    """Collect each test's freed FMU instances while the process is alive: left to the interpreter's shutdown,
+    that collection meets pythonfmu 0.7.0's wrapper half torn down and corrupts the heap (examples/fmu_drive.py)."""
+    yield
+    gc.collect()
 
 
 @pytest.fixture(scope="module")
