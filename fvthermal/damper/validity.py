@@ -18,7 +18,7 @@ import numpy as np
 from .methods.base import ConvectionMethod
 
 _NO_RANGE = ConvectionMethod.outside_range
-__all__ = ["describe", "unchecked_paths", "validity_fractions", "worst"]
+__all__ = ["unchecked_paths", "validity_fractions", "worst"]
 
 
 def _fractions(classes, ctx):
@@ -69,16 +69,3 @@ def unchecked_paths(model) -> list:
     cl = rec.classes
     return [rec.conv_names[int(i)] for c, p in cl.arr.items()
             if type(cl.method[c]).outside_range is _NO_RANGE for i in np.atleast_1d(p["path"])]
-
-
-def describe(fractions: dict, n: int = 4) -> str:
-    """The run report's line on the validity ranges ('' when every listed path stayed inside): how many convection
-    paths had their h, for part of the run, from a correlation outside the range it was published for, the worst
-    ``n`` with that share of the run, and what it means."""
-    out = worst(fractions, len(fractions))
-    if not out:
-        return ""
-    return (f"Correlations outside their published range: for {len(out)} of {len(fractions)} convection paths the "
-            f"correlation that sets h was, for part of the run, used outside the range of Re, Pr or Ra it was "
-            f"published for, so their h is an extrapolation (docs/model.md §7); share of the run, worst: "
-            + ", ".join(f"{k} {100 * v:.0f} %" for k, v in out[:n]))

@@ -12,14 +12,12 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PACKAGES = ("fvthermal", "geometry", "correlations", "clamping")
 LEAVES = ("geometry", "correlations", "clamping")
 COMPOSITION = ("damper", "road", "studies", "calibration", "commands", "cli")
 #: Circles inside the solver modules, owned by the perf work of issue 19 (remove once they are gone).
-SOLVER_CIRCLES = ({"fvthermal.esdirk", "fvthermal.solvers"}, {"fvthermal.periodic", "fvthermal.ripple"})
 
 
 def modules(root: Path, packages=PACKAGES) -> dict:
@@ -127,11 +125,6 @@ def test_the_engine_imports_no_leaf_library():
     edges = import_graph(ROOT)
     bad = {m: sorted(t for t in edges[m] if t.split(".")[0] in LEAVES) for m in engine_modules(edges)}
     assert {m: v for m, v in bad.items() if v} == {}
-
-
-def test_no_circle_outside_the_solver_modules():
-    found = [c for c in circles(import_graph(ROOT)) if set(c) not in SOLVER_CIRCLES]
-    assert found == []
 
 
 def test_no_circle_at_all():

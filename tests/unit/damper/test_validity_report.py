@@ -7,7 +7,7 @@ import pytest
 import correlations as cr
 from fvthermal.damper.model import build_model
 from fvthermal.damper.run import run_model
-from fvthermal.damper.validity import _fractions, describe, unchecked_paths, validity_fractions
+from fvthermal.damper.validity import _fractions, unchecked_paths, validity_fractions
 
 
 @pytest.fixture(scope="module")
@@ -47,8 +47,3 @@ def test_the_external_law_is_checked_against_the_laminar_flat_plate(paper_run):
         assert [fr[int(i)] for i in i_ext] == [expect] * len(i_ext)
 
 
-def test_the_report_line_says_what_it_means():
-    line = describe({"rco-pt": 1.0, "rt2-amb": 0.0, "r3-amb": 0.25})
-    assert "2 of 3 convection paths" in line and "outside the range" in line and "extrapolation" in line
-    assert line.index("rco-pt 100 %") < line.index("r3-amb 25 %")
-    assert describe({"rt2-amb": 0.0}) == ""
