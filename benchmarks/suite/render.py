@@ -117,11 +117,12 @@ def render(doc: dict) -> str:
                 L.append(f"    solve_ivp ({r.get('averages', 'held')} averages) rtol {r['rtol']:.0e}: wall {r['wall_s']:.3f} s (averaging {r['averaging_s']:.3f} s), "
                          f"{r['steps']} steps, {r['rhs_evaluations']} rhs, {r['lu_decompositions']} LU, "
                          f"{r['averagings']} averagings, err {r['max_err_K']:.2e} K")
-            mt = sp.get("matched")
-            if mt:
-                L.append(f"    matched at rtol {mt['rtol']:.0e} ({mt.get('averages', 'held')} averages): solve_ivp / ours = {mt['wall_ratio_ivp_over_ours']:.2f} (wall), "
+            by = sp.get("matched_by_averages") or ({sp["matched"].get("averages", "held"): sp["matched"]} if sp.get("matched") else {})
+            for pol, mt in by.items():
+                L.append(f"    matched at rtol {mt['rtol']:.0e} ({pol} averages{'' if pol == 'held' else ', for information'}): "
+                         f"solve_ivp / ours = {mt['wall_ratio_ivp_over_ours']:.2f} (wall), "
                          f"{mt['stepping_ratio_ivp_over_ours']:.2f} (excluding the averaging)")
-            else:
+            if not sp.get("matched"):
                 L.append(f"    {sp.get('note', '')}")
     fl = doc.get("floor")
     if fl:
@@ -136,7 +137,9 @@ def render(doc: dict) -> str:
             mt = sp.get("matched")
             L.append(f"  same physics, averaged {sp['n_volumes']}-volume network: ours {sp['ours']['wall_s']:.3f} s, err "
                      f"{sp['ours']['max_err_K']:.2e} K; " + (f"solve_ivp / ours = {mt['wall_ratio_ivp_over_ours']:.2f} at rtol "
-                                                            f"{mt['rtol']:.0e}" if mt else sp.get("note", "")))
+                                                            f"{mt['rtol']:.0e} (held averages)" if mt else sp.get("note", ""))
+                     + "".join(f"; {m['wall_ratio_ivp_over_ours']:.2f} with {p} averages" for p, m in
+                               (sp.get("matched_by_averages") or {}).items() if p != "held"))
         for r in fl.get("end_to_end", []):
             if "total_s" in r:
                 L.append(f"  end to end --rod {r['n_rod']}: {r['total_s']:.2f} s (build {r['build_s']:.2f}, solve {r['solve_s']:.2f}, "

@@ -106,9 +106,11 @@ def same_physics(model, system, span, rtols, budget):
       whenever a temperature has moved by :data:`REFERENCE_REAVERAGE_DT` (the converged averaged network);
     * the error: the max over all volumes and output times of ``|T - T_ref|`` [K];
     * scipy's BDF runs with two coefficient policies, each at decreasing rtol until it reaches our error: the
-      held averages of the configuration's ``reaverage_dT_K`` (its own ``averaged_ivp``) and the periodic
-      solver's own averager (extrapolated along the secant, re-averaged on its error estimate); the matched row is
-      the faster of the two (the ratio is against scipy's best);
+      held averages of the configuration's ``reaverage_dT_K`` (its own ``averaged_ivp``: the averaged network as
+      the configuration defines it, the comparator issue 24 names, so ``matched`` and the target are this one) and
+      the periodic solver's own averager (extrapolated along the secant, re-averaged on its error estimate: part of
+      our solver's method, lent to scipy; reported in ``matched_by_averages`` for information, the ratio scipy
+      would reach with our averaging);
     * both wall times count the same setup (sample grid, mean masses, first averaging) and run after this
       process has warmed the model's caches of time-only quantities: our solver runs twice, the first run unused;
       the matched runs and ours are then timed again, alternating, and the ratio is of the best of
@@ -188,7 +190,10 @@ def same_physics(model, system, span, rtols, budget):
                     mt["wall_ratio_ivp_over_ours"] = best[mt["averages"]] / best["ours"]
                 out["ours"]["best_wall_s"] = best["ours"]
                 out["walls_s"] = walls
-                out["matched"] = min(matched, key=lambda m: m["best_wall_s"])
+                out["matched_by_averages"] = {mt["averages"]: mt for mt in matched}
+                out["matched"] = out["matched_by_averages"].get("held")
+                if out["matched"] is None:
+                    out["note"] = "scipy with the held averages reached our accuracy at no tolerance tried"
             else:
                 out["note"] = "no tolerance tried reached our accuracy"
     except BudgetExceeded as exc:

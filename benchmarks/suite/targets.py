@@ -110,11 +110,14 @@ def floor_targets(report: dict, full: bool) -> list:
             continue
         mt = sp.get("matched")
         v = mt["wall_ratio_ivp_over_ours"] if mt else None
+        lent = (sp.get("matched_by_averages") or {}).get("extrapolated")
+        lent_s = (f"; scipy given our averager: {lent['wall_ratio_ivp_over_ours']:.2f} at rtol {lent['rtol']:g}"
+                  if lent else "; scipy given our averager: no tolerance tried matched")
         out.append({"target": f"averaged damper network, {sp['n_volumes']} volumes: scipy BDF / ours at matched accuracy >= 2",
                     "value": v, "limit": TARGETS["averaged_ivp_over_ours_min"],
                     "met": v is not None and v >= TARGETS["averaged_ivp_over_ours_min"], "binding": full,
                     "detail": (f"matched at rtol {mt['rtol']:g} ({mt.get('averages', 'held')} averages); excluding the averaging "
-                               f"{mt['stepping_ratio_ivp_over_ours']:.2f}"
+                               f"{mt['stepping_ratio_ivp_over_ours']:.2f}{lent_s}"
                                if mt else sp.get("note") or sp.get("skipped", ""))})
     rows = [r for r in fl.get("end_to_end", []) if "total_s" in r]
     big = next((r for r in rows if r["n_rod"] == 100_000), None)
