@@ -11,23 +11,12 @@ writes ``fvthermal/data/sizing.toml``, and the estimate reads nothing else.
   fit, named in the header, keeps its earlier table).
 """
 
-import importlib.util
 import math
-import pathlib
 
 import pytest
 
 from fvthermal.commands import _sizing
 from fvthermal.damper.solver_table import get_solver, solver_names
-
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-
-
-def _bench():
-    spec = importlib.util.spec_from_file_location("fvthermal_bench_sizing_test", ROOT / "benchmarks" / "sizing.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 TRUE = {"resolved": dict(memory_fixed_B=2e6, memory_per_volume_B=9000.0, run_fixed_s=1.2, step_fixed_s=2e-3,
@@ -56,8 +45,8 @@ def _synthetic(solver, rod, duration, dt):
 
 
 @pytest.fixture
-def fitted_file(tmp_path, monkeypatch):
-    bench = _bench()
+def fitted_file(tmp_path, monkeypatch, repo_script):
+    bench = repo_script("benchmarks/sizing.py")
     plan = bench.PLAN["quick"]
     runs = {s: [_synthetic(s, *r) for r in rs] for s, rs in plan.items()}
     consts = bench.fit(runs, BASE)
@@ -95,12 +84,12 @@ def test_the_estimate_gives_back_the_runs_the_benchmark_fitted(fitted_file):
     assert est["time_s"] - r["cpu_s"] == pytest.approx(work, rel=1e-4)
 
 
-def test_the_committed_file_is_the_benchmarks_output():
+def test_the_committed_file_is_the_benchmarks_output(repo_script):
     _sizing.constants.cache_clear()
     text = _sizing.DATA_FILE.read_text(encoding="utf-8")
     assert text.startswith("# The size estimate's constants") and "measured by benchmarks/sizing.py" in text
     c = _sizing.constants()
-    bench = _bench()
+    bench = repo_script("benchmarks/sizing.py")
     plan = bench.PLAN["quick"]
     runs = {s: [_synthetic(s, *r) for r in rs] for s, rs in plan.items()}
     keys = {s: set(v) for s, v in bench.fit(runs, BASE).items()}

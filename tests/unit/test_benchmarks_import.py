@@ -3,23 +3,14 @@
 Timings are not asserted (CI machines are noisy); only the structure of the document is.
 """
 
-import importlib.util
 import json
 import pathlib
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-RUN = ROOT / "benchmarks" / "run.py"
 
 
-def _load():
-    spec = importlib.util.spec_from_file_location("fvthermal_benchmarks_run", RUN)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def test_smoke_run_writes_the_documented_json(tmp_path, capsys):
-    bench = _load()
+def test_smoke_run_writes_the_documented_json(tmp_path, capsys, repo_script):
+    bench = repo_script("benchmarks/run.py")
     out = tmp_path / "bench.json"
     doc = bench.main(["--smoke", "--json", "--out", str(out)])
     printed = json.loads(capsys.readouterr().out)
@@ -49,8 +40,8 @@ def test_smoke_run_writes_the_documented_json(tmp_path, capsys):
     assert "independent_check" in saved["reference"]
 
 
-def test_table_renders_from_a_saved_document(tmp_path, capsys):
-    bench = _load()
+def test_table_renders_from_a_saved_document(tmp_path, capsys, repo_script):
+    bench = repo_script("benchmarks/run.py")
     doc = {"mode": "smoke", "machine": {}, "baseline_info": {"volumes": 17, "duration_s": 30.0, "period_s": 15.0,
                                                             "compared_from_s": 15.0, "output_interval_s": 3.0},
            "baseline": [{"solver": "explicit", "wall_s": 1.0, "steps": 3000, "max_dev_K": 0.0, "max_dev_end_K": 0.0,

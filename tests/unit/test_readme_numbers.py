@@ -1,34 +1,26 @@
 """The README's quoted numbers come from the commands (scripts/readme_numbers.py): every section has its block,
 and the fast ones agree with what the commands print now (times masked: they depend on the machine)."""
 
-import importlib.util
 import pathlib
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
-def _script():
-    spec = importlib.util.spec_from_file_location("readme_numbers", ROOT / "scripts" / "readme_numbers.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def test_every_section_has_its_block_in_the_readme():
-    rn = _script()
+def test_every_section_has_its_block_in_the_readme(repo_script):
+    rn = repo_script("scripts/readme_numbers.py")
     text = (ROOT / "README.md").read_text(encoding="utf-8")
     for name in rn.SECTIONS:
         assert rn.block(text, name), name
         assert "measured: " in rn.block(text, name)  # the time is the script's measurement, not a typed number
 
 
-def test_the_readme_sweep_table_is_what_the_sweep_command_prints():
-    rn = _script()
+def test_the_readme_sweep_table_is_what_the_sweep_command_prints(repo_script):
+    rn = repo_script("scripts/readme_numbers.py")
     assert rn.check(rn.FAST) == []
 
 
-def test_check_reports_a_drifted_number():
-    rn = _script()
+def test_check_reports_a_drifted_number(repo_script):
+    rn = repo_script("scripts/readme_numbers.py")
     text = (ROOT / "README.md").read_text(encoding="utf-8")
     old = rn.block(text, "sweep")
     row = next(line for line in old.splitlines() if line.startswith("| 0 | 20 |"))
