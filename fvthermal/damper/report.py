@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from ..network import Gas, Liquid, Solid
 
-__all__ = ["latex_document", "path_rules", "METHOD_LATEX", "EQUATION_WIDTH_PT", "validity_message"]
+__all__ = ["latex_document", "path_rules", "METHOD_LATEX", "OTHER_LATEX", "guide_return_G", "EQUATION_WIDTH_PT", "validity_message"]
 
 #: The width [pt] the energy equations are packed to (fvthermal.symbolic.Equations.latex_lines): 80 % of the
 #: document's text width, the margin of the width estimate.
@@ -30,7 +30,15 @@ METHOD_LATEX = {
     "tube_ext": r"h = \max\!\left(C_{ext} Re_L^{m_{ext}} Pr^{1/3} \frac{k}{L},\, h_{fan},\, h_{free}\right),\; "
                 r"Re_L = \frac{|\dot x| L}{\nu}\quad\text{(moving tube in air; fan: Churchill--Bernstein; free: Popiel--Churchill)}",
     "rod_ext": r"h = \max(h_{free}, h_{fan})\quad\text{(vertical cylinder, Popiel--Churchill; fan cross-flow)}",
-    "gap": r"h = \frac{2 k\,(k_{eff}/k)}{D \ln(r_2/r_1)}\quad\text{(gas gap: conduction, or Raithby--Hollands)}",
+    "gap": r"h = \frac{2 k\,(k_{eff}/k)}{D \ln(r_2/r_1)}\quad\text{(gas gap: conduction, or Raithby--Hollands)};\; "
+           r"\text{with } gas\_gap = oil\_film:\; h = \frac{Nu_\delta\, k}{\delta},\; Nu_\delta = 1.88,\; "
+           r"\delta = \left(\frac{3 \nu^2 Re_f}{4 g}\right)^{1/3}\quad\text{(Nusselt's laminar falling oil film)}",
+}
+
+#: The rules of paths that are not a convection method's, as LaTeX: the guide's return flow (docs/model.md §5).
+OTHER_LATEX = {
+    "guide_return": r"G = \rho\,c_p\,Q\quad\text{(oil returning past the rod guide, flow } Q = "
+                    r"oil.guide\_return\_ml\_s\text{; a conduction from the oil to the guide segment)}",
 }
 
 
@@ -84,6 +92,12 @@ def path_rules(model) -> list:
         else:
             rule = f"{_num(sig.const_val[k])} (constant)"
         rows[name] = {"kind": kind, "method": e[3] if kind == "convection" else None, "rule": rule, "moving": moving}
+    G_ret = guide_return_G(model)
+    if G_ret:  # the compiler's guide return path (fvthermal/damper/compiler.py _guide_return)
+        for name in model.network.paths:
+            if name.endswith(".return"):
+                rows[name] = {"kind": "conduction", "method": None, "moving": False,
+                              "rule": f"guide_return: G = rho c_p Q = {_num(G_ret)} W/K (constant)"}
     out = []
     for name, p in model.network.paths.items():
         ends = model.network.ends(p)
@@ -92,6 +106,11 @@ def path_rules(model) -> list:
         out.append({"name": name, "type": type(p).__name__.lower(), "a": a, "b": b, "method": r.get("method"),
                     "rule": r.get("rule", "constant"), "moving": r.get("moving", False)})
     return out
+
+
+def guide_return_G(model) -> float:
+    """The guide return path's conductance [W/K] (0 without one: ``oil.guide_return_ml_s`` = 0)."""
+    return float((getattr(model.compiler, "info", None) or {}).get("guide_return_W_K") or 0.0)
 
 
 def latex_document(model) -> str:
@@ -117,6 +136,8 @@ def latex_document(model) -> str:
     lines += [r"\end{longtable}", r"\subsection*{Convection methods}", r"\begin{itemize}"]
     for m, tex in METHOD_LATEX.items():
         lines.append(r"\item " + _tt(m) + f": ${tex}$")
+    if guide_return_G(model):
+        lines.append(r"\item " + _tt("guide_return") + f": ${OTHER_LATEX['guide_return']}$")
     lines += [r"\end{itemize}", r"\subsection*{Paths}",
               r"Areas [m$^2$] and sliding conductances [W/K] are a multiplier times the overlap length of two intervals "
               r"that move linearly with $x$ (exact at any subdivision), or constant.",

@@ -143,6 +143,36 @@ def test_equations_document_lists_volumes_paths_rules_and_compiles(tmp_path, lay
     assert (tmp_path / "eq.pdf").stat().st_size > 1000
 
 
+def test_equations_document_states_the_oil_film_and_the_guide_return_conductance(tmp_path):
+    """The rig's physics (oil film on the gas zone's walls, oil returning past the guide) is written out: the film's
+    h formula among the methods and the return path's G = rho c_p Q with the compiler's value."""
+    import shutil
+    import subprocess
+
+    from fvthermal.damper.report import guide_return_G, latex_document
+
+    base = build_model(load_config())
+    assert guide_return_G(base) == 0.0 and "guide\\_return" not in latex_document(base)
+    model = build_model(load_config().with_overrides(**{"oil.guide_return_ml_s": 3.0, "heat_transfer.gas_gap": "oil_film"}))
+    text = latex_document(model)
+    G = guide_return_G(model)
+    oil = model.compiler.oil
+    T = model.compiler.RETURN_T_REF
+    assert G == pytest.approx(oil.density(T, check=False) * oil.specific_heat(T, check=False) * 3e-6, rel=1e-12)
+    ret = [p for p in model.network.paths if p.endswith(".return")]
+    assert len(ret) == 1
+    row = next(line for line in text.splitlines() if line.startswith(r"\texttt{" + ret[0].replace("_", r"\_")))
+    assert f"G = rho c\\_p Q = {G:.4g} W/K" in row
+    assert r"\delta = \left(\frac{3 \nu^2 Re_f}{4 g}\right)^{1/3}" in text and r"G = \rho\,c_p\,Q" in text
+    engine = shutil.which("pdflatex")
+    if engine is None:
+        pytest.skip("no LaTeX engine installed: the document is written, not compiled")
+    (tmp_path / "eq.tex").write_text(text)
+    run = subprocess.run([engine, "-interaction=nonstopmode", "-halt-on-error", "eq.tex"], cwd=tmp_path,
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stdout[-2000:]
+
+
 def test_clamps_and_probes_by_part_name_in_any_layout(mono_cfg):
     """A clamp on the monotube's pressure tube (its body) and a probe on its floating piston."""
     clamp = {"name": "body", "target": "pressure_tube", "position_m": 0.2, "contact_length_m": 0.03,
