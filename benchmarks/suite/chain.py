@@ -173,6 +173,10 @@ def bench_pyrc_chain(mode: dict, report: dict):
     report["pyrc_chain"] = out
 
 
+#: the engine share's runs are repeated this many times, alternating, and the best of each is kept
+ENGINE_REPEATS = 3
+
+
 def bench_explicit_engine(mode: dict, report: dict):
     """The explicit Euler's engine share per step: a 17-volume network shaped like the damper with a cheap synthetic signal."""
     import fvthermal as fv
@@ -207,15 +211,19 @@ def bench_explicit_engine(mode: dict, report: dict):
     s = net.compile()
     nsteps = int(mode["synth_steps"])
     span = nsteps * 0.01
-    t0 = time.perf_counter()
-    for _ in range(nsteps):
-        f(0.1, None)
-    sig_us = (time.perf_counter() - t0) / nsteps * 1e6
-    res = {}
-    for path in ("kernel", "reference"):
-        r = sv.solve_explicit(s, (0.0, span), 300.0, 0.01, np.linspace(0.0, span, 11), save_heat_rates=False, _path=path)
-        res[path] = r.stats.wall_s / nsteps * 1e6
+    sig_us = np.inf
+    res = {"kernel": np.inf, "reference": np.inf}
+    for _ in range(ENGINE_REPEATS):  # alternated, the best of each: one measurement doubles when the machine is busy
+        t0 = time.perf_counter()
+        for _ in range(nsteps):
+            f(0.1, None)
+        sig_us = min(sig_us, (time.perf_counter() - t0) / nsteps * 1e6)
+        for path in ("kernel", "reference"):
+            r = sv.solve_explicit(s, (0.0, span), 300.0, 0.01, np.linspace(0.0, span, 11), save_heat_rates=False, _path=path)
+            res[path] = min(res[path], r.stats.wall_s / nsteps * 1e6)
     report["explicit_engine"] = {"n_volumes": s.n, "n_paths": s.n_exchange, "steps": nsteps, "us_per_step": res["kernel"],
                                  "us_per_step_reference_loop": res["reference"], "signal_us_per_call": sig_us,
                                  "engine_us_per_step": res["kernel"] - sig_us,
-                                 "note": "stability checked at every step; the damper's own signal function comes on top"}
+                                 "repeats": ENGINE_REPEATS,
+                                 "note": "stability checked at every step; the damper's own signal function comes on top; "
+                                         "best of the repeats, alternating"}
