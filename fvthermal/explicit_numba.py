@@ -12,7 +12,9 @@ the numpy loop, operation by operation (the templates of :mod:`fvthermal.symboli
 stays the reference (tests/unit/damper/test_compiled_explicit.py: equal to 1e-12) and the fallback (numba absent,
 a group without a compiled form, a scalar coefficient callable, ``check_stability_every != 1``).
 
-Whatever needs Python — recording an output, confirming a flagged stability check with the exact capacities,
+The outputs are recorded inside the block (:func:`record`: the numpy loop's :meth:`~fvthermal.stepping._Recorder.push`,
+the same interpolation, into the recorder's own preallocated arrays), so a run with an output at every step costs
+about what one without does. Whatever needs Python — confirming a flagged stability check with the exact capacities,
 naming a bad coefficient or volume in the error — returns to Python with a status, at the step where it happened.
 
 Note on numba's disk cache: it is keyed on each function's own source file. The cached kernels of
@@ -34,7 +36,7 @@ from .stepping import _check_finite
 
 __all__ = ["compiled_loop", "numba_available", "OK", "BAD_COEF", "OUTPUT", "OVER", "BAD_ENERGY", "NO_GAS", "DONE"]
 
-#: statuses a block of steps returns with
+#: statuses a block of steps returns with (OUTPUT: no longer returned, the blocks record their outputs themselves)
 OK, BAD_COEF, OUTPUT, OVER, BAD_ENERGY, NO_GAS, DONE = 0, 1, 2, 3, 4, 5, 6
 
 #: steps below which the numpy loop runs: numba's start-up (loading the compiled step from the disk cache, ~0.3-2 s;
@@ -155,6 +157,61 @@ def advance(r, acc, M, T, cap, e, skip_check, IX, c0, Tr, c0sq, c1x2):
     return 0
 
 
+@_jit
+def record(t, kr, fr, t_eval, oT, oM, oQ, oS, pT, pM, pQ, pS, cQ, z, T, M, IX):
+    """:meth:`fvthermal.stepping._Recorder.push` of the state at step time ``t`` (T, M, the path heats from ``z`` as
+    the numpy loop concatenates them, the source powers ``z[k0:k0 + ns]``), without leaving the compiled block: the
+    output times ``t_eval[kr[0]:]`` up to t are stored into the recorder's own arrays ``oT, oM, oQ, oS`` by the same
+    linear interpolation from the previous push (``pT, pM, pQ, pS`` at ``fr[0]``; ``kr[1]``: there is one), the
+    same operations in the same order; ``kr[2]``: the heats are saved. Returns the next output time (inf: none)."""
+    n, ncc, nr, na = IX[I_N], IX[I_NCC], IX[I_NR], IX[I_NA]
+    qcc, q0, adv, k0 = IX[I_QCC0], IX[I_QR0], IX[I_ADV0], IX[I_K0]
+    ns, nt, save_q = oS.shape[1], t_eval.shape[0], kr[2]
+    for i in range(ncc):
+        cQ[i] = z[qcc + i]
+    for i in range(nr):
+        cQ[ncc + i] = z[q0 + i]
+    for i in range(na):
+        cQ[ncc + nr + i] = z[adv + i] + z[adv + na + i]
+    k = kr[0]
+    if kr[1] == 0:  # the first push: the outputs up to t are its state
+        while k < nt and t_eval[k] <= t + 1e-12:
+            for i in range(n):
+                oT[k, i] = (1 - 0.0) * T[i] + 0.0 * T[i]
+                oM[k, i] = (1 - 0.0) * M[i] + 0.0 * M[i]
+            if save_q:
+                for i in range(cQ.shape[0]):
+                    oQ[k, i] = (1 - 0.0) * cQ[i] + 0.0 * cQ[i]
+            for i in range(ns):
+                oS[k, i] = (1 - 0.0) * z[k0 + i] + 0.0 * z[k0 + i]
+            k += 1
+    else:
+        t0 = fr[0]
+        tol = 1e-9 * max(1.0, abs(t))
+        while k < nt and t_eval[k] <= t + tol:
+            w = 1.0 if t == t0 else min(1.0, max(0.0, (t_eval[k] - t0) / (t - t0)))
+            for i in range(n):
+                oT[k, i] = (1 - w) * pT[i] + w * T[i]
+                oM[k, i] = (1 - w) * pM[i] + w * M[i]
+            if save_q:
+                for i in range(cQ.shape[0]):
+                    oQ[k, i] = (1 - w) * pQ[i] + w * cQ[i]
+            for i in range(ns):
+                oS[k, i] = (1 - w) * pS[i] + w * z[k0 + i]
+            k += 1
+    for i in range(n):
+        pT[i] = T[i]
+        pM[i] = M[i]
+    for i in range(cQ.shape[0]):
+        pQ[i] = cQ[i]
+    for i in range(ns):
+        pS[i] = z[k0 + i]
+    fr[0] = t
+    kr[0] = k
+    kr[1] = 1
+    return t_eval[k] if k < nt else np.inf
+
+
 def _csr(W):
     W = sps.csr_matrix(W)
     W.sort_indices()
@@ -232,8 +289,16 @@ def compiled_loop(P, system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, sta
         if got is None or got[0] != h_last:
             got = P._csr_last = (h_last, _csr(P.scaled(h_last, dt)))
         W_last = got[1]
-    t_out, n_out = rec.t_eval, len(rec.t_eval)
-    k_out = rec.k
+    nE, ns = system.n_exchange, rec.S.shape[1]
+    if rec.prev is not None:  # pragma: no cover - the solvers hand over a fresh recorder
+        return None
+    # the recorder's state as the blocks push into it (record): [next output, a previous push, heats saved], the
+    # previous push's time and state; the output rows are the recorder's own arrays
+    kr = np.array([rec.k, 0, int(rec.save_q)], dtype=np.int64)
+    fr = np.zeros(1)
+    rec_st = (kr, fr, np.ascontiguousarray(rec.t_eval, dtype=float), rec.T, rec.M,
+              rec.Q if rec.save_q else np.zeros((0, nE)), rec.S, np.empty(n), np.empty(n), np.empty(nE),
+              np.empty(ns), np.empty(nE))
     state = dict(first=True)
 
     def t_of(k):
@@ -251,8 +316,7 @@ def compiled_loop(P, system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, sta
             bTs = np.ascontiguousarray(np.array([system.boundary_T(float(t_)) for t_ in ts]).reshape(len(ts), nb)) \
                 if vary_bT else np.zeros((len(ts), nb))
         W = W_last if k >= nsteps - 1 else W_dt
-        thr = float(t_out[k_out]) if k_out < n_out else np.inf
-        args = (k, kb1, kb, nsteps, pending, skip, ts, h_last, dt, thr, state["first"],
+        args = (k, kb1, kb, nsteps, pending, skip, ts, h_last, dt, rec_st, state["first"],
                 (z, T, Tx, Tg, r, m_cur, m_next, acc, Mv, cap, e), bTs, eng_fix, adv_fix, W)
         if state["first"]:
             try:  # numba compiles (or loads) the block on its first call, before it changes anything
@@ -270,14 +334,7 @@ def compiled_loop(P, system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, sta
         k = j
         t = t_of(k)
         if status == DONE:
-            continue
-        if status == OUTPUT:
-            Q = np.concatenate([z[P.Qcc], z[P.Qr], z[P.adv][:na] + z[P.adv][na:2 * na]])
-            rec.push(t, T, Mv, Q, z[P.Q])
-            k_out = rec.k
-            if k >= nsteps:
-                break
-            pending = True
+            prog(t)
             continue
         if status == BAD_COEF:
             system.coefficients(t, T)  # raises, naming the path
@@ -297,6 +354,10 @@ def compiled_loop(P, system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, sta
             raise SolverError(f"explicit: the signal failed at t = {t:.6g} s (step {k})")
         raise SolverError(f"explicit: compiled block returned status {status}")  # pragma: no cover
     _check_finite(system, T, t1)
+    rec.k = int(kr[0])
+    if kr[1]:
+        pT, pM, pQ, pS = rec_st[7:11]
+        rec.prev = (float(fr[0]), pT.copy(), pM.copy(), pQ.copy(), pS.copy())
     ns = len(src_J)
     bnd_J[:] = acc[P.n_acc - nb - ns:P.n_acc - ns]
     src_J[:] = acc[P.n_acc - ns:P.n_acc]

@@ -682,14 +682,18 @@ def _signal(x, v, T, Vl, s, off, var, var_T, rows, rho, h_rest, t_rest):
 
 
 @_jit
-def explicit_block(k, k1, kb, nsteps, pending, skip, ts, h_last, dt, thr, first, st, bTs, eng_fix, adv_fix, W,
+def explicit_block(k, k1, kb, nsteps, pending, skip, ts, h_last, dt, rec_st, first, st, bTs, eng_fix, adv_fix, W,
                    xs, vs, Vls, s, off, var, var_T, rows, rho, dst, idx, dst_t, idx_t, const_t, mout, x0, has_tr,
                    h_rest, t_rest, m_rest):
     """Explicit Euler steps k .. k1 - 1 of the damper network, the signal included (:func:`_signal`, the moved masses
     :func:`masses`, the engine's :func:`fvthermal.explicit_numba.eval_step` and ``advance``); row j of the time-only
-    arrays is the time of step kb + j. Returns (status, the step it stopped at) (fvthermal.explicit_numba)."""
+    arrays is the time of step kb + j. The outputs are recorded on the way (:func:`fvthermal.explicit_numba.record`
+    into the recorder's arrays ``rec_st``). Returns (status, the step it stopped at) (fvthermal.explicit_numba)."""
     z, T, Tx, Tg, r, m_cur, m_next, acc, M, cap, e = st
     Wp, Wi, Wd = W
+    kr, fr, t_eval = rec_st[0], rec_st[1], rec_st[2]
+    IX = eng_fix[0]
+    thr = t_eval[kr[0]] if kr[0] < t_eval.shape[0] else np.inf
     for kk in range(k, k1):
         j = kk - kb
         last = kk == nsteps
@@ -710,8 +714,9 @@ def explicit_block(k, k1, kb, nsteps, pending, skip, ts, h_last, dt, thr, first,
             if status:
                 return status, kk
             tn = ts[j] if last else ts[j + 1]
-            if thr <= tn + 1e-9 * max(1.0, abs(tn)):
-                return 2, kk
+            if thr <= tn + 1e-9 * max(1.0, abs(tn)):  # the numpy loop's push (an output time within this step)
+                thr = _xn.record(ts[j], kr, fr, t_eval, rec_st[3], rec_st[4], rec_st[5], rec_st[6], rec_st[7],
+                                 rec_st[8], rec_st[9], rec_st[10], rec_st[11], z, T, M, IX)
         if last:
             return 6, kk + 1
         status = _xn.advance(r, acc, M, T, cap, e, skip and kk == k, *adv_fix)
@@ -755,7 +760,7 @@ class ExplicitRunner:
         self.liquids = rec.liquids if expansion else ()
         self._ts = self._tp = None
 
-    def __call__(self, k, k1, kb, nsteps, pending, skip, ts, h_last, dt, thr, first, st, bTs, eng_fix, adv_fix, W):
+    def __call__(self, k, k1, kb, nsteps, pending, skip, ts, h_last, dt, rec_st, first, st, bTs, eng_fix, adv_fix, W):
         if ts is not self._ts:  # a new block of times: the kinematics, as arrays (DamperSignal.kinematics)
             x, v, F_given = self.sig.kinematics(ts)
             if F_given is not None:  # pragma: no cover - refused by explicit_runner
@@ -765,7 +770,7 @@ class ExplicitRunner:
                                        else np.zeros((len(xs), 0)))
             self._ts, self._tp = ts, (xs, np.ascontiguousarray(v[:, 0]), Vls)
         xs, vs, Vls = self._tp
-        status, j = explicit_block(k, k1, kb, nsteps, pending, skip, ts, h_last, dt, thr, first, st, bTs, eng_fix,
+        status, j = explicit_block(k, k1, kb, nsteps, pending, skip, ts, h_last, dt, rec_st, first, st, bTs, eng_fix,
                                    adv_fix, W, xs, vs, Vls, self.s, self.off, self.var, self.var_T, self.rows,
                                    self.rho, self.dst, self.idx, self.dst_t, self.idx_t, self.const_t, self.mout,
                                    self.x0, self.has_tr, self.h_rest, self.t_rest, self.m_rest)

@@ -12,6 +12,7 @@ from fvthermal.damper import compiled
 from fvthermal.damper.config import load_config
 from fvthermal.damper.model import build_model
 from fvthermal.errors import StabilityError
+from fvthermal.stepping import _Recorder
 
 from test_clamps import _ref_clamps
 
@@ -30,9 +31,11 @@ CASES = {
     "upstream-friction-fade": {"dissipation.stream_density": "upstream", "force.friction_N": 40.0,
                                "force.fade": "linear", "force.friction_deposit": "solids"},
 }
-# a span that is not a whole number of steps (the partial last step has its own W) and output times between steps
+# a span that is not a whole number of steps (the partial last step has its own W); output times at every step for a
+# while (the benchmark's dense output: a linspace, the step times to round-off), between steps, two within one step,
+# and at the partial step's end (the compiled blocks record them themselves: fvthermal.explicit_numba.record)
 SPAN, DT = (0.0, 0.605), 0.01
-T_EVAL = np.array([0.0, 0.1234, 0.3, 0.5, 0.605])
+T_EVAL = np.concatenate([np.linspace(0.0, 0.2, 21), [0.2345, 0.3, 0.3004, 0.3007, 0.5, 0.6, 0.605]])
 
 
 def _model(over):
@@ -42,12 +45,12 @@ def _model(over):
     return build_model(cfg.with_overrides(**over, **kw) if (over or kw) else cfg)
 
 
-def _run(over, flag, path=None, **kw):
+def _run(over, flag, path=None, t_eval=T_EVAL, **kw):
     model = _model(over)
     sig, s = model.compiler.signal, model.compile()
     sig.use_compiled(flag)
     T0 = float(model.T_initial) + 40.0  # warm: the films and the plates' regimes differ from the start state
-    r = sv.solve_explicit(s, SPAN, T0, DT, T_EVAL, _path=path or ("kernel" if flag else "numpy"), **kw)
+    r = sv.solve_explicit(s, SPAN, T0, DT, t_eval, _path=path or ("kernel" if flag else "numpy"), **kw)
     return r, sig
 
 
@@ -133,3 +136,58 @@ def test_a_block_numba_cannot_compile_falls_back_to_the_numpy_step_from_the_star
     got, _ = _run({}, True)
     assert got.stats.extra["path"] == "kernel" and "TypingError" in got.stats.extra["compiled_failed"]
     _same(got, ref)
+
+
+@needs_numba
+@pytest.mark.parametrize("name", ["twintube-paper", "monotube-recommended"])
+def test_an_output_at_every_step_without_heat_rates_equals_the_numpy_step(name):
+    """The benchmark's reference run: an output at every step (a linspace: the step times to round-off), from a
+    time after the start (the first push is not the first step), no heat rates."""
+    t_eval = np.linspace(0.05, 0.605, 112)
+    got, _ = _run(CASES[name], True, t_eval=t_eval, save_heat_rates=False)
+    ref, _ = _run(CASES[name], False, t_eval=t_eval, save_heat_rates=False)
+    assert got.stats.extra["path"] == "kernel-compiled" and ref.stats.extra["path"] == "kernel"
+    assert got.Q is None and ref.Q is None
+    np.testing.assert_array_equal(got.t, ref.t)
+    for k in ("T", "M", "source_Q"):
+        np.testing.assert_allclose(getattr(got, k), getattr(ref, k), rtol=1e-12, atol=0.0)
+    assert np.max(np.abs(got.T[-1] - got.T[0])) > 1e-3
+    for k in ("sources_J", "boundaries_J"):
+        x, y = getattr(got.ledger, k), getattr(ref.ledger, k)
+        assert all(abs(x[n] - y[n]) <= 1e-12 * max(1.0, abs(y[n])) for n in y)
+
+
+class _Sys:  # what _Recorder reads of a network
+    def __init__(self, n, nE, ns):
+        self.n, self.n_exchange, self.source_names = n, nE, [f"s{i}" for i in range(ns)]
+
+
+@needs_numba
+@pytest.mark.parametrize("save_q", [True, False])
+def test_the_compiled_push_records_what_the_recorder_records(save_q):
+    """explicit_numba.record against _Recorder.push on the same pushes: outputs before the first push, several
+    within one step, one exactly at a step time, one just past it (within the tolerance), none in a step, and the
+    last output at the end: bit for bit."""
+    rng = np.random.default_rng(3)
+    n, ncc, nr, na, ns = 3, 2, 1, 2, 2
+    nE = ncc + nr + na
+    IX = np.zeros(40, np.int64)
+    k0, qcc, q0, adv = 0, ns, ns + ncc, ns + ncc + nr
+    IX[[explicit_numba.I_N, explicit_numba.I_NCC, explicit_numba.I_NR, explicit_numba.I_NA]] = n, ncc, nr, na
+    IX[[explicit_numba.I_K0, explicit_numba.I_QCC0, explicit_numba.I_QR0, explicit_numba.I_ADV0]] = k0, qcc, q0, adv
+    t_eval = np.array([-1.0, 0.0, 0.25, 0.5, 0.50000000001, 0.7, 0.75, 0.9, 1.5, 2.0])
+    times = [0.0, 0.5, 1.0, 1.25, 1.5, 2.0]
+    ref = _Recorder(_Sys(n, nE, ns), t_eval, save_q)
+    got = _Recorder(_Sys(n, nE, ns), t_eval, save_q)
+    kr, fr = np.array([0, 0, int(save_q)], np.int64), np.zeros(1)
+    oQ = got.Q if save_q else np.zeros((0, nE))
+    bufs = [np.empty(n), np.empty(n), np.empty(nE), np.empty(ns), np.empty(nE)]
+    for t in times:
+        z, T, M = rng.normal(size=adv + 2 * na), rng.normal(300.0, 10.0, n), rng.uniform(0.1, 1.0, n)
+        Q = np.concatenate([z[qcc:qcc + ncc], z[q0:q0 + nr], z[adv:adv + na] + z[adv + na:adv + 2 * na]])
+        ref.push(t, T, M, Q, z[k0:k0 + ns])
+        nxt = explicit_numba.record(t, kr, fr, t_eval, got.T, got.M, oQ, got.S, *bufs, z, T, M, IX)
+        assert kr[0] == ref.k and nxt == (t_eval[ref.k] if ref.k < len(t_eval) else np.inf)
+    assert ref.k == len(t_eval)
+    for k in ("T", "M", "S") + (("Q",) if save_q else ()):
+        np.testing.assert_array_equal(getattr(got, k), getattr(ref, k))
