@@ -92,11 +92,22 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     hi, ok_lo, ok_hi, n_ok = np.full(P.n_coef, big), np.empty(P.n_coef, bool), np.empty(P.n_coef, bool), 2 * P.n_coef
     gather.fill(zc)
     t_out = t_out.tolist()
+    # per step some thirty numpy calls on a few numbers each: their call overhead is the step's cost, so the calls are
+    # the cheapest forms (ufuncs with out= and array operands, the reductions' ufunc methods, the dense W's dot into a
+    # buffer)
+    amin, count = np.minimum.reduce, np.count_nonzero
+    dense_W = isinstance(W, np.ndarray)
+    Wdot = W.dot if dense_W else None
+    r = np.empty(W.shape[0])
+    r_d, r_acc = r[r_diag], r[:P.n_acc]
+    has_gw = len(zgw) > 0
+    thr = t_out[k_out] if k_out < n_out else np.inf  # the next output time
+    zero_a = np.zeros(na)
     for step in range(nsteps + 1):
         gather(t, T, zc)
         np.greater_equal(zc, lo, out=ok_lo)  # every coefficient finite, the first ones >= 0, gas volumes > 0
         np.less_equal(zc, hi, out=ok_hi)
-        if np.count_nonzero(ok_lo) + np.count_nonzero(ok_hi) != n_ok:
+        if count(ok_lo) + count(ok_hi) != n_ok:
             system.coefficients(t, T)  # raises, naming the path
             raise SolverError(f"explicit: a non-finite coefficient at t = {t:.6g} s (step {step})")
         last = step == nsteps
@@ -104,6 +115,7 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
         t_new = t1 if step + 1 >= nsteps else t0 + (step + 1) * dt
         if h != dt and not last:
             W = P.scaled(h, dt)
+            Wdot = W.dot if dense_W else None
         Tx[:n] = T
         if vary_bT:
             Tx[n:] = system.boundary_T(t)
@@ -132,39 +144,44 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
                 m2 *= 0.5
                 np.minimum(m2n, 0.0, out=m2n)
             else:
-                np.maximum(zm, 0.0, out=m2p)
-                np.minimum(zm, 0.0, out=m2n)
+                np.maximum(zm, zero_a, out=m2p)
+                np.minimum(zm, zero_a, out=m2n)
             np.subtract(Tadv, a_Tr, out=d0)
             np.multiply(a_C1, d0, out=X)
             X += a_C0  # [c0 + c1/2 d, c0 + c1 d]
             X *= D2  # [u, u']
             X *= m2f
-        if len(zgw):
+        if has_gw:
             if gas_dyn or first:
                 np.multiply(negmR, zVd, out=zwg)
                 zwg /= zV
             np.multiply(zwg, Tgas, out=zgw)
         first = False
-        r = W @ zW
-        if k_out < n_out and t_out[k_out] <= (t_new if not last else t) + 1e-9 * max(1.0, abs(t_new)):
+        if dense_W:
+            Wdot(zW, out=r)
+        else:
+            r = W @ zW
+            r_d, r_acc = r[r_diag], r[:P.n_acc]
+        if thr <= (t_new if not last else t) + 1e-9 * max(1.0, abs(t_new)):
             Q = np.concatenate([zQcc, zQr, X[0, :na] + X[0, na:]])
             rec.push(t, T, M, Q, zQ)
             k_out = rec.k
+            thr = t_out[k_out] if k_out < n_out else np.inf
         if last:
             break
-        np.abs(r[r_diag], out=absd)
+        np.abs(r_d, out=absd)
         np.greater(absd, cap, out=over)
-        if np.count_nonzero(over):  # confirmed with the exact capacities M c(T) (explicit_stable_step)
+        if count(over):  # confirmed with the exact capacities M c(T) (explicit_stable_step)
             diag = absd / scale
             cap_x = M * system.specific_heat(T)
             if np.any(h * diag > cap_x):
                 refuse_step(system, t, T, M, h, step)  # the number quoted is explicit_stable_step's
-        rM += r[:P.n_acc]
+        rM += r_acc
         np.divide(E, M, out=e)
         if quad:
             np.multiply(c1x2, e, out=disc)
             disc += c0sq
-            if disc.min() < 0:
+            if amin(disc) < 0:
                 system.temperature_from_energy(E, M)  # raises, naming the volume
             np.sqrt(disc, out=c)
             np.add(c0, c, out=den)
@@ -176,10 +193,10 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
             if has_liq:
                 np.multiply(M, c0, out=cap)
         t = t_new
-        stats.steps += 1
         if step % 1000 == 0:
             _check_finite(system, T, t)
             prog(t)
+    stats.steps += nsteps
     _check_finite(system, T, t)
     for announce in grids:
         announce(t0, dt, 0)
@@ -197,6 +214,7 @@ def _offers_compiled(P) -> bool:
     return bool(groups) and all(getattr(g, "compiled", None) is not None for g in groups)
 
 
+_F64 = np.dtype(np.float64)  # (a float64 array's dtype is this object; any other goes the checked way)
 _PLANS = weakref.WeakKeyDictionary()  # system -> {dt: _Plan}: a plan depends on the network and dt only
 
 
@@ -270,6 +288,7 @@ class _Gather:
             idx = np.array(idx, dtype=np.int64)
             whole = len(idx) == g.size and np.array_equal(idx, np.arange(g.size))
             self.groups.append((g, np.array(dst, dtype=np.int64), None if whole else idx))
+        self._groups = [(g, dst, idx, (g.size,)) for g, dst, idx in self.groups]
         self.static = not self.groups and not self.calls
         self.memo = memo if memo is not None else {}  # id(group) -> (t, time part): the part at t_n+1 computed for the transferred masses serves step n+1
 
@@ -280,7 +299,7 @@ class _Gather:
         """The coefficients at (t, T), into ``out`` (filled with the constants before) or a new array."""
         if out is None:
             out = self.const.copy()
-        for g, dst, idx in self.groups:
+        for g, dst, idx, shape in self._groups:
             if g.time_part is None:
                 v = g.func(t, T)
             else:
@@ -289,7 +308,7 @@ class _Gather:
                     got = (t, g.time_part(float(t)))
                     self.memo[id(g)] = got
                 v = g.combine(got[1], T)
-            if type(v) is not np.ndarray or v.dtype != np.float64 or v.shape != (g.size,):
+            if type(v) is not np.ndarray or v.dtype is not _F64 or v.shape != shape:
                 v = np.asarray(v, dtype=float)
                 if v.shape != (g.size,):
                     raise SolverError(f"signal group {g.name!r}: value of shape {v.shape} at t = {t:.6g} s, allowed: ({g.size},)")
