@@ -40,7 +40,7 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     reference loop (``_path="reference"``) uses them directly and is tested equal.
 
     Where every signal group offers a compiled form (``compiled``, :mod:`fvthermal.explicit_numba`), the same step
-    runs compiled in blocks between output times; ``compiled=False`` keeps this numpy loop (the oracle).
+    runs compiled in blocks of steps (the outputs recorded inside them); ``compiled=False`` keeps this numpy loop (the oracle).
     """
     from .symbolic import TEMPLATES
 

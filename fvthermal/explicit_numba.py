@@ -5,7 +5,7 @@ evaluation of their coefficients (docs/model.md §8).
 per-call overhead of some thirty numpy operations on a few numbers each. Where every signal group of a network
 offers a compiled evaluation (:class:`fvthermal.elements.SignalGroup` ``compiled``: an object with
 ``explicit_runner(main, transferred)``, see :func:`compiled_loop`), the whole step runs in one numba call for a
-block of steps between output times: the group's own compiled code computes the coefficients and calls
+block of up to :data:`BLOCK` steps, its output times included (:func:`record`): the group's own compiled code computes the coefficients and calls
 :func:`eval_step` (the path rates, the stream flows over the step, the product ``r = W z``) and :func:`advance`
 (the stability check, the accumulation, the closed-form inverse of u(T)) of this module. The arithmetic is that of
 the numpy loop, operation by operation (the templates of :mod:`fvthermal.symbolic`, docs/model.md §5); the numpy loop
