@@ -68,6 +68,7 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     m2f, a_C1, a_C0, a_Tr, sgn = m2.reshape(-1), P.a_C1, P.a_C0, P.a_Tr, np.array([[1.0], [-1.0]])
     D2 = np.ones((2, 2 * na))  # [T - T_r, 1] at the stream ends
     d0 = D2[0]
+    X0 = X[0]
     Ta, Tb, Tra, Trb, Tadv, Tgas = (Tg[s_] for s_ in (P.t_a, P.t_b, P.t_ra, P.t_rb, P.t_adv, P.t_gas))
     dTcc, absm, gm = np.empty(ncc), np.empty(2 * na), np.empty(na)
     acc = np.concatenate([E, M if P.has_liq else np.zeros(0), bnd_J, src_J])
@@ -89,25 +90,26 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     lo = np.full(P.n_coef, -big)
     lo[:P.n_pos] = 0.0
     lo[P.V] = np.nextafter(0.0, 1.0)
-    hi, ok_lo, ok_hi, n_ok = np.full(P.n_coef, big), np.empty(P.n_coef, bool), np.empty(P.n_coef, bool), 2 * P.n_coef
+    hi, ok, n_ok = np.full(P.n_coef, big), np.empty((2, P.n_coef), bool), 2 * P.n_coef
+    ok_lo, ok_hi = ok  # both bounds counted in one call
     gather.fill(zc)
     t_out = t_out.tolist()
     # per step some thirty numpy calls on a few numbers each: their call overhead is the step's cost, so the calls are
-    # the cheapest forms (ufuncs with out= and array operands, the reductions' ufunc methods, the dense W's dot into a
+    # the cheapest forms (ufuncs with out= and array operands, count_nonzero for the tests, the dense W's dot into a
     # buffer)
-    amin, count = np.minimum.reduce, np.count_nonzero
+    count = np.count_nonzero
     dense_W = isinstance(W, np.ndarray)
     Wdot = W.dot if dense_W else None
     r = np.empty(W.shape[0])
     r_d, r_acc = r[r_diag], r[:P.n_acc]
     has_gw = len(zgw) > 0
     thr = t_out[k_out] if k_out < n_out else np.inf  # the next output time
-    zero_a = np.zeros(na)
+    zero_a, zero_n, neg = np.zeros(na), np.zeros(n), np.empty(n, dtype=bool)
     for step in range(nsteps + 1):
         gather(t, T, zc)
         np.greater_equal(zc, lo, out=ok_lo)  # every coefficient finite, the first ones >= 0, gas volumes > 0
         np.less_equal(zc, hi, out=ok_hi)
-        if count(ok_lo) + count(ok_hi) != n_ok:
+        if count(ok) != n_ok:
             system.coefficients(t, T)  # raises, naming the path
             raise SolverError(f"explicit: a non-finite coefficient at t = {t:.6g} s (step {step})")
         last = step == nsteps
@@ -149,7 +151,7 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
             np.subtract(Tadv, a_Tr, out=d0)
             np.multiply(a_C1, d0, out=X)
             X += a_C0  # [c0 + c1/2 d, c0 + c1 d]
-            X *= D2  # [u, u']
+            X0 *= d0  # [u, u'] (the second row's factor is 1)
             X *= m2f
         if has_gw:
             if gas_dyn or first:
@@ -181,7 +183,7 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
         if quad:
             np.multiply(c1x2, e, out=disc)
             disc += c0sq
-            if amin(disc) < 0:
+            if count(np.less(disc, zero_n, out=neg)):
                 system.temperature_from_energy(E, M)  # raises, naming the volume
             np.sqrt(disc, out=c)
             np.add(c0, c, out=den)

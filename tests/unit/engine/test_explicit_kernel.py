@@ -143,3 +143,18 @@ def test_kernel_equals_the_reference_loop_on_a_network_too_big_for_a_dense_map()
     b = fv.solve_explicit(system, (0.0, 30.0), 320.0, 0.1, [0.0, 15.0, 30.0], _path="reference")
     np.testing.assert_allclose(a.T, b.T, rtol=0, atol=1e-10)
     assert a.ledger.boundaries_J["amb"] == pytest.approx(b.ledger.boundaries_J["amb"], rel=1e-10)
+
+
+def test_kernel_names_a_volume_whose_energy_has_no_temperature_like_the_reference_loop():
+    """A liquid drained of energy below the root of its quadratic u(T) (c = c0 + c1 (T - Tr) would turn negative):
+    the kernel's discriminant test names the volume, with the reference loop's message."""
+    g = fv.SignalGroup("sink", lambda t, T: np.array([-2e7, 1.0]), 2)
+    net = fv.Network("drained")
+    net.extend([fv.Liquid("l0", mass0=0.1, c0=1900.0, c1=3.0), fv.Solid("s0", C=100.0),
+                fv.Source("q0", "l0", Q=g[0]), fv.Convection("p", "l0", "s0", h=g[1], area=0.01)])
+    msgs = []
+    for path in ("kernel", "reference"):
+        with pytest.raises(fv.SolverError, match=r"volume 'l0': energy -[0-9.]+ J below the range of its u\(T\)") as exc:
+            fv.solve_explicit(net, (0.0, 1.0), 300.0, 0.01, [0.0, 1.0], _path=path)
+        msgs.append(str(exc.value))
+    assert msgs[0] == msgs[1]
