@@ -238,7 +238,12 @@ def _runner(P, system):
 
 def compiled_loop(P, system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, stats, prog):
     """The explicit Euler loop of :func:`fvthermal.explicit_kernel._explicit_kernel_loop` in compiled blocks, or None
-    where the network's groups offer no compiled form (the numpy loop runs instead)."""
+    where the network's groups offer no compiled form (the numpy loop runs instead).
+
+    A block runner (``explicit_runner``'s) is called as ``run(k, k1, kb, nsteps, pending, skip, ts, h_last, dt, rec_st,
+    first, st, bTs, eng_fix, adv_fix, W)`` and returns ``(status, step)``: it takes steps k .. k1 - 1 with
+    :func:`eval_step` and :func:`advance`, and where an output time falls within a step (the numpy loop's test) it
+    calls :func:`record` with ``rec_st`` (the recorder's arrays and state) before the step's end."""
     if nsteps < MIN_STEPS:
         return None
     run = _runner(P, system)
