@@ -40,7 +40,8 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     reference loop (``_path="reference"``) uses them directly and is tested equal.
 
     Where every signal group offers a compiled form (``compiled``, :mod:`fvthermal.explicit_numba`), the same step
-    runs compiled in blocks of steps (the outputs recorded inside them); ``compiled=False`` keeps this numpy loop (the oracle).
+    runs compiled in blocks of steps (the outputs recorded inside them); ``compiled=False`` keeps this numpy loop
+    (the oracle).
     """
     from .symbolic import TEMPLATES
 
@@ -105,10 +106,14 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     has_gw = len(zgw) > 0
     thr = t_out[k_out] if k_out < n_out else np.inf  # the next output time
     zero_a, zero_n, neg = np.zeros(na), np.zeros(n), np.empty(n, dtype=bool)
+    # the ufuncs as local names (a global and an attribute look-up less per call)
+    (_abs, _add, _copyto, _divide, _greater, _greater_equal, _less, _less_equal, _maximum, _minimum, _multiply, _sqrt,
+     _subtract) = (np.abs, np.add, np.copyto, np.divide, np.greater, np.greater_equal, np.less, np.less_equal,
+                   np.maximum, np.minimum, np.multiply, np.sqrt, np.subtract)
     for step in range(nsteps + 1):
         gather(t, T, zc)
-        np.greater_equal(zc, lo, out=ok_lo)  # every coefficient finite, the first ones >= 0, gas volumes > 0
-        np.less_equal(zc, hi, out=ok_hi)
+        _greater_equal(zc, lo, out=ok_lo)  # every coefficient finite, the first ones >= 0, gas volumes > 0
+        _less_equal(zc, hi, out=ok_hi)
         if count(ok) != n_ok:
             system.coefficients(t, T)  # raises, naming the path
             raise SolverError(f"explicit: a non-finite coefficient at t = {t:.6g} s (step {step})")
@@ -124,9 +129,9 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
         Tg[:] = Tx[gidx]
         if ncc:
             if g_dyn or first:
-                np.multiply(zg1, zg2, out=zg)
-            np.subtract(Ta, Tb, out=dTcc)
-            np.multiply(zg, dTcc, out=zQcc)
+                _multiply(zg1, zg2, out=zg)
+            _subtract(Ta, Tb, out=dTcc)
+            _multiply(zg, dTcc, out=zQcc)
         if nr:
             zQr[:] = q_r(zF, zAr, Tra, Trb)
             zdr[:nr] = da_r(zF, zAr, Tra, Trb)
@@ -134,30 +139,30 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
         if na:
             if tr is not None and not last:  # the stream carries the moved mass m(t_n+1) - m(t_n) (docs/model.md §4)
                 m_next = tr(t_new, T)
-                np.subtract(m_next, m_cur, out=zms)
+                _subtract(m_next, m_cur, out=zms)
                 zms /= h
                 m_cur = m_next
                 if not all_m:
-                    np.copyto(zms, zm, where=not_m)
-                np.abs(zpair, out=absm)  # the sampled gross exchange is kept (CompiledNetwork.with_mdot)
-                np.maximum(absm[:na], absm[na:], out=gm)
-                np.multiply(sgn, gm, out=m2)
+                    _copyto(zms, zm, where=not_m)
+                _abs(zpair, out=absm)  # the sampled gross exchange is kept (CompiledNetwork.with_mdot)
+                _maximum(absm[:na], absm[na:], out=gm)
+                _multiply(sgn, gm, out=m2)
                 m2 += zms
                 m2 *= 0.5
-                np.minimum(m2n, 0.0, out=m2n)
+                _minimum(m2n, 0.0, out=m2n)
             else:
-                np.maximum(zm, zero_a, out=m2p)
-                np.minimum(zm, zero_a, out=m2n)
-            np.subtract(Tadv, a_Tr, out=d0)
-            np.multiply(a_C1, d0, out=X)
+                _maximum(zm, zero_a, out=m2p)
+                _minimum(zm, zero_a, out=m2n)
+            _subtract(Tadv, a_Tr, out=d0)
+            _multiply(a_C1, d0, out=X)
             X += a_C0  # [c0 + c1/2 d, c0 + c1 d]
             X0 *= d0  # [u, u'] (the second row's factor is 1)
             X *= m2f
         if has_gw:
             if gas_dyn or first:
-                np.multiply(negmR, zVd, out=zwg)
+                _multiply(negmR, zVd, out=zwg)
                 zwg /= zV
-            np.multiply(zwg, Tgas, out=zgw)
+            _multiply(zwg, Tgas, out=zgw)
         first = False
         if dense_W:
             Wdot(zW, out=r)
@@ -171,29 +176,29 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
             thr = t_out[k_out] if k_out < n_out else np.inf
         if last:
             break
-        np.abs(r_d, out=absd)
-        np.greater(absd, cap, out=over)
+        _abs(r_d, out=absd)
+        _greater(absd, cap, out=over)
         if count(over):  # confirmed with the exact capacities M c(T) (explicit_stable_step)
             diag = absd / scale
             cap_x = M * system.specific_heat(T)
             if np.any(h * diag > cap_x):
                 refuse_step(system, t, T, M, h, step)  # the number quoted is explicit_stable_step's
         rM += r_acc
-        np.divide(E, M, out=e)
+        _divide(E, M, out=e)
         if quad:
-            np.multiply(c1x2, e, out=disc)
+            _multiply(c1x2, e, out=disc)
             disc += c0sq
-            if count(np.less(disc, zero_n, out=neg)):
+            if count(_less(disc, zero_n, out=neg)):
                 system.temperature_from_energy(E, M)  # raises, naming the volume
-            np.sqrt(disc, out=c)
-            np.add(c0, c, out=den)
+            _sqrt(disc, out=c)
+            _add(c0, c, out=den)
             e += e
             T = Tr + e / den
-            np.multiply(M, c, out=cap)  # M c(T) at the new state
+            _multiply(M, c, out=cap)  # M c(T) at the new state
         else:
             T = Tr + e / c0
             if has_liq:
-                np.multiply(M, c0, out=cap)
+                _multiply(M, c0, out=cap)
         t = t_new
         if step % 1000 == 0:
             _check_finite(system, T, t)
