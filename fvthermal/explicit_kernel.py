@@ -40,7 +40,8 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     reference loop (``_path="reference"``) uses them directly and is tested equal.
 
     Where every signal group offers a compiled form (``compiled``, :mod:`fvthermal.explicit_numba`), the same step
-    runs compiled in blocks between output times; ``compiled=False`` keeps this numpy loop (the oracle).
+    runs compiled in blocks of steps (the outputs recorded inside them); ``compiled=False`` keeps this numpy loop
+    (the oracle).
     """
     from .symbolic import TEMPLATES
 
@@ -68,6 +69,7 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     m2f, a_C1, a_C0, a_Tr, sgn = m2.reshape(-1), P.a_C1, P.a_C0, P.a_Tr, np.array([[1.0], [-1.0]])
     D2 = np.ones((2, 2 * na))  # [T - T_r, 1] at the stream ends
     d0 = D2[0]
+    X0 = X[0]
     Ta, Tb, Tra, Trb, Tadv, Tgas = (Tg[s_] for s_ in (P.t_a, P.t_b, P.t_ra, P.t_rb, P.t_adv, P.t_gas))
     dTcc, absm, gm = np.empty(ncc), np.empty(2 * na), np.empty(na)
     acc = np.concatenate([E, M if P.has_liq else np.zeros(0), bnd_J, src_J])
@@ -89,14 +91,30 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     lo = np.full(P.n_coef, -big)
     lo[:P.n_pos] = 0.0
     lo[P.V] = np.nextafter(0.0, 1.0)
-    hi, ok_lo, ok_hi, n_ok = np.full(P.n_coef, big), np.empty(P.n_coef, bool), np.empty(P.n_coef, bool), 2 * P.n_coef
+    hi, ok, n_ok = np.full(P.n_coef, big), np.empty((2, P.n_coef), bool), 2 * P.n_coef
+    ok_lo, ok_hi = ok  # both bounds counted in one call
     gather.fill(zc)
     t_out = t_out.tolist()
+    # per step some thirty numpy calls on a few numbers each: their call overhead is the step's cost, so the calls are
+    # the cheapest forms (ufuncs with out= and array operands, count_nonzero for the tests, the dense W's dot into a
+    # buffer)
+    count = np.count_nonzero
+    dense_W = isinstance(W, np.ndarray)
+    Wdot = W.dot if dense_W else None
+    r = np.empty(W.shape[0])
+    r_d, r_acc = r[r_diag], r[:P.n_acc]
+    has_gw = len(zgw) > 0
+    thr = t_out[k_out] if k_out < n_out else np.inf  # the next output time
+    zero_a, zero_n, neg = np.zeros(na), np.zeros(n), np.empty(n, dtype=bool)
+    # the ufuncs as local names (a global and an attribute look-up less per call)
+    (_abs, _add, _copyto, _divide, _greater, _greater_equal, _less, _less_equal, _maximum, _minimum, _multiply, _sqrt,
+     _subtract) = (np.abs, np.add, np.copyto, np.divide, np.greater, np.greater_equal, np.less, np.less_equal,
+                   np.maximum, np.minimum, np.multiply, np.sqrt, np.subtract)
     for step in range(nsteps + 1):
         gather(t, T, zc)
-        np.greater_equal(zc, lo, out=ok_lo)  # every coefficient finite, the first ones >= 0, gas volumes > 0
-        np.less_equal(zc, hi, out=ok_hi)
-        if np.count_nonzero(ok_lo) + np.count_nonzero(ok_hi) != n_ok:
+        _greater_equal(zc, lo, out=ok_lo)  # every coefficient finite, the first ones >= 0, gas volumes > 0
+        _less_equal(zc, hi, out=ok_hi)
+        if count(ok) != n_ok:
             system.coefficients(t, T)  # raises, naming the path
             raise SolverError(f"explicit: a non-finite coefficient at t = {t:.6g} s (step {step})")
         last = step == nsteps
@@ -104,15 +122,16 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
         t_new = t1 if step + 1 >= nsteps else t0 + (step + 1) * dt
         if h != dt and not last:
             W = P.scaled(h, dt)
+            Wdot = W.dot if dense_W else None
         Tx[:n] = T
         if vary_bT:
             Tx[n:] = system.boundary_T(t)
         Tg[:] = Tx[gidx]
         if ncc:
             if g_dyn or first:
-                np.multiply(zg1, zg2, out=zg)
-            np.subtract(Ta, Tb, out=dTcc)
-            np.multiply(zg, dTcc, out=zQcc)
+                _multiply(zg1, zg2, out=zg)
+            _subtract(Ta, Tb, out=dTcc)
+            _multiply(zg, dTcc, out=zQcc)
         if nr:
             zQr[:] = q_r(zF, zAr, Tra, Trb)
             zdr[:nr] = da_r(zF, zAr, Tra, Trb)
@@ -120,66 +139,71 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
         if na:
             if tr is not None and not last:  # the stream carries the moved mass m(t_n+1) - m(t_n) (docs/model.md §4)
                 m_next = tr(t_new, T)
-                np.subtract(m_next, m_cur, out=zms)
+                _subtract(m_next, m_cur, out=zms)
                 zms /= h
                 m_cur = m_next
                 if not all_m:
-                    np.copyto(zms, zm, where=not_m)
-                np.abs(zpair, out=absm)  # the sampled gross exchange is kept (CompiledNetwork.with_mdot)
-                np.maximum(absm[:na], absm[na:], out=gm)
-                np.multiply(sgn, gm, out=m2)
+                    _copyto(zms, zm, where=not_m)
+                _abs(zpair, out=absm)  # the sampled gross exchange is kept (CompiledNetwork.with_mdot)
+                _maximum(absm[:na], absm[na:], out=gm)
+                _multiply(sgn, gm, out=m2)
                 m2 += zms
                 m2 *= 0.5
-                np.minimum(m2n, 0.0, out=m2n)
+                _minimum(m2n, 0.0, out=m2n)
             else:
-                np.maximum(zm, 0.0, out=m2p)
-                np.minimum(zm, 0.0, out=m2n)
-            np.subtract(Tadv, a_Tr, out=d0)
-            np.multiply(a_C1, d0, out=X)
+                _maximum(zm, zero_a, out=m2p)
+                _minimum(zm, zero_a, out=m2n)
+            _subtract(Tadv, a_Tr, out=d0)
+            _multiply(a_C1, d0, out=X)
             X += a_C0  # [c0 + c1/2 d, c0 + c1 d]
-            X *= D2  # [u, u']
+            X0 *= d0  # [u, u'] (the second row's factor is 1)
             X *= m2f
-        if len(zgw):
+        if has_gw:
             if gas_dyn or first:
-                np.multiply(negmR, zVd, out=zwg)
+                _multiply(negmR, zVd, out=zwg)
                 zwg /= zV
-            np.multiply(zwg, Tgas, out=zgw)
+            _multiply(zwg, Tgas, out=zgw)
         first = False
-        r = W @ zW
-        if k_out < n_out and t_out[k_out] <= (t_new if not last else t) + 1e-9 * max(1.0, abs(t_new)):
+        if dense_W:
+            Wdot(zW, out=r)
+        else:
+            r = W @ zW
+            r_d, r_acc = r[r_diag], r[:P.n_acc]
+        if thr <= (t_new if not last else t) + 1e-9 * max(1.0, abs(t_new)):
             Q = np.concatenate([zQcc, zQr, X[0, :na] + X[0, na:]])
             rec.push(t, T, M, Q, zQ)
             k_out = rec.k
+            thr = t_out[k_out] if k_out < n_out else np.inf
         if last:
             break
-        np.abs(r[r_diag], out=absd)
-        np.greater(absd, cap, out=over)
-        if np.count_nonzero(over):  # confirmed with the exact capacities M c(T) (explicit_stable_step)
+        _abs(r_d, out=absd)
+        _greater(absd, cap, out=over)
+        if count(over):  # confirmed with the exact capacities M c(T) (explicit_stable_step)
             diag = absd / scale
             cap_x = M * system.specific_heat(T)
             if np.any(h * diag > cap_x):
                 refuse_step(system, t, T, M, h, step)  # the number quoted is explicit_stable_step's
-        rM += r[:P.n_acc]
-        np.divide(E, M, out=e)
+        rM += r_acc
+        _divide(E, M, out=e)
         if quad:
-            np.multiply(c1x2, e, out=disc)
+            _multiply(c1x2, e, out=disc)
             disc += c0sq
-            if disc.min() < 0:
+            if count(_less(disc, zero_n, out=neg)):
                 system.temperature_from_energy(E, M)  # raises, naming the volume
-            np.sqrt(disc, out=c)
-            np.add(c0, c, out=den)
+            _sqrt(disc, out=c)
+            _add(c0, c, out=den)
             e += e
             T = Tr + e / den
-            np.multiply(M, c, out=cap)  # M c(T) at the new state
+            _multiply(M, c, out=cap)  # M c(T) at the new state
         else:
             T = Tr + e / c0
             if has_liq:
-                np.multiply(M, c0, out=cap)
+                _multiply(M, c0, out=cap)
         t = t_new
-        stats.steps += 1
         if step % 1000 == 0:
             _check_finite(system, T, t)
             prog(t)
+    stats.steps += nsteps
     _check_finite(system, T, t)
     for announce in grids:
         announce(t0, dt, 0)
@@ -197,6 +221,7 @@ def _offers_compiled(P) -> bool:
     return bool(groups) and all(getattr(g, "compiled", None) is not None for g in groups)
 
 
+_F64 = np.dtype(np.float64)  # (a float64 array's dtype is this object; any other goes the checked way)
 _PLANS = weakref.WeakKeyDictionary()  # system -> {dt: _Plan}: a plan depends on the network and dt only
 
 
@@ -270,6 +295,7 @@ class _Gather:
             idx = np.array(idx, dtype=np.int64)
             whole = len(idx) == g.size and np.array_equal(idx, np.arange(g.size))
             self.groups.append((g, np.array(dst, dtype=np.int64), None if whole else idx))
+        self._groups = [(g, dst, idx, (g.size,)) for g, dst, idx in self.groups]
         self.static = not self.groups and not self.calls
         self.memo = memo if memo is not None else {}  # id(group) -> (t, time part): the part at t_n+1 computed for the transferred masses serves step n+1
 
@@ -280,7 +306,7 @@ class _Gather:
         """The coefficients at (t, T), into ``out`` (filled with the constants before) or a new array."""
         if out is None:
             out = self.const.copy()
-        for g, dst, idx in self.groups:
+        for g, dst, idx, shape in self._groups:
             if g.time_part is None:
                 v = g.func(t, T)
             else:
@@ -289,7 +315,7 @@ class _Gather:
                     got = (t, g.time_part(float(t)))
                     self.memo[id(g)] = got
                 v = g.combine(got[1], T)
-            if type(v) is not np.ndarray or v.dtype != np.float64 or v.shape != (g.size,):
+            if type(v) is not np.ndarray or v.dtype is not _F64 or v.shape != shape:
                 v = np.asarray(v, dtype=float)
                 if v.shape != (g.size,):
                     raise SolverError(f"signal group {g.name!r}: value of shape {v.shape} at t = {t:.6g} s, allowed: ({g.size},)")
