@@ -57,13 +57,17 @@ from .averaged import period_samples  # noqa: F401  (re-exported)
 from .ripple import _fast_set, _sample_rates, initial_mean_offset, ripple_correction  # noqa: F401  (re-exported)
 from .solvers import LinearSolver, _as_system, _initial, solve_implicit, solve_steady
 
-__all__ = ["EXTRAPOLATE_TOL", "solve_periodic_averaged", "solve_periodic_steady", "averaging_error_estimate", "period_samples", "mean_masses", "ripple_correction"]
+__all__ = ["EXTRAPOLATE_TOL", "COARSE_SAMPLES", "solve_periodic_averaged", "solve_periodic_steady", "averaging_error_estimate", "period_samples", "mean_masses", "ripple_correction"]
 
 #: the default tolerance [K] of the averaged coefficients' extrapolation between averagings (:class:`_Averager`),
 #: measured on the reference damper over the 6000 s test: against the resolved explicit reference (every probe,
 #: the benchmark's 0.05 K target) 0.041 K with 25 averagings, against 0.037 K with 48 held for 0.25 K; 3e-3 K: 0.042 K
 #: with 21; 1e-2 K: 0.058 K with 16, over the target
 EXTRAPOLATE_TOL = 1e-3
+
+#: the samples per period of the coarse rule whose defect against the full rule is extrapolated between full
+#: averagings (:class:`_Averager`; None: every averaging by the full rule)
+COARSE_SAMPLES = 64
 
 
 def mean_masses(system: CompiledNetwork, ts: np.ndarray, period: float, T, mdot_samples=None) -> np.ndarray:
@@ -209,12 +213,35 @@ class _Averager:
     #: which on the reference damper took as many averagings and was less accurate)
     order = 1
 
-    def __init__(self, system, ts, threshold, period=None, masses=None, ripple=True, rtol=None, extrapolate=None):
+    #: place each averaging ahead of the path (see the class text)
+    lookahead = False
+    #: how many secants (from the last averaging to each of the ones before) span the linear model of the averages
+    #: between averagings (1: the last secant alone)
+    directions = 1
+    #: a secant joins the model only if its part orthogonal to the newer ones is at least this fraction of its length
+    independent = 0.1
+
+    #: the largest distance [in units of ``threshold``] between two full averagings of the coarse-rule averager
+    full_stretch = 128.0
+    #: the first distance [in units of ``threshold``] a coarse-rule averager goes before its second full averaging
+    full_first = 8.0
+    #: the share of ``extrapolate`` the coarse rule's corrected defect may take
+    full_share = 0.25
+
+    def __init__(self, system, ts, threshold, period=None, masses=None, ripple=True, rtol=None, extrapolate=None,
+                 coarse=None):
         self.system, self.ts, self.threshold = system, ts, threshold
         self.period, self.masses, self.ripple = period, masses, ripple
         self.rtol = rtol
         self.extrapolate = extrapolate
         self.current = threshold
+        # the coarse rule (its sample times) whose defect against the full one is extrapolated between full averagings
+        self.ts_coarse = None if coarse is None or not extrapolate else np.asarray(coarse, dtype=float)
+        self.fulls = []  # (T, full averages, coarse averages) of the last two full averagings, oldest first
+        self.full_current = threshold * self.full_first
+        self.full_evaluations = 0
+        self.full_errors = []
+        self._full_moving = None
         self.T = None
         self.coefs = None
         self.hist = []  # (T, coefs, path length) of the last averagings, oldest first
@@ -224,19 +251,67 @@ class _Averager:
         self.thresholds = []
         self.predicted_errors = []
 
-    def _average(self, T):
-        coefs = self.system.coefficients_mean(self.ts, T)
+    def _average(self, T, t=0.0):
+        coefs = self.system.coefficients_mean(self.ts, T) if self.ts_coarse is None else self._estimate(t, T)
         if self.ripple and self.period is not None:
             M = self.system.M0 if self.masses is None else self.masses
             dQ, dgas, self.info = ripple_correction(self.system, self.period, self.ts, T, M, coefs)
             coefs.dQ, coefs.dgas = dQ, dgas
         return coefs
 
+    def _full_place(self, T):
+        """``(weights, off, moved)`` of ``T`` on the secant of the last two full averagings (one: held)."""
+        Tf = self.fulls[-1][0]
+        dT = T - Tf
+        moved = float(np.max(np.abs(dT))) if len(dT) else 0.0
+        if len(self.fulls) < 2:
+            return [1.0], moved, moved
+        d = Tf - self.fulls[-2][0]
+        dd = _dot(d)
+        s = _dot(dT, d) / dd if dd > 0 else 0.0
+        off = float(np.max(np.abs(dT - s * d))) if len(dT) else 0.0
+        return [-s, 1.0 + s], off, moved
+
+    def _corrected(self, T, coarse, ws):
+        """The coarse averages at ``T`` plus the full rule's defect extrapolated to ``T`` with the weights ``ws`` of
+        the kept full averagings."""
+        cs, wc = [coarse], [1.0]
+        for w, (_, full, crs) in zip(ws, self.fulls[-len(ws):]):
+            cs += [full, crs]
+            wc += [w, -w]
+        if self._full_moving is None:  # the fields that differ between the full and the coarse rule, or along the path
+            self._full_moving = _moving_fields(cs)
+        return _blend(cs, wc, self._full_moving)
+
+    def _estimate(self, t, T):
+        """The averages at ``T`` by the coarse rule (``coarse``) corrected by the full rule's defect, or a full
+        averaging where that correction is no longer trusted (see the class text)."""
+        sysm = self.system
+        coarse = sysm.coefficients_mean(self.ts_coarse, T)
+        if self.fulls:
+            ws, off, moved = self._full_place(T)
+            if moved <= self.full_current and off <= self.full_current:
+                return self._corrected(T, coarse, ws)
+        full = sysm.coefficients_mean(self.ts, T)
+        if self.fulls:  # the corrected coarse rule's error here sets how far it is trusted next
+            err = self._rate_error(t, T, full, self._corrected(T, coarse, ws))
+            self.full_errors.append(err)
+            p = len(ws) - 1  # held defect: first order in the distance; extrapolated: second
+            tol = self.full_share * self.extrapolate
+            grow = (tol / err) ** (1.0 / (p + 1)) if err > 0 else self.max_grow
+            self.full_current = float(np.clip(moved * min(grow, self.max_grow), self.threshold,
+                                              self.threshold * self.full_stretch))
+        self.fulls.append((np.array(T, dtype=float), full, coarse))
+        del self.fulls[:-2]
+        self._full_moving = None
+        self.full_evaluations += 1
+        return full
+
     def _keep(self, T, coefs):
         T = np.array(T, dtype=float)
         tau = self.hist[-1][2] + float(np.sqrt(_dot(T - self.hist[-1][0]))) if self.hist else 0.0
         self.hist.append((T, coefs, tau))
-        del self.hist[:-(self.order + 1)]
+        del self.hist[:-(max(self.order, self.directions) + 1)]
         self.coefs, self.T = coefs, T
         self._moving = _moving_fields([h[1] for h in self.hist]) if self.extrapolate and len(self.hist) > 1 else None
 
@@ -247,6 +322,9 @@ class _Averager:
             dQ, dgas, self.info = ripple_correction(self.system, self.period, self.ts, T, M, coefs)
             coefs.dQ, coefs.dgas = dQ, dgas
         coefs.samples = None
+        if self.ts_coarse is not None:
+            self.fulls = [(np.array(T, dtype=float), coefs, self.system.coefficients_mean(self.ts_coarse, T))]
+            self.full_evaluations += 1
         self._keep(T, coefs)
         self.evaluations += 1
 
@@ -261,11 +339,14 @@ class _Averager:
         return float(np.max(np.abs(dR) / np.maximum(G, 1e-300))) if len(dR) else 0.0
 
     def _place(self, T):
-        """``(weights, off)``: the extrapolation's weights of the kept averagings at ``T`` and how far ``T`` lies off
-        the last secant's line [K, max norm]."""
+        """``(weights, off, s)``: the extrapolation's weights of the kept averagings at ``T``, how far ``T`` lies off
+        the last secant's line [K, max norm], and where its projection falls on it (0 at the last averaging, -1 at
+        the one before)."""
         dT = T - self.T
         if len(self.hist) < 2:
-            return None, float(np.max(np.abs(dT))) if len(dT) else 0.0
+            return None, float(np.max(np.abs(dT))) if len(dT) else 0.0, 0.0
+        if self.directions > 1 and self.order == 1:
+            return self._place_multi(dT)
         d = self.T - self.hist[-2][0]
         dd = _dot(d)
         s = _dot(dT, d) / dd if dd > 0 else 0.0
@@ -279,18 +360,57 @@ class _Averager:
                 if j != i:
                     w *= (tq - tj) / (ti - tj) if ti != tj else 0.0
             ws.append(w)
-        return ws, off
+        return ws, off, s
+
+    def _place_multi(self, dT):
+        """:meth:`_place` with the secants from the last averaging to each of the ``directions`` before it: ``T`` is
+        placed in their span (Gram-Schmidt, newest first, a secant dropped where it is nearly a combination of the
+        newer ones) and the averages are the same combination of their differences (a multi-secant update, exact
+        for averages linear in the temperatures on that span)."""
+        Tb = self.T
+        D = [Tb - h[0] for h in reversed(self.hist[:-1])][: self.directions]
+        Q, R, keep = [], [], []
+        for k, d in enumerate(D):
+            nd = np.sqrt(_dot(d))
+            if nd <= 0:
+                continue
+            r = [(_dot(q, d)) for q in Q]
+            v = d - sum(ri * q for ri, q in zip(r, Q)) if Q else d
+            nv = np.sqrt(_dot(v))
+            if nv < self.independent * nd:
+                continue
+            Q.append(v / nv)
+            R.append(r + [nv])
+            keep.append(k)
+        m = len(Q)
+        Rm = np.zeros((m, m))
+        for j, col in enumerate(R):
+            Rm[: len(col), j] = col
+        c = np.array([_dot(q, dT) for q in Q])
+        beta = np.linalg.solve(Rm, c) if m else np.zeros(0)
+        resid = dT - sum(b * d for b, d in zip(beta, (D[k] for k in keep))) if m else dT
+        off = float(np.max(np.abs(resid))) if len(dT) else 0.0
+        nh = len(self.hist)
+        ws = [0.0] * nh
+        ws[-1] = 1.0
+        for b, k in zip(beta, keep):  # C_b + beta_k (C_b - C_{b-k-1})
+            ws[-1] += b
+            ws[nh - 2 - k] -= b
+        s = float(beta[0]) if m and keep[0] == 0 else 0.0
+        return ws, off, s
 
     def __call__(self, t, T):
+        if self.extrapolate and self.lookahead and self.order == 1 and len(self.hist) >= 2 and self.threshold > 0:
+            return self._call_ahead(t, T)
         moved = None if self.T is None else float(np.max(np.abs(T - self.T)))
         ws, off = (None, 0.0)
         if self.extrapolate and moved is not None:
-            ws, off = self._place(T)
+            ws, off, _ = self._place(T)
         # extrapolating: trusted up to the measured threshold along the path, up to the held one off its line
         if moved is None or self.threshold <= 0 or moved > self.current or off > self.threshold:
             pred = _blend([h[1] for h in self.hist], ws, self._moving) if ws is not None else None
             p = len(self.hist) - 1  # the prediction's order
-            coefs = self._average(T)
+            coefs = self._average(T, t)
             if self.extrapolate and moved and self.threshold > 0:
                 if pred is not None:
                     err = self._rate_error(t, T, coefs, pred)
@@ -314,6 +434,52 @@ class _Averager:
             return _blend([h[1] for h in self.hist], ws, self._moving)
         return self.coefs
 
+    def _call_ahead(self, t, T):
+        """The averages at ``T`` with the averagings placed ahead of the path (``lookahead``, see the class text)."""
+        ws, off, s = self._place(T)
+        H = self.spacing  # the last secant's length [K, max norm]
+        # interpolated between the last two averagings, or extrapolated a little past either end, on their line
+        past = (s - 0.0) * H if s > 0 else ((-1.0 - s) * H if s < -1 else 0.0)
+        if off <= self.threshold and past <= self.window:
+            return _blend([h[1] for h in self.hist], ws, self._moving)
+        # a new averaging ahead of T, in the direction the path took from the last one
+        dT = T - self.T
+        moved = float(np.max(np.abs(dT)))
+        X = T
+        if s > 0 and moved > 0 and self.current > moved:
+            X = self.T + dT * (self.current / moved)
+        wx, _, _ = self._place(X)
+        pred = _blend([h[1] for h in self.hist], wx, self._moving)
+        coefs = self._average(X, t)
+        err = self._rate_error(t, X, coefs, pred)
+        self.predicted_errors.append(err)
+        L = float(np.max(np.abs(X - self.T)))  # how far the prediction was extrapolated past the last averaging
+        # the secant's error e (e + H) C''/2 at e = L past the last of two averagings H apart gives C''; the chord's
+        # error between two averagings L' apart is C'' L'^2 / 8: the next spacing meets the tolerance with it
+        if err > 0:
+            nxt = 2.0 * np.sqrt(self.extrapolate / err * L * (L + H))
+        else:
+            nxt = self.max_grow * L
+        self.current = float(np.clip(min(nxt, self.max_grow * max(L, H)), self.threshold, self.threshold * self.max_stretch))
+        self.thresholds.append(self.current)
+        self._keep(X, coefs)
+        self.evaluations += 1
+        if X is T:
+            return coefs
+        ws, _, _ = self._place(T)
+        return _blend([h[1] for h in self.hist], ws, self._moving)
+
+    @property
+    def spacing(self) -> float:
+        """The length [K, max norm] of the last secant."""
+        return float(np.max(np.abs(self.T - self.hist[-2][0]))) if len(self.hist) >= 2 and len(self.T) else 0.0
+
+    @property
+    def window(self) -> float:
+        """How far past the end of its secant [K] the extrapolation of the looking-ahead averager is trusted: the
+        ``e`` at which the secant's error ``e (e + L) C''/2`` equals the chord's ``C'' L^2 / 8``, ``(sqrt 2 - 1) L / 2``."""
+        return 0.5 * (np.sqrt(2.0) - 1.0) * self.current
+
 
 def _dot(x, y=None) -> float:
     """``x · y`` (``x · x`` without ``y``) by numpy's own loop, not BLAS: a threaded BLAS ``ddot`` of 10^5 numbers
@@ -336,6 +502,7 @@ def solve_periodic_averaged(
     reaverage_dT: float = 0.25,
     reaverage_rtol: float | None = None,
     extrapolate: float | None = EXTRAPOLATE_TOL,
+    coarse_samples: int | None = COARSE_SAMPLES,
     newton_tol: float = 1e-6,
     method: str = "bdf2",
     ripple: bool = False,
@@ -396,7 +563,12 @@ def solve_periodic_averaged(
         raise SolverError(f"periodic: extrapolate={extrapolate!r}, allowed: finite > 0 (or None)")
     if reaverage_rtol is not None:  # the measured threshold of held averages, as asked
         extrapolate = None
-    avg = _Averager(system, ts, reaverage_dT, period, Mbar, ripple, rtol=reaverage_rtol, extrapolate=extrapolate)
+    if coarse_samples is not None and (int(coarse_samples) != coarse_samples or coarse_samples < 8):
+        raise SolverError(f"periodic: coarse_samples={coarse_samples!r}, allowed: integer >= 8 (or None)")
+    coarse = period_samples(period, int(coarse_samples), float(ts[0]) - 0.5 * period / len(ts)) \
+        if coarse_samples and extrapolate is not None and 4 * coarse_samples <= len(ts) else None
+    avg = _Averager(system, ts, reaverage_dT, period, Mbar, ripple, rtol=reaverage_rtol, extrapolate=extrapolate,
+                    coarse=coarse)
     avg.seed(T, first)
     sol = solve_implicit(
         system, (t0, t1), T, dt or period, t_eval, method=method, coefficients="lagged", max_dT=max_dT,
@@ -404,7 +576,9 @@ def solve_periodic_averaged(
         name="periodic-averaged", source=PeriodAveragedSource(system, avg, Mbar), newton_tol=newton_tol,
     )
     sol.stats.wall_s = time.perf_counter() - wall0
-    sol.stats.extra.update({"period_s": period, "samples": samples, "averagings": avg.evaluations, "ripple_correction": ripple,
+    sol.stats.extra.update({"period_s": period, "samples": samples, "averagings": avg.evaluations,
+                            "full_averagings": avg.full_evaluations if coarse is not None else avg.evaluations,
+                            "ripple_correction": ripple,
                             "fast_volumes": avg.info.get("fast", [])})
     if reaverage_rtol is not None or extrapolate is not None:
         sol.stats.extra["reaverage_dT_used_K"] = [float(x) for x in avg.thresholds]

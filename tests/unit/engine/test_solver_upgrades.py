@@ -114,7 +114,8 @@ def test_cached_time_parts_reproduce_the_uncached_averages_and_are_computed_once
     sp = fv.solve_periodic_averaged(s, 1.0, (0.0, 600.0), 300.0, samples=512, reaverage_dT=0.01)
     pp = fv.solve_periodic_averaged(p, 1.0, (0.0, 600.0), 300.0, samples=512, reaverage_dT=0.01)
     np.testing.assert_allclose(sp.T, pp.T, rtol=0, atol=1e-10)
-    assert c_split.calls == 1 and sp.stats.extra["averagings"] > 3
+    # one time-only evaluation per sample grid: the full rule's (above) and the coarse rule's of the averager
+    assert c_split.calls == 2 and sp.stats.extra["averagings"] > 3
 
 
 def test_split_group_needs_both_parts():
