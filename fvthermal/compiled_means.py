@@ -19,7 +19,7 @@ _EXCHANGE = ("conduction", "convection", "radiation", "advection")
 class CoefficientMeans:
     """The coefficient means and samples of :class:`~fvthermal.compiled.CompiledNetwork` (a base class of it)."""
 
-    def coefficients_mean(self, ts, T, *, want_mdot: bool = False, weights=None) -> Coefs:
+    def coefficients_mean(self, ts, T, *, want_mdot: bool = False, weights=None, subset=None):
         """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, docs/model.md §8.1).
 
         Evaluated in chunks of times so that memory stays bounded for large
@@ -28,9 +28,23 @@ class CoefficientMeans:
         caller who integrates them does not evaluate the signals again.
         ``weights`` (K,), summing to 1, replaces the plain mean by a weighted
         one (the windowed solver weights windows by their overlap with a step).
+        With ``subset`` (a slice or index array of the times; plain means only) the result is the pair
+        ``(means over ts, means over ts[subset])``, the second from the same samples where the network is averaged
+        sample by sample (a coarse rule nested in the full one: the periodic averager's control variate,
+        :class:`fvthermal.periodic._Averager`).
         """
         ts = np.asarray(ts, dtype=float)
         K = len(ts)
+        if subset is not None:
+            if weights is not None or want_mdot:
+                raise SolverError("coefficients_mean: subset takes plain means only (no weights, no want_mdot)")
+            sub = np.arange(K)[subset]
+            if len(sub) == 0:
+                raise SolverError("coefficients_mean: an empty subset of the sample times")
+            per = max(1, int(2e7 // max(1, 2 * self.n_exchange + len(self.source_names) + 1)))
+            if self._mean_plan() is None and K <= per:
+                return self._coefficients_mean(ts, T, rows=sub)
+            return self.coefficients_mean(ts, T), self.coefficients_mean(ts[sub], T)
         if weights is not None:
             weights = np.asarray(weights, dtype=float)
             if weights.shape != (K,) or not np.all(np.isfinite(weights)) or abs(weights.sum() - 1.0) > 1e-9:
@@ -81,15 +95,20 @@ class CoefficientMeans:
         samples = {"mdot": np.array(m, dtype=float, copy=True)} if want_mdot else None
         return Coefs(exchange, src, gas, mean(m), averaged=True, samples=samples)
 
-    def _coefficients_mean(self, ts, T, want_mdot=False, weights=None) -> Coefs:
+    def _coefficients_mean(self, ts, T, want_mdot=False, weights=None, rows=None):
         """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, docs/model.md §8.1).
 
         Products that the templates form (h·A) and the split of a signed mass
         flow into its positive and negative parts are averaged as products, so
         the averaged network is the exact period mean of the linear operator.
+        With ``rows`` (sample indices) the pair of the means over all samples and over those rows.
         """
         cache = {"_time": self.time_cache}
-        mean = _sample_mean(weights, len(ts))
+        if rows is not None:
+            whole, part = _sample_mean(None, len(ts)), (lambda x: np.mean(np.asarray(x)[rows], axis=0))
+            mean = lambda x: (whole(x), part(x))  # noqa: E731  (both rules from the same samples)
+        else:
+            mean = _sample_mean(weights, len(ts))
         ex = {}
         for k in _EXCHANGE:
             vals = [c.many(ts, T, cache) for c in self._coef[k]]
@@ -109,6 +128,14 @@ class CoefficientMeans:
         Vd = self._gasVd.many(ts, T, cache)
         gas = (self._gas_m, self._gas_R, np.ones(V.shape[1]), mean(Vd / V))
         c0, c1, Tr = self._adv_u
+        if rows is not None:  # the pairs of means into two sets of coefficients
+            out = []
+            for r in (0, 1):
+                exchange = {k: tuple(v[r] if isinstance(v, tuple) else v for v in ex[k])
+                            for k in ("conduction", "convection", "radiation")}
+                exchange["advection"] = (mp[r], mn[r], c0, c1, Tr)
+                out.append(Coefs(exchange, src[r], gas[:3] + (gas[3][r],), mdot[r], averaged=True))
+            return tuple(out)
         exchange = {k: ex[k] for k in ("conduction", "convection", "radiation")}
         exchange["advection"] = (mp, mn, c0, c1, Tr)
         samples = {"mdot": np.array(m, dtype=float, copy=True)} if want_mdot else None

@@ -176,6 +176,23 @@ def _blend(cs, ws, moving=None):
     return out
 
 
+def _with_fields(c, new):
+    """A copy of the coefficients ``c`` with the fields (:func:`_fields`) in ``new`` replaced (conductances and
+    gross flows clipped at zero)."""
+    def get(key):
+        if key not in new:
+            return _fields(c)[key]
+        k = key[0]
+        z = new[key]
+        return np.maximum(z, 0.0) if (k == "advection" and key[1] < 2) or k in ("conduction", "convection") else z
+
+    ex = {k: tuple(get((k, j)) for j in range(len(v))) for k, v in c.exchange.items()}
+    gas = tuple(get(("gas", j)) for j in range(len(c.gas)))
+    out = Coefs(ex, get(("source", 0)), gas, get(("mdot", 0)), averaged=c.averaged)
+    out.dQ, out.dgas = c.dQ, c.dgas
+    return out
+
+
 class _Averager:
     """Caches the period-averaged coefficients, refreshed when T has moved by ``threshold`` K.
 
@@ -226,7 +243,7 @@ class _Averager:
     #: the first distance [in units of ``threshold``] a coarse-rule averager goes before its second full averaging
     full_first = 8.0
     #: the share of ``extrapolate`` the coarse rule's corrected defect may take
-    full_share = 0.25
+    full_share = 1.0
 
     def __init__(self, system, ts, threshold, period=None, masses=None, ripple=True, rtol=None, extrapolate=None,
                  coarse=None):
@@ -236,7 +253,8 @@ class _Averager:
         self.extrapolate = extrapolate
         self.current = threshold
         # the coarse rule (its sample times) whose defect against the full one is extrapolated between full averagings
-        self.ts_coarse = None if coarse is None or not extrapolate else np.asarray(coarse, dtype=float)
+        self.coarse_rows = None if coarse is None or not extrapolate else coarse
+        self.ts_coarse = None if self.coarse_rows is None else np.asarray(ts)[coarse]
         self.fulls = []  # (T, full averages, coarse averages) of the last two full averagings, oldest first
         self.full_current = threshold * self.full_first
         self.full_evaluations = 0
@@ -275,6 +293,8 @@ class _Averager:
     def _corrected(self, T, coarse, ws):
         """The coarse averages at ``T`` plus the full rule's defect extrapolated to ``T`` with the weights ``ws`` of
         the kept full averagings."""
+        if self.cv_mode == "ratio":
+            return self._corrected_ratio(coarse, ws)
         cs, wc = [coarse], [1.0]
         for w, (_, full, crs) in zip(ws, self.fulls[-len(ws):]):
             cs += [full, crs]
@@ -283,18 +303,42 @@ class _Averager:
             self._full_moving = _moving_fields(cs)
         return _blend(cs, wc, self._full_moving)
 
+    #: how the coarse rule is corrected: "ratio" scales each coarse average by the full rule's ratio to it at the
+    #: full averagings (where the coarse average is not near zero; elsewhere "difference": adds their difference)
+    cv_mode = "ratio"
+
+    def _corrected_ratio(self, coarse, ws):
+        fulls = self.fulls[-len(ws):]
+        if self._full_moving is None:
+            self._full_moving = _moving_fields([coarse] + [c for f in fulls for c in f[1:]])
+            self._ratios = []
+            for _, full, crs in fulls:
+                ff, fc = _fields(full), _fields(crs)
+                rat = {}
+                for key in self._full_moving:
+                    a, b = np.asarray(ff[key], float), np.asarray(fc[key], float)
+                    ok = np.abs(b) > 1e-6 * np.abs(a) + 1e-300
+                    rat[key] = (np.where(ok, a / np.where(ok, b, 1.0), 1.0), np.where(ok, 0.0, a - b))
+                self._ratios.append(rat)
+        fc = _fields(coarse)
+        new = {}
+        for key in self._full_moving:
+            r = sum(w * rt[key][0] for w, rt in zip(ws, self._ratios))
+            d = sum(w * rt[key][1] for w, rt in zip(ws, self._ratios))
+            new[key] = np.asarray(fc[key], float) * r + d
+        return _with_fields(coarse, new)
+
     def _estimate(self, t, T):
         """The averages at ``T`` by the coarse rule (``coarse``) corrected by the full rule's defect, or a full
         averaging where that correction is no longer trusted (see the class text)."""
         sysm = self.system
-        coarse = sysm.coefficients_mean(self.ts_coarse, T)
         if self.fulls:
             ws, off, moved = self._full_place(T)
             if moved <= self.full_current and off <= self.full_current:
-                return self._corrected(T, coarse, ws)
-        full = sysm.coefficients_mean(self.ts, T)
+                return self._corrected(T, sysm.coefficients_mean(self.ts_coarse, T), ws)
+        full, coarse = sysm.coefficients_mean(self.ts, T, subset=self.coarse_rows)  # both rules from one sampling
         if self.fulls:  # the corrected coarse rule's error here sets how far it is trusted next
-            err = self._rate_error(t, T, full, self._corrected(T, coarse, ws))
+            err = self._rate_error(t, T, full, self._corrected(T, coarse, ws), measure="global")
             self.full_errors.append(err)
             p = len(ws) - 1  # held defect: first order in the distance; extrapolated: second
             tol = self.full_share * self.extrapolate
@@ -328,15 +372,37 @@ class _Averager:
         self._keep(T, coefs)
         self.evaluations += 1
 
-    def _rate_error(self, t, T, coefs, pred) -> float:
-        """The temperature error [K] of the predicted averages ``pred`` against the averaged ``coefs`` at ``T``: each
-        volume's energy-rate error over its conductance to the rest, ``max_i |dR_i| / |J_ii|`` (the quasi-steady
-        response of the volume to the missing rate)."""
+    #: how the error of predicted averages is measured (:meth:`_rate_error`): "global" adds the response of the
+    #: network's slowest mode (a uniform shift, against the conductance to its boundaries) to the local one
+    error_measure = "local"
+
+    def _rate_error(self, t, T, coefs, pred, measure=None) -> float:
+        """The temperature error [K] of the predicted averages ``pred`` against the averaged ``coefs`` at ``T``.
+
+        Two responses to the missing energy rates ``dR`` are estimated and the larger is taken:
+
+        * local: each volume's rate error over its conductance to the rest, ``max_i |dR_i| / |J_ii|`` (the
+          quasi-steady response of one volume with its neighbours held);
+        * global (``error_measure``): the shift of the whole network, ``|sum_i dR_i| / G_b``, ``G_b`` its
+          conductance to the boundaries (``-sum_i dR_i/dT`` for a uniform ``dT``). A bias of the same sign in many
+          volumes (a source power, a loss to the room) moves the slowest mode, and its steady response is this
+          shift: on the reference damper a rate bias of 0.06 W moved it 0.03 K where the local measure saw 5e-5 K
+          (the linear response ``J^-1 dR`` gave 0.031 K).
+        """
         sysm = self.system
         Tx = sysm.extended(t, T)
-        dR = sysm.energy_rate(coefs, Tx)[0] - sysm.energy_rate(pred, Tx)[0]
+        R = sysm.energy_rate(coefs, Tx)[0]
+        dR = R - sysm.energy_rate(pred, Tx)[0]
+        if not len(dR):
+            return 0.0
         G = sysm.jacobian_diagonal_sum(coefs, Tx)  # |J_ii| alone (at 10^5 volumes 1/20 of the whole Jacobian)
-        return float(np.max(np.abs(dR) / np.maximum(G, 1e-300))) if len(dR) else 0.0
+        err = float(np.max(np.abs(dR) / np.maximum(G, 1e-300)))
+        if (measure or self.error_measure) == "global":
+            step = 0.01  # K: the exchange rates are linear in the temperatures up to radiation's T^4 (1e-4 relative here)
+            Gb = -float(np.sum(sysm.energy_rate(coefs, sysm.extended(t, T + step))[0] - R)) / step
+            if Gb > 0:
+                err = max(err, abs(float(np.sum(dR))) / Gb)
+        return err
 
     def _place(self, T):
         """``(weights, off, s)``: the extrapolation's weights of the kept averagings at ``T``, how far ``T`` lies off
@@ -565,8 +631,9 @@ def solve_periodic_averaged(
         extrapolate = None
     if coarse_samples is not None and (int(coarse_samples) != coarse_samples or coarse_samples < 8):
         raise SolverError(f"periodic: coarse_samples={coarse_samples!r}, allowed: integer >= 8 (or None)")
-    coarse = period_samples(period, int(coarse_samples), float(ts[0]) - 0.5 * period / len(ts)) \
-        if coarse_samples and extrapolate is not None and 4 * coarse_samples <= len(ts) else None
+    stride = len(ts) // int(coarse_samples) if coarse_samples else 0
+    # the coarse rule: every stride-th of the full rule's samples (a rectangle rule of coarse_samples points)
+    coarse = slice(stride // 2, None, stride) if extrapolate is not None and stride >= 4 and stride * int(coarse_samples) == len(ts) else None
     avg = _Averager(system, ts, reaverage_dT, period, Mbar, ripple, rtol=reaverage_rtol, extrapolate=extrapolate,
                     coarse=coarse)
     avg.seed(T, first)
