@@ -65,8 +65,10 @@ __all__ = ["EXTRAPOLATE_TOL", "COARSE_SAMPLES", "solve_periodic_averaged", "solv
 #: with 21; 1e-2 K: 0.058 K with 16, over the target
 EXTRAPOLATE_TOL = 1e-3
 
-#: the samples per period of the coarse rule whose defect against the full rule is extrapolated between full
-#: averagings (:class:`_Averager`; None: every averaging by the full rule)
+#: the samples per period of the coarse rule that, corrected by the full rule's ratio to it, gives the averages between
+#: full averagings (:class:`_Averager`; None: every averaging by the full rule). Its cost is mostly fixed (on the
+#: reference damper 0.65 ms against 2.2 ms for 2048 samples at 17 volumes, 1.4 against 3.8 ms at 10^3), so more
+#: samples buy little; 32, 64 and 128 took 8-9 full averagings of 26 each
 COARSE_SAMPLES = 64
 
 
@@ -220,6 +222,21 @@ class _Averager:
     ``max_grow`` times per averaging. Off the last secant's line the
     extrapolation is trusted only up to ``threshold``: there it is re-averaged
     as held averages are.
+
+    With ``coarse`` (a slice of ``ts``: a coarse rule nested in the full one) most of those averagings are made by
+    the coarse rule as a control variate (docs/model.md §8). The averaged network stays the full rule's
+    (first-order averaging over ``ts``: Sanders, Verhulst & Murdock, *Averaging Methods in Nonlinear Dynamical
+    Systems*, 2007, ch. 2); the coarse rule approximates it between full averagings. Each coarse average is scaled
+    by the full rule's ratio to it, and that ratio is interpolated or extrapolated along the secant of the last two full
+    averagings (held after the first). The ratio depends on T only through the shape of each
+    coefficient's period wave, so the correction is exact where time and temperature separate and otherwise second
+    order in the distance from the full averagings (first order while it is held). Every full averaging
+    compares the corrected coarse rule with the full one at the same T, by the global measure of
+    :meth:`_rate_error` (a bias of one sign persists from one averaging to the next and moves the whole network). It
+    then sets how far [K, max norm] the state may move from the last full averaging, or off their secant's line, before the
+    next one. That error is expected to be ``full_share × extrapolate``, between ``threshold`` and
+    ``threshold × full_stretch``, growing at most ``max_grow`` times per full averaging. Both rules of a full averaging come from
+    one sampling (:meth:`~fvthermal.compiled_means.CoefficientMeans.coefficients_mean`'s ``subset``).
     """
 
     #: the largest threshold of the extrapolating averager, in units of ``threshold``
@@ -229,14 +246,6 @@ class _Averager:
     #: the extrapolation's polynomial order (1: the secant of the last two averagings; 2: the parabola of three,
     #: which on the reference damper took as many averagings and was less accurate)
     order = 1
-
-    #: place each averaging ahead of the path (see the class text)
-    lookahead = False
-    #: how many secants (from the last averaging to each of the ones before) span the linear model of the averages
-    #: between averagings (1: the last secant alone)
-    directions = 1
-    #: a secant joins the model only if its part orthogonal to the newer ones is at least this fraction of its length
-    independent = 0.1
 
     #: the largest distance [in units of ``threshold``] between two full averagings of the coarse-rule averager
     full_stretch = 128.0
@@ -290,41 +299,30 @@ class _Averager:
         off = float(np.max(np.abs(dT - s * d))) if len(dT) else 0.0
         return [-s, 1.0 + s], off, moved
 
-    def _corrected(self, T, coarse, ws):
-        """The coarse averages at ``T`` plus the full rule's defect extrapolated to ``T`` with the weights ``ws`` of
-        the kept full averagings."""
-        if self.cv_mode == "ratio":
-            return self._corrected_ratio(coarse, ws)
-        cs, wc = [coarse], [1.0]
-        for w, (_, full, crs) in zip(ws, self.fulls[-len(ws):]):
-            cs += [full, crs]
-            wc += [w, -w]
-        if self._full_moving is None:  # the fields that differ between the full and the coarse rule, or along the path
-            self._full_moving = _moving_fields(cs)
-        return _blend(cs, wc, self._full_moving)
-
-    #: how the coarse rule is corrected: "ratio" scales each coarse average by the full rule's ratio to it at the
-    #: full averagings (where the coarse average is not near zero; elsewhere "difference": adds their difference)
-    cv_mode = "ratio"
-
-    def _corrected_ratio(self, coarse, ws):
+    def _corrected(self, coarse, ws):
+        """The coarse rule's averages ``coarse`` corrected by the full rule: each averaged array times the ratio of the
+        full to the coarse rule at the kept full averagings, interpolated or extrapolated with their weights ``ws``
+        (:meth:`_full_place`). Where the coarse average is near zero or the ratio far from 1 (a net flow that
+        cancels over the period), their difference is carried instead of the ratio."""
         fulls = self.fulls[-len(ws):]
-        if self._full_moving is None:
+        if self._full_moving is None:  # per pair of full averagings: the fields that move and their corrections
             self._full_moving = _moving_fields([coarse] + [c for f in fulls for c in f[1:]])
-            self._ratios = []
+            self._corrections = []
             for _, full, crs in fulls:
                 ff, fc = _fields(full), _fields(crs)
-                rat = {}
+                cor = {}
                 for key in self._full_moving:
                     a, b = np.asarray(ff[key], float), np.asarray(fc[key], float)
-                    ok = np.abs(b) > 1e-6 * np.abs(a) + 1e-300
-                    rat[key] = (np.where(ok, a / np.where(ok, b, 1.0), 1.0), np.where(ok, 0.0, a - b))
-                self._ratios.append(rat)
+                    big = np.abs(b) > 1e-3 * float(np.max(np.abs(b), initial=0.0))
+                    r = np.where(big, a / np.where(big, b, 1.0), 1.0)
+                    ok = big & (r > 0.5) & (r < 2.0)
+                    cor[key] = (np.where(ok, r, 1.0), np.where(ok, 0.0, a - b))
+                self._corrections.append(cor)
         fc = _fields(coarse)
         new = {}
         for key in self._full_moving:
-            r = sum(w * rt[key][0] for w, rt in zip(ws, self._ratios))
-            d = sum(w * rt[key][1] for w, rt in zip(ws, self._ratios))
+            r = sum(w * c[key][0] for w, c in zip(ws, self._corrections))
+            d = sum(w * c[key][1] for w, c in zip(ws, self._corrections))
             new[key] = np.asarray(fc[key], float) * r + d
         return _with_fields(coarse, new)
 
@@ -335,10 +333,10 @@ class _Averager:
         if self.fulls:
             ws, off, moved = self._full_place(T)
             if moved <= self.full_current and off <= self.full_current:
-                return self._corrected(T, sysm.coefficients_mean(self.ts_coarse, T), ws)
+                return self._corrected(sysm.coefficients_mean(self.ts_coarse, T), ws)
         full, coarse = sysm.coefficients_mean(self.ts, T, subset=self.coarse_rows)  # both rules from one sampling
         if self.fulls:  # the corrected coarse rule's error here sets how far it is trusted next
-            err = self._rate_error(t, T, full, self._corrected(T, coarse, ws), measure="global")
+            err = self._rate_error(t, T, full, self._corrected(coarse, ws), measure="global")
             self.full_errors.append(err)
             p = len(ws) - 1  # held defect: first order in the distance; extrapolated: second
             tol = self.full_share * self.extrapolate
@@ -355,7 +353,7 @@ class _Averager:
         T = np.array(T, dtype=float)
         tau = self.hist[-1][2] + float(np.sqrt(_dot(T - self.hist[-1][0]))) if self.hist else 0.0
         self.hist.append((T, coefs, tau))
-        del self.hist[:-(max(self.order, self.directions) + 1)]
+        del self.hist[:-(self.order + 1)]
         self.coefs, self.T = coefs, T
         self._moving = _moving_fields([h[1] for h in self.hist]) if self.extrapolate and len(self.hist) > 1 else None
 
@@ -411,8 +409,6 @@ class _Averager:
         dT = T - self.T
         if len(self.hist) < 2:
             return None, float(np.max(np.abs(dT))) if len(dT) else 0.0, 0.0
-        if self.directions > 1 and self.order == 1:
-            return self._place_multi(dT)
         d = self.T - self.hist[-2][0]
         dd = _dot(d)
         s = _dot(dT, d) / dd if dd > 0 else 0.0
@@ -428,46 +424,7 @@ class _Averager:
             ws.append(w)
         return ws, off, s
 
-    def _place_multi(self, dT):
-        """:meth:`_place` with the secants from the last averaging to each of the ``directions`` before it: ``T`` is
-        placed in their span (Gram-Schmidt, newest first, a secant dropped where it is nearly a combination of the
-        newer ones) and the averages are the same combination of their differences (a multi-secant update, exact
-        for averages linear in the temperatures on that span)."""
-        Tb = self.T
-        D = [Tb - h[0] for h in reversed(self.hist[:-1])][: self.directions]
-        Q, R, keep = [], [], []
-        for k, d in enumerate(D):
-            nd = np.sqrt(_dot(d))
-            if nd <= 0:
-                continue
-            r = [(_dot(q, d)) for q in Q]
-            v = d - sum(ri * q for ri, q in zip(r, Q)) if Q else d
-            nv = np.sqrt(_dot(v))
-            if nv < self.independent * nd:
-                continue
-            Q.append(v / nv)
-            R.append(r + [nv])
-            keep.append(k)
-        m = len(Q)
-        Rm = np.zeros((m, m))
-        for j, col in enumerate(R):
-            Rm[: len(col), j] = col
-        c = np.array([_dot(q, dT) for q in Q])
-        beta = np.linalg.solve(Rm, c) if m else np.zeros(0)
-        resid = dT - sum(b * d for b, d in zip(beta, (D[k] for k in keep))) if m else dT
-        off = float(np.max(np.abs(resid))) if len(dT) else 0.0
-        nh = len(self.hist)
-        ws = [0.0] * nh
-        ws[-1] = 1.0
-        for b, k in zip(beta, keep):  # C_b + beta_k (C_b - C_{b-k-1})
-            ws[-1] += b
-            ws[nh - 2 - k] -= b
-        s = float(beta[0]) if m and keep[0] == 0 else 0.0
-        return ws, off, s
-
     def __call__(self, t, T):
-        if self.extrapolate and self.lookahead and self.order == 1 and len(self.hist) >= 2 and self.threshold > 0:
-            return self._call_ahead(t, T)
         moved = None if self.T is None else float(np.max(np.abs(T - self.T)))
         ws, off = (None, 0.0)
         if self.extrapolate and moved is not None:
@@ -499,52 +456,6 @@ class _Averager:
         if ws is not None:
             return _blend([h[1] for h in self.hist], ws, self._moving)
         return self.coefs
-
-    def _call_ahead(self, t, T):
-        """The averages at ``T`` with the averagings placed ahead of the path (``lookahead``, see the class text)."""
-        ws, off, s = self._place(T)
-        H = self.spacing  # the last secant's length [K, max norm]
-        # interpolated between the last two averagings, or extrapolated a little past either end, on their line
-        past = (s - 0.0) * H if s > 0 else ((-1.0 - s) * H if s < -1 else 0.0)
-        if off <= self.threshold and past <= self.window:
-            return _blend([h[1] for h in self.hist], ws, self._moving)
-        # a new averaging ahead of T, in the direction the path took from the last one
-        dT = T - self.T
-        moved = float(np.max(np.abs(dT)))
-        X = T
-        if s > 0 and moved > 0 and self.current > moved:
-            X = self.T + dT * (self.current / moved)
-        wx, _, _ = self._place(X)
-        pred = _blend([h[1] for h in self.hist], wx, self._moving)
-        coefs = self._average(X, t)
-        err = self._rate_error(t, X, coefs, pred)
-        self.predicted_errors.append(err)
-        L = float(np.max(np.abs(X - self.T)))  # how far the prediction was extrapolated past the last averaging
-        # the secant's error e (e + H) C''/2 at e = L past the last of two averagings H apart gives C''; the chord's
-        # error between two averagings L' apart is C'' L'^2 / 8: the next spacing meets the tolerance with it
-        if err > 0:
-            nxt = 2.0 * np.sqrt(self.extrapolate / err * L * (L + H))
-        else:
-            nxt = self.max_grow * L
-        self.current = float(np.clip(min(nxt, self.max_grow * max(L, H)), self.threshold, self.threshold * self.max_stretch))
-        self.thresholds.append(self.current)
-        self._keep(X, coefs)
-        self.evaluations += 1
-        if X is T:
-            return coefs
-        ws, _, _ = self._place(T)
-        return _blend([h[1] for h in self.hist], ws, self._moving)
-
-    @property
-    def spacing(self) -> float:
-        """The length [K, max norm] of the last secant."""
-        return float(np.max(np.abs(self.T - self.hist[-2][0]))) if len(self.hist) >= 2 and len(self.T) else 0.0
-
-    @property
-    def window(self) -> float:
-        """How far past the end of its secant [K] the extrapolation of the looking-ahead averager is trusted: the
-        ``e`` at which the secant's error ``e (e + L) C''/2`` equals the chord's ``C'' L^2 / 8``, ``(sqrt 2 - 1) L / 2``."""
-        return 0.5 * (np.sqrt(2.0) - 1.0) * self.current
 
 
 def _dot(x, y=None) -> float:
@@ -606,6 +517,12 @@ def solve_periodic_averaged(
     it. On the reference damper this takes 25 averagings over the 6000 s test instead of 48-52, every probe within
     0.041 K of the resolved run (0.037 K held). ``reaverage_rtol`` (the measured threshold of held averages) turns it
     off.
+
+    With ``coarse_samples`` (default :data:`COARSE_SAMPLES`; it must divide ``samples`` at least 4 times, else
+    ignored; None: every averaging by the full rule) the extrapolating averages come mostly from a coarse rule
+    of that many of the samples. The rule is corrected by the full rule's ratio to it, which is refreshed by a full
+    averaging when its measured error asks (:class:`_Averager`, docs/model.md §8). On the reference damper:
+    26 averagings, 8-9 of them full. ``stats.extra["full_averagings"]`` counts the full ones.
     ``newton_tol`` [K] ends each step's modified Newton iteration (1e-6 K: four orders below the step's error
     tolerance; the ledger closes to the residual it leaves, ~1e-9 of the energy moved).
     """
