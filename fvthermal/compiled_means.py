@@ -28,23 +28,29 @@ class CoefficientMeans:
         caller who integrates them does not evaluate the signals again.
         ``weights`` (K,), summing to 1, replaces the plain mean by a weighted
         one (the windowed solver weights windows by their overlap with a step).
-        With ``subset`` (a slice or index array of the times; plain means only) the result is the pair
-        ``(means over ts, means over ts[subset])``, the second from the same samples where the network is averaged
+        With ``subset`` (a slice or index array of the times; plain means only; ``want_mdot`` goes with the
+        first) the result is the pair ``(means over ts, means over ts[subset])``, the second from the same samples where the network is averaged
         sample by sample (a coarse rule nested in the full one: the periodic averager's control variate,
         :class:`fvthermal.periodic._Averager`).
         """
         ts = np.asarray(ts, dtype=float)
         K = len(ts)
         if subset is not None:
-            if weights is not None or want_mdot:
-                raise SolverError("coefficients_mean: subset takes plain means only (no weights, no want_mdot)")
+            if weights is not None:
+                raise SolverError("coefficients_mean: subset takes plain means only (no weights)")
             sub = np.arange(K)[subset]
             if len(sub) == 0:
                 raise SolverError("coefficients_mean: an empty subset of the sample times")
+            if self._mean_plan() is not None:
+                full = self._coefficients_mean_grouped(ts, T, want_mdot, None)
+                if full is not None:  # the groups' averagers: the coarse rule asked of them too
+                    part = self._coefficients_mean_grouped(ts[sub], T, False, None)
+                    return full, (part if part is not None else self._coefficients_mean(ts[sub], T))
             per = max(1, int(2e7 // max(1, 2 * self.n_exchange + len(self.source_names) + 1)))
-            if self._mean_plan() is None and K <= per:
-                return self._coefficients_mean(ts, T, rows=sub)
-            return self.coefficients_mean(ts, T), self.coefficients_mean(ts[sub], T)
+            if K <= per:
+                return self._coefficients_mean(ts, T, want_mdot, rows=sub)
+            return (CoefficientMeans.coefficients_mean(self, ts, T, want_mdot=want_mdot),
+                    CoefficientMeans.coefficients_mean(self, ts[sub], T))
         if weights is not None:
             weights = np.asarray(weights, dtype=float)
             if weights.shape != (K,) or not np.all(np.isfinite(weights)) or abs(weights.sum() - 1.0) > 1e-9:
@@ -135,6 +141,8 @@ class CoefficientMeans:
                             for k in ("conduction", "convection", "radiation")}
                 exchange["advection"] = (mp[r], mn[r], c0, c1, Tr)
                 out.append(Coefs(exchange, src[r], gas[:3] + (gas[3][r],), mdot[r], averaged=True))
+            if want_mdot:
+                out[0].samples = {"mdot": np.array(m, dtype=float, copy=True)}
             return tuple(out)
         exchange = {k: ex[k] for k in ("conduction", "convection", "radiation")}
         exchange["advection"] = (mp, mn, c0, c1, Tr)

@@ -338,8 +338,9 @@ class _Averager:
         if self.fulls:  # the corrected coarse rule's error here sets how far it is trusted next
             err = self._rate_error(t, T, full, self._corrected(coarse, ws), measure="global")
             self.full_errors.append(err)
-            p = len(ws) - 1  # held defect: first order in the distance; extrapolated: second
-            tol = self.full_share * self.extrapolate
+            p = len(ws) - 1  # held ratio: first order in the distance; extrapolated: second
+            # the bias that persists is the interval's mean error, 1/(p + 2) of its end value for an error ~ d^(p+1)
+            tol = (p + 2) * self.full_share * self.extrapolate
             grow = (tol / err) ** (1.0 / (p + 1)) if err > 0 else self.max_grow
             self.full_current = float(np.clip(moved * min(grow, self.max_grow), self.threshold,
                                               self.threshold * self.full_stretch))
@@ -357,15 +358,18 @@ class _Averager:
         self.coefs, self.T = coefs, T
         self._moving = _moving_fields([h[1] for h in self.hist]) if self.extrapolate and len(self.hist) > 1 else None
 
-    def seed(self, T, coefs):
-        """Start from averages already computed at ``T`` (as if this averager had computed them)."""
+    def seed(self, T, coefs, coarse=None):
+        """Start from averages already computed at ``T`` (as if this averager had computed them), and the coarse
+        rule's there (computed here if not given)."""
         if self.ripple and self.period is not None:
             M = self.system.M0 if self.masses is None else self.masses
             dQ, dgas, self.info = ripple_correction(self.system, self.period, self.ts, T, M, coefs)
             coefs.dQ, coefs.dgas = dQ, dgas
         coefs.samples = None
         if self.ts_coarse is not None:
-            self.fulls = [(np.array(T, dtype=float), coefs, self.system.coefficients_mean(self.ts_coarse, T))]
+            if coarse is None:
+                coarse = self.system.coefficients_mean(self.ts_coarse, T)
+            self.fulls = [(np.array(T, dtype=float), coefs, coarse)]
             self.full_evaluations += 1
         self._keep(T, coefs)
         self.evaluations += 1
@@ -533,15 +537,6 @@ def solve_periodic_averaged(
     wall0 = time.perf_counter()
     if reaverage_rtol is not None and not (np.isfinite(reaverage_rtol) and reaverage_rtol > 0):
         raise SolverError(f"periodic: reaverage_rtol={reaverage_rtol!r}, allowed: finite > 0 (or None)")
-    # the first average also gives the flows the mean masses are integrated from: one evaluation of the signals, not two
-    first = system.coefficients_mean(ts, T, want_mdot=True)
-    Mbar = mean_masses(system, ts, period, T, mdot_samples=first.samples["mdot"])
-    if mean_start:
-        off = initial_mean_offset(system, period, samples, T, t0, M=Mbar, coefs_mean=first)
-        if np.any(off):  # the averages at the start the run takes (a fast gas's offset can exceed the threshold)
-            T = T + off
-            first = system.coefficients_mean(ts, T, want_mdot=True)
-            Mbar = mean_masses(system, ts, period, T, mdot_samples=first.samples["mdot"])
     if extrapolate is not None and not (np.isfinite(extrapolate) and extrapolate > 0):
         raise SolverError(f"periodic: extrapolate={extrapolate!r}, allowed: finite > 0 (or None)")
     if reaverage_rtol is not None:  # the measured threshold of held averages, as asked
@@ -551,9 +546,23 @@ def solve_periodic_averaged(
     stride = len(ts) // int(coarse_samples) if coarse_samples else 0
     # the coarse rule: every stride-th of the full rule's samples (a rectangle rule of coarse_samples points)
     coarse = slice(stride // 2, None, stride) if extrapolate is not None and stride >= 4 and stride * int(coarse_samples) == len(ts) else None
+
+    def first_averaging(T):  # with the flows the mean masses are integrated from, and the coarse rule's averages
+        got = system.coefficients_mean(ts, T, want_mdot=True, subset=coarse)
+        return got if coarse is not None else (got, None)
+
+    # the first average also gives the flows the mean masses are integrated from: one evaluation of the signals, not two
+    first, first_coarse = first_averaging(T)
+    Mbar = mean_masses(system, ts, period, T, mdot_samples=first.samples["mdot"])
+    if mean_start:
+        off = initial_mean_offset(system, period, samples, T, t0, M=Mbar, coefs_mean=first)
+        if np.any(off):  # the averages at the start the run takes (a fast gas's offset can exceed the threshold)
+            T = T + off
+            first, first_coarse = first_averaging(T)
+            Mbar = mean_masses(system, ts, period, T, mdot_samples=first.samples["mdot"])
     avg = _Averager(system, ts, reaverage_dT, period, Mbar, ripple, rtol=reaverage_rtol, extrapolate=extrapolate,
                     coarse=coarse)
-    avg.seed(T, first)
+    avg.seed(T, first, first_coarse)
     sol = solve_implicit(
         system, (t0, t1), T, dt or period, t_eval, method=method, coefficients="lagged", max_dT=max_dT,
         error_tol_K=error_tol_K, dt_max=dt_max or (t1 - t0) / 10, save_heat_rates=save_heat_rates, progress=progress,
