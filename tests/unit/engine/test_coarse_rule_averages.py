@@ -66,7 +66,7 @@ def test_subset_means_are_the_coarse_rules_own():
         np.testing.assert_allclose(got.exchange["convection"][0], ref.exchange["convection"][0], rtol=1e-14)
         np.testing.assert_allclose(got.source, ref.source, rtol=1e-14)
     with pytest.raises(fv.SolverError, match="subset"):
-        s.coefficients_mean(ts, T, subset=RULE, want_mdot=True)
+        s.coefficients_mean(ts, T, subset=RULE, weights=np.full(len(ts), 1.0 / len(ts)))
 
 
 def test_corrected_coarse_rule_is_exact_for_separable_coefficients():
