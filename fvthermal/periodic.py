@@ -181,9 +181,11 @@ def _blend(cs, ws, moving=None):
 def _with_fields(c, new):
     """A copy of the coefficients ``c`` with the fields (:func:`_fields`) in ``new`` replaced (conductances and
     gross flows clipped at zero)."""
+    old = _fields(c)
+
     def get(key):
         if key not in new:
-            return _fields(c)[key]
+            return old[key]
         k = key[0]
         z = new[key]
         return np.maximum(z, 0.0) if (k == "advection" and key[1] < 2) or k in ("conduction", "convection") else z
