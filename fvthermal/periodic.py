@@ -307,26 +307,31 @@ class _Averager:
         (:meth:`_full_place`). Where the coarse average is near zero or the ratio far from 1 (a net flow that
         cancels over the period), their difference is carried instead of the ratio."""
         fulls = self.fulls[-len(ws):]
-        if self._full_moving is None:  # per pair of full averagings: the fields that move and their corrections
-            self._full_moving = _moving_fields([coarse] + [c for f in fulls for c in f[1:]])
-            self._corrections = []
+        if self._full_moving is None:  # per pair of full averagings: the fields that move and their corrections, flat
+            keys = sorted(_moving_fields([coarse] + [c for f in fulls for c in f[1:]]))
+            self._full_moving = keys
+            sizes = [np.size(_fields(coarse)[k]) for k in keys]
+            self._cuts = np.cumsum(sizes)[:-1]
+            R, D = [], []
             for _, full, crs in fulls:
                 ff, fc = _fields(full), _fields(crs)
-                cor = {}
-                for key in self._full_moving:
-                    a, b = np.asarray(ff[key], float), np.asarray(fc[key], float)
-                    big = np.abs(b) > 1e-3 * float(np.max(np.abs(b), initial=0.0))
-                    r = np.where(big, a / np.where(big, b, 1.0), 1.0)
-                    ok = big & (r > 0.5) & (r < 2.0)
-                    cor[key] = (np.where(ok, r, 1.0), np.where(ok, 0.0, a - b))
-                self._corrections.append(cor)
+                a = np.concatenate([np.ravel(ff[k]) for k in keys]) if keys else np.zeros(0)
+                b = np.concatenate([np.ravel(fc[k]) for k in keys]) if keys else np.zeros(0)
+                scale = np.repeat([float(np.max(np.abs(fc[k]), initial=0.0)) for k in keys], sizes)
+                big = np.abs(b) > 1e-3 * scale
+                r = np.where(big, a / np.where(big, b, 1.0), 1.0)
+                ok = big & (r > 0.5) & (r < 2.0)
+                R.append(np.where(ok, r, 1.0))
+                D.append(np.where(ok, 0.0, a - b))
+            self._R, self._D = np.array(R), np.array(D)
+        keys = self._full_moving
+        if not keys:
+            return coarse
         fc = _fields(coarse)
-        new = {}
-        for key in self._full_moving:
-            r = sum(w * c[key][0] for w, c in zip(ws, self._corrections))
-            d = sum(w * c[key][1] for w, c in zip(ws, self._corrections))
-            new[key] = np.asarray(fc[key], float) * r + d
-        return _with_fields(coarse, new)
+        w = np.asarray(ws, dtype=float)
+        flat = np.concatenate([np.ravel(fc[k]) for k in keys]) * (w @ self._R) + w @ self._D
+        parts = np.split(flat, self._cuts)
+        return _with_fields(coarse, {k: v.reshape(np.shape(fc[k])) for k, v in zip(keys, parts)})
 
     def _estimate(self, t, T):
         """The averages at ``T`` by the coarse rule (``coarse``) corrected by the full rule's defect, or a full
