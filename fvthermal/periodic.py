@@ -245,8 +245,12 @@ class _Averager:
     max_stretch = 32.0
     #: the largest growth of the threshold from one averaging to the next
     max_grow = 2.0
-    #: the extrapolation's polynomial order (1: the secant of the last two averagings; 2: the parabola of three,
-    #: which on the reference damper took as many averagings and was less accurate)
+    #: the extrapolation's polynomial order (1: the secant of the last two averagings; 2: the parabola of three).
+    #: On the reference damper over the 6000 s test (the coarse rule on), against the same stepper averaging at every
+    #: step: order 1 took 26 averagings for 0.0058 K at 17 volumes and 24 for 0.027 K at 10^3; order 2 took 21 for
+    #: 0.0015 K and 23 for 0.0029 K, and 0.037 K against the resolved run (order 1: 0.041 K). But order 1's error partly
+    #: cancels BDF2's, so against the converged averaged network (the benchmark's same-physics error) order 2 is
+    #: 0.042 / 0.038 K against 0.037 / 0.033 K; order 1 stays the default while the stepper's error dominates
     order = 1
 
     #: the largest distance [in units of ``threshold``] between two full averagings of the coarse-rule averager
