@@ -140,8 +140,15 @@ def _moving_fields(cs) -> set:
         xs = [f.get(key) for f in fs[:-1]]
         if any(x is None or not isinstance(x, np.ndarray) or x.shape != y.shape for x in xs):
             continue
-        if any(x is not y and not np.array_equal(x, y) for x in xs):
-            moving.add(key)
+        yb = None
+        for x in xs:
+            if x is y:
+                continue
+            if yb is None:
+                yb = y.tobytes()
+            if x.tobytes() != yb:  # bitwise (np.array_equal's tests cost ~10x more on these small arrays)
+                moving.add(key)
+                break
     return moving
 
 
@@ -178,17 +185,21 @@ def _blend(cs, ws, moving=None):
     return out
 
 
-def _with_fields(c, new):
+def _nonnegative(key) -> bool:
+    """Whether the field ``key`` (:func:`_fields`) is a conductance or a gross stream flow (never negative)."""
+    return (key[0] == "advection" and key[1] < 2) or key[0] in ("conduction", "convection")
+
+
+def _with_fields(c, new, clip=True):
     """A copy of the coefficients ``c`` with the fields (:func:`_fields`) in ``new`` replaced (conductances and
-    gross flows clipped at zero)."""
+    gross flows clipped at zero, unless ``clip`` is false: already done)."""
     old = _fields(c)
 
     def get(key):
         if key not in new:
             return old[key]
-        k = key[0]
         z = new[key]
-        return np.maximum(z, 0.0) if (k == "advection" and key[1] < 2) or k in ("conduction", "convection") else z
+        return np.maximum(z, 0.0) if clip and _nonnegative(key) else z
 
     ex = {k: tuple(get((k, j)) for j in range(len(v))) for k, v in c.exchange.items()}
     gas = tuple(get(("gas", j)) for j in range(len(c.gas)))
@@ -314,8 +325,11 @@ class _Averager:
         if self._full_moving is None:  # per pair of full averagings: the fields that move and their corrections, flat
             keys = sorted(_moving_fields([coarse] + [c for f in fulls for c in f[1:]]))
             self._full_moving = keys
-            sizes = [np.size(_fields(coarse)[k]) for k in keys]
-            self._cuts = np.cumsum(sizes)[:-1]
+            f0 = _fields(coarse)
+            sizes = [np.size(f0[k]) for k in keys]
+            ends = np.cumsum(sizes).tolist()
+            self._slices = [(k, e - n, e, np.shape(f0[k])) for k, n, e in zip(keys, sizes, ends)]
+            self._nonneg = np.repeat([_nonnegative(k) for k in keys], sizes).astype(bool)
             R, D = [], []
             for _, full, crs in fulls:
                 ff, fc = _fields(full), _fields(crs)
@@ -334,8 +348,8 @@ class _Averager:
         fc = _fields(coarse)
         w = np.asarray(ws, dtype=float)
         flat = np.concatenate([np.ravel(fc[k]) for k in keys]) * (w @ self._R) + w @ self._D
-        parts = np.split(flat, self._cuts)
-        return _with_fields(coarse, {k: v.reshape(np.shape(fc[k])) for k, v in zip(keys, parts)})
+        np.maximum(flat, 0.0, out=flat, where=self._nonneg)
+        return _with_fields(coarse, {k: flat[a:b].reshape(shape) for k, a, b, shape in self._slices}, clip=False)
 
     def _estimate(self, t, T):
         """The averages at ``T`` by the coarse rule (``coarse``) corrected by the full rule's defect, or a full
