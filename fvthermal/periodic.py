@@ -68,7 +68,7 @@ EXTRAPOLATE_TOL = 1e-3
 #: the samples per period of the coarse rule that, corrected by the full rule's ratio to it, gives the averages between
 #: full averagings (:class:`_Averager`; None: every averaging by the full rule). Its cost is mostly fixed (on the
 #: reference damper 0.65 ms against 2.2 ms for 2048 samples at 17 volumes, 1.4 against 3.8 ms at 10^3), so more
-#: samples buy little; 32, 64 and 128 took 8-9 full averagings of 26 each
+#: samples buy little; 32, 64 and 128 took 6, 6 and 7 full averagings of 26 at 17 volumes
 COARSE_SAMPLES = 64
 
 
@@ -551,7 +551,8 @@ def solve_periodic_averaged(
     ignored; None: every averaging by the full rule) the extrapolating averages come mostly from a coarse rule
     of that many of the samples. The rule is corrected by the full rule's ratio to it, which is refreshed by a full
     averaging when its measured error asks (:class:`_Averager`, docs/model.md §8). On the reference damper:
-    26 averagings, 8-9 of them full. ``stats.extra["full_averagings"]`` counts the full ones.
+    26 averagings at 17 volumes, 6 of them full (24 and 6 at 10^3). ``stats.extra["full_averagings"]`` counts the
+    full ones.
     ``newton_tol`` [K] ends each step's modified Newton iteration (1e-6 K: four orders below the step's error
     tolerance; the ledger closes to the residual it leaves, ~1e-9 of the energy moved).
     """
