@@ -247,8 +247,9 @@ class _Averager:
     compares the corrected coarse rule with the full one at the same T, by the global measure of
     :meth:`_rate_error` (a bias of one sign persists from one averaging to the next and moves the whole network). It
     then sets how far [K, max norm] the state may move from the last full averaging, or off their secant's line, before the
-    next one. That error is expected to be ``full_share × extrapolate``, between ``threshold`` and
-    ``threshold × full_stretch``, growing at most ``max_grow`` times per full averaging. Both rules of a full averaging come from
+    next one: so that the error's mean over that interval (what persists; for an error growing as the distance to the
+    power p + 1, 1/(p + 2) of its end value) is expected to be ``full_share × extrapolate``, between ``threshold``
+    and ``threshold × full_stretch``, growing at most ``max_grow`` times per full averaging. Both rules of a full averaging come from
     one sampling (:meth:`~fvthermal.compiled_means.CoefficientMeans.coefficients_mean`'s ``subset``).
     """
 
@@ -268,7 +269,8 @@ class _Averager:
     full_stretch = 128.0
     #: the first distance [in units of ``threshold``] a coarse-rule averager goes before its second full averaging
     full_first = 8.0
-    #: the share of ``extrapolate`` the coarse rule's corrected defect may take
+    #: the tolerance of the coarse rule's correction (the mean of its global error over an interval between full
+    #: averagings), in units of ``extrapolate``
     full_share = 1.0
 
     def __init__(self, system, ts, threshold, period=None, masses=None, ripple=True, rtol=None, extrapolate=None,
@@ -278,7 +280,7 @@ class _Averager:
         self.rtol = rtol
         self.extrapolate = extrapolate
         self.current = threshold
-        # the coarse rule (its sample times) whose defect against the full one is extrapolated between full averagings
+        # the coarse rule (its rows of ts) whose ratio to the full one is extrapolated between full averagings
         self.coarse_rows = None if coarse is None or not extrapolate else coarse
         self.ts_coarse = None if self.coarse_rows is None else np.asarray(ts)[coarse]
         self.fulls = []  # (T, full averages, coarse averages) of the last two full averagings, oldest first
@@ -352,7 +354,7 @@ class _Averager:
         return _with_fields(coarse, {k: flat[a:b].reshape(shape) for k, a, b, shape in self._slices}, clip=False)
 
     def _estimate(self, t, T):
-        """The averages at ``T`` by the coarse rule (``coarse``) corrected by the full rule's defect, or a full
+        """The averages at ``T`` by the coarse rule (``coarse``) corrected by the full rule's ratio to it, or a full
         averaging where that correction is no longer trusted (see the class text)."""
         sysm = self.system
         if self.fulls:
