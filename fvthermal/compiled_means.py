@@ -19,7 +19,7 @@ _EXCHANGE = ("conduction", "convection", "radiation", "advection")
 class CoefficientMeans:
     """The coefficient means and samples of :class:`~fvthermal.compiled.CompiledNetwork` (a base class of it)."""
 
-    def coefficients_mean(self, ts, T, *, want_mdot: bool = False, weights=None) -> Coefs:
+    def coefficients_mean(self, ts, T, *, want_mdot: bool = False, weights=None, subset=None):
         """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, docs/model.md §8.1).
 
         Evaluated in chunks of times so that memory stays bounded for large
@@ -28,9 +28,29 @@ class CoefficientMeans:
         caller who integrates them does not evaluate the signals again.
         ``weights`` (K,), summing to 1, replaces the plain mean by a weighted
         one (the windowed solver weights windows by their overlap with a step).
+        With ``subset`` (a slice or index array of the times; plain means only; ``want_mdot`` goes with the
+        first) the result is the pair ``(means over ts, means over ts[subset])``, the second from the same samples where the network is averaged
+        sample by sample (a coarse rule nested in the full one: the periodic averager's control variate,
+        :class:`fvthermal.periodic._Averager`).
         """
         ts = np.asarray(ts, dtype=float)
         K = len(ts)
+        if subset is not None:
+            if weights is not None:
+                raise SolverError("coefficients_mean: subset takes plain means only (no weights)")
+            sub = np.arange(K)[subset]
+            if len(sub) == 0:
+                raise SolverError("coefficients_mean: an empty subset of the sample times")
+            if self._mean_plan() is not None:
+                full = self._coefficients_mean_grouped(ts, T, want_mdot, None)
+                if full is not None:  # the groups' averagers: the coarse rule asked of them too
+                    part = self._coefficients_mean_grouped(ts[sub], T, False, None)
+                    return full, (part if part is not None else self._coefficients_mean(ts[sub], T))
+            per = max(1, int(2e7 // max(1, 2 * self.n_exchange + len(self.source_names) + 1)))
+            if K <= per:
+                return self._coefficients_mean(ts, T, want_mdot, rows=sub)
+            return (CoefficientMeans.coefficients_mean(self, ts, T, want_mdot=want_mdot),
+                    CoefficientMeans.coefficients_mean(self, ts[sub], T))
         if weights is not None:
             weights = np.asarray(weights, dtype=float)
             if weights.shape != (K,) or not np.all(np.isfinite(weights)) or abs(weights.sum() - 1.0) > 1e-9:
@@ -81,15 +101,20 @@ class CoefficientMeans:
         samples = {"mdot": np.array(m, dtype=float, copy=True)} if want_mdot else None
         return Coefs(exchange, src, gas, mean(m), averaged=True, samples=samples)
 
-    def _coefficients_mean(self, ts, T, want_mdot=False, weights=None) -> Coefs:
+    def _coefficients_mean(self, ts, T, want_mdot=False, weights=None, rows=None):
         """Coefficients averaged over the times ``ts`` at frozen ``T`` (period averaging, docs/model.md §8.1).
 
         Products that the templates form (h·A) and the split of a signed mass
         flow into its positive and negative parts are averaged as products, so
         the averaged network is the exact period mean of the linear operator.
+        With ``rows`` (sample indices) the pair of the means over all samples and over those rows.
         """
         cache = {"_time": self.time_cache}
-        mean = _sample_mean(weights, len(ts))
+        if rows is not None:
+            whole, part = _sample_mean(None, len(ts)), (lambda x: np.mean(np.asarray(x)[rows], axis=0))
+            mean = lambda x: (whole(x), part(x))  # noqa: E731  (both rules from the same samples)
+        else:
+            mean = _sample_mean(weights, len(ts))
         ex = {}
         for k in _EXCHANGE:
             vals = [c.many(ts, T, cache) for c in self._coef[k]]
@@ -109,6 +134,16 @@ class CoefficientMeans:
         Vd = self._gasVd.many(ts, T, cache)
         gas = (self._gas_m, self._gas_R, np.ones(V.shape[1]), mean(Vd / V))
         c0, c1, Tr = self._adv_u
+        if rows is not None:  # the pairs of means into two sets of coefficients
+            out = []
+            for r in (0, 1):
+                exchange = {k: tuple(v[r] if isinstance(v, tuple) else v for v in ex[k])
+                            for k in ("conduction", "convection", "radiation")}
+                exchange["advection"] = (mp[r], mn[r], c0, c1, Tr)
+                out.append(Coefs(exchange, src[r], gas[:3] + (gas[3][r],), mdot[r], averaged=True))
+            if want_mdot:
+                out[0].samples = {"mdot": np.array(m, dtype=float, copy=True)}
+            return tuple(out)
         exchange = {k: ex[k] for k in ("conduction", "convection", "radiation")}
         exchange["advection"] = (mp, mn, c0, c1, Tr)
         samples = {"mdot": np.array(m, dtype=float, copy=True)} if want_mdot else None

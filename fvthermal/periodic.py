@@ -57,13 +57,19 @@ from .averaged import period_samples  # noqa: F401  (re-exported)
 from .ripple import _fast_set, _sample_rates, initial_mean_offset, ripple_correction  # noqa: F401  (re-exported)
 from .solvers import LinearSolver, _as_system, _initial, solve_implicit, solve_steady
 
-__all__ = ["EXTRAPOLATE_TOL", "solve_periodic_averaged", "solve_periodic_steady", "averaging_error_estimate", "period_samples", "mean_masses", "ripple_correction"]
+__all__ = ["EXTRAPOLATE_TOL", "COARSE_SAMPLES", "solve_periodic_averaged", "solve_periodic_steady", "averaging_error_estimate", "period_samples", "mean_masses", "ripple_correction"]
 
 #: the default tolerance [K] of the averaged coefficients' extrapolation between averagings (:class:`_Averager`),
 #: measured on the reference damper over the 6000 s test: against the resolved explicit reference (every probe,
 #: the benchmark's 0.05 K target) 0.041 K with 25 averagings, against 0.037 K with 48 held for 0.25 K; 3e-3 K: 0.042 K
 #: with 21; 1e-2 K: 0.058 K with 16, over the target
 EXTRAPOLATE_TOL = 1e-3
+
+#: the samples per period of the coarse rule that, corrected by the full rule's ratio to it, gives the averages between
+#: full averagings (:class:`_Averager`; None: every averaging by the full rule). Its cost is mostly fixed (on the
+#: reference damper 0.65 ms against 2.2 ms for 2048 samples at 17 volumes, 1.4 against 3.8 ms at 10^3), so more
+#: samples buy little; 32, 64 and 128 took 6, 6 and 7 full averagings of 26 at 17 volumes
+COARSE_SAMPLES = 64
 
 
 def mean_masses(system: CompiledNetwork, ts: np.ndarray, period: float, T, mdot_samples=None) -> np.ndarray:
@@ -134,8 +140,15 @@ def _moving_fields(cs) -> set:
         xs = [f.get(key) for f in fs[:-1]]
         if any(x is None or not isinstance(x, np.ndarray) or x.shape != y.shape for x in xs):
             continue
-        if any(x is not y and not np.array_equal(x, y) for x in xs):
-            moving.add(key)
+        yb = None
+        for x in xs:
+            if x is y:
+                continue
+            if yb is None:
+                yb = y.tobytes()
+            if x.tobytes() != yb:  # bitwise (np.array_equal's tests cost ~10x more on these small arrays)
+                moving.add(key)
+                break
     return moving
 
 
@@ -172,6 +185,29 @@ def _blend(cs, ws, moving=None):
     return out
 
 
+def _nonnegative(key) -> bool:
+    """Whether the field ``key`` (:func:`_fields`) is a conductance or a gross stream flow (never negative)."""
+    return (key[0] == "advection" and key[1] < 2) or key[0] in ("conduction", "convection")
+
+
+def _with_fields(c, new, clip=True):
+    """A copy of the coefficients ``c`` with the fields (:func:`_fields`) in ``new`` replaced (conductances and
+    gross flows clipped at zero, unless ``clip`` is false: already done)."""
+    old = _fields(c)
+
+    def get(key):
+        if key not in new:
+            return old[key]
+        z = new[key]
+        return np.maximum(z, 0.0) if clip and _nonnegative(key) else z
+
+    ex = {k: tuple(get((k, j)) for j in range(len(v))) for k, v in c.exchange.items()}
+    gas = tuple(get(("gas", j)) for j in range(len(c.gas)))
+    out = Coefs(ex, get(("source", 0)), gas, get(("mdot", 0)), averaged=c.averaged)
+    out.dQ, out.dgas = c.dQ, c.dgas
+    return out
+
+
 class _Averager:
     """Caches the period-averaged coefficients, refreshed when T has moved by ``threshold`` K.
 
@@ -199,22 +235,59 @@ class _Averager:
     ``max_grow`` times per averaging. Off the last secant's line the
     extrapolation is trusted only up to ``threshold``: there it is re-averaged
     as held averages are.
+
+    With ``coarse`` (a slice of ``ts``: a coarse rule nested in the full one) most of those averagings are made by
+    the coarse rule as a control variate (docs/model.md §8). The averaged network stays the full rule's
+    (first-order averaging over ``ts``: Sanders, Verhulst & Murdock, *Averaging Methods in Nonlinear Dynamical
+    Systems*, 2007, ch. 2); the coarse rule approximates it between full averagings. Each coarse average is scaled
+    by the full rule's ratio to it, and that ratio is interpolated or extrapolated along the secant of the last two full
+    averagings (held after the first). The ratio depends on T only through the shape of each
+    coefficient's period wave, so the correction is exact where time and temperature separate and otherwise second
+    order in the distance from the full averagings (first order while it is held). Every full averaging
+    compares the corrected coarse rule with the full one at the same T, by the global measure of
+    :meth:`_rate_error` (a bias of one sign persists from one averaging to the next and moves the whole network). It
+    then sets how far [K, max norm] the state may move from the last full averaging, or off their secant's line, before the
+    next one: so that the error's mean over that interval (what persists; for an error growing as the distance to the
+    power p + 1, 1/(p + 2) of its end value) is expected to be ``full_share × extrapolate``, between ``threshold``
+    and ``threshold × full_stretch``, growing at most ``max_grow`` times per full averaging. Both rules of a full averaging come from
+    one sampling (:meth:`~fvthermal.compiled_means.CoefficientMeans.coefficients_mean`'s ``subset``).
     """
 
     #: the largest threshold of the extrapolating averager, in units of ``threshold``
     max_stretch = 32.0
     #: the largest growth of the threshold from one averaging to the next
     max_grow = 2.0
-    #: the extrapolation's polynomial order (1: the secant of the last two averagings; 2: the parabola of three,
-    #: which on the reference damper took as many averagings and was less accurate)
+    #: the extrapolation's polynomial order (1: the secant of the last two averagings; 2: the parabola of three).
+    #: On the reference damper over the 6000 s test (the coarse rule on), against the same stepper averaging at every
+    #: step: order 1 took 26 averagings for 0.0058 K at 17 volumes and 24 for 0.027 K at 10^3; order 2 took 21 for
+    #: 0.0015 K and 23 for 0.0029 K, and 0.037 K against the resolved run (order 1: 0.041 K). But order 1's error partly
+    #: cancels BDF2's, so against the converged averaged network (the benchmark's same-physics error) order 2 is
+    #: 0.042 / 0.038 K against 0.037 / 0.033 K; order 1 stays the default while the stepper's error dominates
     order = 1
 
-    def __init__(self, system, ts, threshold, period=None, masses=None, ripple=True, rtol=None, extrapolate=None):
+    #: the largest distance [in units of ``threshold``] between two full averagings of the coarse-rule averager
+    full_stretch = 128.0
+    #: the first distance [in units of ``threshold``] a coarse-rule averager goes before its second full averaging
+    full_first = 8.0
+    #: the tolerance of the coarse rule's correction (the mean of its global error over an interval between full
+    #: averagings), in units of ``extrapolate``
+    full_share = 1.0
+
+    def __init__(self, system, ts, threshold, period=None, masses=None, ripple=True, rtol=None, extrapolate=None,
+                 coarse=None):
         self.system, self.ts, self.threshold = system, ts, threshold
         self.period, self.masses, self.ripple = period, masses, ripple
         self.rtol = rtol
         self.extrapolate = extrapolate
         self.current = threshold
+        # the coarse rule (its rows of ts) whose ratio to the full one is extrapolated between full averagings
+        self.coarse_rows = None if coarse is None or not extrapolate else coarse
+        self.ts_coarse = None if self.coarse_rows is None else np.asarray(ts)[coarse]
+        self.fulls = []  # (T, full averages, coarse averages) of the last two full averagings, oldest first
+        self.full_current = threshold * self.full_first
+        self.full_evaluations = 0
+        self.full_errors = []
+        self._full_moving = None
         self.T = None
         self.coefs = None
         self.hist = []  # (T, coefs, path length) of the last averagings, oldest first
@@ -224,13 +297,85 @@ class _Averager:
         self.thresholds = []
         self.predicted_errors = []
 
-    def _average(self, T):
-        coefs = self.system.coefficients_mean(self.ts, T)
+    def _average(self, T, t=0.0):
+        coefs = self.system.coefficients_mean(self.ts, T) if self.ts_coarse is None else self._estimate(t, T)
         if self.ripple and self.period is not None:
             M = self.system.M0 if self.masses is None else self.masses
             dQ, dgas, self.info = ripple_correction(self.system, self.period, self.ts, T, M, coefs)
             coefs.dQ, coefs.dgas = dQ, dgas
         return coefs
+
+    def _full_place(self, T):
+        """``(weights, off, moved)`` of ``T`` on the secant of the last two full averagings (one: held)."""
+        Tf = self.fulls[-1][0]
+        dT = T - Tf
+        moved = float(np.max(np.abs(dT))) if len(dT) else 0.0
+        if len(self.fulls) < 2:
+            return [1.0], moved, moved
+        d = Tf - self.fulls[-2][0]
+        dd = _dot(d)
+        s = _dot(dT, d) / dd if dd > 0 else 0.0
+        off = float(np.max(np.abs(dT - s * d))) if len(dT) else 0.0
+        return [-s, 1.0 + s], off, moved
+
+    def _corrected(self, coarse, ws):
+        """The coarse rule's averages ``coarse`` corrected by the full rule: each averaged array times the ratio of the
+        full to the coarse rule at the kept full averagings, interpolated or extrapolated with their weights ``ws``
+        (:meth:`_full_place`). Where the coarse average is near zero or the ratio far from 1 (a net flow that
+        cancels over the period), their difference is carried instead of the ratio."""
+        fulls = self.fulls[-len(ws):]
+        if self._full_moving is None:  # per pair of full averagings: the fields that move and their corrections, flat
+            keys = sorted(_moving_fields([coarse] + [c for f in fulls for c in f[1:]]))
+            self._full_moving = keys
+            f0 = _fields(coarse)
+            sizes = [np.size(f0[k]) for k in keys]
+            ends = np.cumsum(sizes).tolist()
+            self._slices = [(k, e - n, e, np.shape(f0[k])) for k, n, e in zip(keys, sizes, ends)]
+            self._nonneg = np.repeat([_nonnegative(k) for k in keys], sizes).astype(bool)
+            R, D = [], []
+            for _, full, crs in fulls:
+                ff, fc = _fields(full), _fields(crs)
+                a = np.concatenate([np.ravel(ff[k]) for k in keys]) if keys else np.zeros(0)
+                b = np.concatenate([np.ravel(fc[k]) for k in keys]) if keys else np.zeros(0)
+                scale = np.repeat([float(np.max(np.abs(fc[k]), initial=0.0)) for k in keys], sizes)
+                big = np.abs(b) > 1e-3 * scale
+                r = np.where(big, a / np.where(big, b, 1.0), 1.0)
+                ok = big & (r > 0.5) & (r < 2.0)
+                R.append(np.where(ok, r, 1.0))
+                D.append(np.where(ok, 0.0, a - b))
+            self._R, self._D = np.array(R), np.array(D)
+        keys = self._full_moving
+        if not keys:
+            return coarse
+        fc = _fields(coarse)
+        w = np.asarray(ws, dtype=float)
+        flat = np.concatenate([np.ravel(fc[k]) for k in keys]) * (w @ self._R) + w @ self._D
+        np.maximum(flat, 0.0, out=flat, where=self._nonneg)
+        return _with_fields(coarse, {k: flat[a:b].reshape(shape) for k, a, b, shape in self._slices}, clip=False)
+
+    def _estimate(self, t, T):
+        """The averages at ``T`` by the coarse rule (``coarse``) corrected by the full rule's ratio to it, or a full
+        averaging where that correction is no longer trusted (see the class text)."""
+        sysm = self.system
+        if self.fulls:
+            ws, off, moved = self._full_place(T)
+            if moved <= self.full_current and off <= self.full_current:
+                return self._corrected(sysm.coefficients_mean(self.ts_coarse, T), ws)
+        full, coarse = sysm.coefficients_mean(self.ts, T, subset=self.coarse_rows)  # both rules from one sampling
+        if self.fulls:  # the corrected coarse rule's error here sets how far it is trusted next
+            err = self._rate_error(t, T, full, self._corrected(coarse, ws), measure="global")
+            self.full_errors.append(err)
+            p = len(ws) - 1  # held ratio: first order in the distance; extrapolated: second
+            # the bias that persists is the interval's mean error, 1/(p + 2) of its end value for an error ~ d^(p+1)
+            tol = (p + 2) * self.full_share * self.extrapolate
+            grow = (tol / err) ** (1.0 / (p + 1)) if err > 0 else self.max_grow
+            self.full_current = float(np.clip(moved * min(grow, self.max_grow), self.threshold,
+                                              self.threshold * self.full_stretch))
+        self.fulls.append((np.array(T, dtype=float), full, coarse))
+        del self.fulls[:-2]
+        self._full_moving = None
+        self.full_evaluations += 1
+        return full
 
     def _keep(self, T, coefs):
         T = np.array(T, dtype=float)
@@ -240,32 +385,61 @@ class _Averager:
         self.coefs, self.T = coefs, T
         self._moving = _moving_fields([h[1] for h in self.hist]) if self.extrapolate and len(self.hist) > 1 else None
 
-    def seed(self, T, coefs):
-        """Start from averages already computed at ``T`` (as if this averager had computed them)."""
+    def seed(self, T, coefs, coarse=None):
+        """Start from averages already computed at ``T`` (as if this averager had computed them), and the coarse
+        rule's there (computed here if not given)."""
         if self.ripple and self.period is not None:
             M = self.system.M0 if self.masses is None else self.masses
             dQ, dgas, self.info = ripple_correction(self.system, self.period, self.ts, T, M, coefs)
             coefs.dQ, coefs.dgas = dQ, dgas
         coefs.samples = None
+        if self.ts_coarse is not None:
+            if coarse is None:
+                coarse = self.system.coefficients_mean(self.ts_coarse, T)
+            self.fulls = [(np.array(T, dtype=float), coefs, coarse)]
+            self.full_evaluations += 1
         self._keep(T, coefs)
         self.evaluations += 1
 
-    def _rate_error(self, t, T, coefs, pred) -> float:
-        """The temperature error [K] of the predicted averages ``pred`` against the averaged ``coefs`` at ``T``: each
-        volume's energy-rate error over its conductance to the rest, ``max_i |dR_i| / |J_ii|`` (the quasi-steady
-        response of the volume to the missing rate)."""
+    #: how the error of predicted averages is measured (:meth:`_rate_error`): "global" adds the response of the
+    #: network's slowest mode (a uniform shift, against the conductance to its boundaries) to the local one
+    error_measure = "local"
+
+    def _rate_error(self, t, T, coefs, pred, measure=None) -> float:
+        """The temperature error [K] of the predicted averages ``pred`` against the averaged ``coefs`` at ``T``.
+
+        Two responses to the missing energy rates ``dR`` are estimated and the larger is taken:
+
+        * local: each volume's rate error over its conductance to the rest, ``max_i |dR_i| / |J_ii|`` (the
+          quasi-steady response of one volume with its neighbours held);
+        * global (``error_measure``): the shift of the whole network, ``|sum_i dR_i| / G_b``, ``G_b`` its
+          conductance to the boundaries (``-sum_i dR_i/dT`` for a uniform ``dT``). A bias of the same sign in many
+          volumes (a source power, a loss to the room) moves the slowest mode, and its steady response is this
+          shift: on the reference damper a rate bias of 0.06 W moved it 0.03 K where the local measure saw 5e-5 K
+          (the linear response ``J^-1 dR`` gave 0.031 K).
+        """
         sysm = self.system
         Tx = sysm.extended(t, T)
-        dR = sysm.energy_rate(coefs, Tx)[0] - sysm.energy_rate(pred, Tx)[0]
+        R = sysm.energy_rate(coefs, Tx)[0]
+        dR = R - sysm.energy_rate(pred, Tx)[0]
+        if not len(dR):
+            return 0.0
         G = sysm.jacobian_diagonal_sum(coefs, Tx)  # |J_ii| alone (at 10^5 volumes 1/20 of the whole Jacobian)
-        return float(np.max(np.abs(dR) / np.maximum(G, 1e-300))) if len(dR) else 0.0
+        err = float(np.max(np.abs(dR) / np.maximum(G, 1e-300)))
+        if (measure or self.error_measure) == "global":
+            step = 0.01  # K: the exchange rates are linear in the temperatures up to radiation's T^4 (1e-4 relative here)
+            Gb = -float(np.sum(sysm.energy_rate(coefs, sysm.extended(t, T + step))[0] - R)) / step
+            if Gb > 0:
+                err = max(err, abs(float(np.sum(dR))) / Gb)
+        return err
 
     def _place(self, T):
-        """``(weights, off)``: the extrapolation's weights of the kept averagings at ``T`` and how far ``T`` lies off
-        the last secant's line [K, max norm]."""
+        """``(weights, off, s)``: the extrapolation's weights of the kept averagings at ``T``, how far ``T`` lies off
+        the last secant's line [K, max norm], and where its projection falls on it (0 at the last averaging, -1 at
+        the one before)."""
         dT = T - self.T
         if len(self.hist) < 2:
-            return None, float(np.max(np.abs(dT))) if len(dT) else 0.0
+            return None, float(np.max(np.abs(dT))) if len(dT) else 0.0, 0.0
         d = self.T - self.hist[-2][0]
         dd = _dot(d)
         s = _dot(dT, d) / dd if dd > 0 else 0.0
@@ -279,18 +453,18 @@ class _Averager:
                 if j != i:
                     w *= (tq - tj) / (ti - tj) if ti != tj else 0.0
             ws.append(w)
-        return ws, off
+        return ws, off, s
 
     def __call__(self, t, T):
         moved = None if self.T is None else float(np.max(np.abs(T - self.T)))
         ws, off = (None, 0.0)
         if self.extrapolate and moved is not None:
-            ws, off = self._place(T)
+            ws, off, _ = self._place(T)
         # extrapolating: trusted up to the measured threshold along the path, up to the held one off its line
         if moved is None or self.threshold <= 0 or moved > self.current or off > self.threshold:
             pred = _blend([h[1] for h in self.hist], ws, self._moving) if ws is not None else None
             p = len(self.hist) - 1  # the prediction's order
-            coefs = self._average(T)
+            coefs = self._average(T, t)
             if self.extrapolate and moved and self.threshold > 0:
                 if pred is not None:
                     err = self._rate_error(t, T, coefs, pred)
@@ -336,6 +510,7 @@ def solve_periodic_averaged(
     reaverage_dT: float = 0.25,
     reaverage_rtol: float | None = None,
     extrapolate: float | None = EXTRAPOLATE_TOL,
+    coarse_samples: int | None = COARSE_SAMPLES,
     newton_tol: float = 1e-6,
     method: str = "bdf2",
     ripple: bool = False,
@@ -373,6 +548,13 @@ def solve_periodic_averaged(
     it. On the reference damper this takes 25 averagings over the 6000 s test instead of 48-52, every probe within
     0.041 K of the resolved run (0.037 K held). ``reaverage_rtol`` (the measured threshold of held averages) turns it
     off.
+
+    With ``coarse_samples`` (default :data:`COARSE_SAMPLES`; it must divide ``samples`` at least 4 times, else
+    ignored; None: every averaging by the full rule) the extrapolating averages come mostly from a coarse rule
+    of that many of the samples. The rule is corrected by the full rule's ratio to it, which is refreshed by a full
+    averaging when its measured error asks (:class:`_Averager`, docs/model.md §8). On the reference damper:
+    26 averagings at 17 volumes, 6 of them full (24 and 6 at 10^3). ``stats.extra["full_averagings"]`` counts the
+    full ones.
     ``newton_tol`` [K] ends each step's modified Newton iteration (1e-6 K: four orders below the step's error
     tolerance; the ledger closes to the residual it leaves, ~1e-9 of the energy moved).
     """
@@ -383,28 +565,41 @@ def solve_periodic_averaged(
     wall0 = time.perf_counter()
     if reaverage_rtol is not None and not (np.isfinite(reaverage_rtol) and reaverage_rtol > 0):
         raise SolverError(f"periodic: reaverage_rtol={reaverage_rtol!r}, allowed: finite > 0 (or None)")
+    if extrapolate is not None and not (np.isfinite(extrapolate) and extrapolate > 0):
+        raise SolverError(f"periodic: extrapolate={extrapolate!r}, allowed: finite > 0 (or None)")
+    if reaverage_rtol is not None:  # the measured threshold of held averages, as asked
+        extrapolate = None
+    if coarse_samples is not None and (int(coarse_samples) != coarse_samples or coarse_samples < 8):
+        raise SolverError(f"periodic: coarse_samples={coarse_samples!r}, allowed: integer >= 8 (or None)")
+    stride = len(ts) // int(coarse_samples) if coarse_samples else 0
+    # the coarse rule: every stride-th of the full rule's samples (a rectangle rule of coarse_samples points)
+    coarse = slice(stride // 2, None, stride) if extrapolate is not None and stride >= 4 and stride * int(coarse_samples) == len(ts) else None
+
+    def first_averaging(T):  # with the flows the mean masses are integrated from, and the coarse rule's averages
+        got = system.coefficients_mean(ts, T, want_mdot=True, subset=coarse)
+        return got if coarse is not None else (got, None)
+
     # the first average also gives the flows the mean masses are integrated from: one evaluation of the signals, not two
-    first = system.coefficients_mean(ts, T, want_mdot=True)
+    first, first_coarse = first_averaging(T)
     Mbar = mean_masses(system, ts, period, T, mdot_samples=first.samples["mdot"])
     if mean_start:
         off = initial_mean_offset(system, period, samples, T, t0, M=Mbar, coefs_mean=first)
         if np.any(off):  # the averages at the start the run takes (a fast gas's offset can exceed the threshold)
             T = T + off
-            first = system.coefficients_mean(ts, T, want_mdot=True)
+            first, first_coarse = first_averaging(T)
             Mbar = mean_masses(system, ts, period, T, mdot_samples=first.samples["mdot"])
-    if extrapolate is not None and not (np.isfinite(extrapolate) and extrapolate > 0):
-        raise SolverError(f"periodic: extrapolate={extrapolate!r}, allowed: finite > 0 (or None)")
-    if reaverage_rtol is not None:  # the measured threshold of held averages, as asked
-        extrapolate = None
-    avg = _Averager(system, ts, reaverage_dT, period, Mbar, ripple, rtol=reaverage_rtol, extrapolate=extrapolate)
-    avg.seed(T, first)
+    avg = _Averager(system, ts, reaverage_dT, period, Mbar, ripple, rtol=reaverage_rtol, extrapolate=extrapolate,
+                    coarse=coarse)
+    avg.seed(T, first, first_coarse)
     sol = solve_implicit(
         system, (t0, t1), T, dt or period, t_eval, method=method, coefficients="lagged", max_dT=max_dT,
         error_tol_K=error_tol_K, dt_max=dt_max or (t1 - t0) / 10, save_heat_rates=save_heat_rates, progress=progress,
         name="periodic-averaged", source=PeriodAveragedSource(system, avg, Mbar), newton_tol=newton_tol,
     )
     sol.stats.wall_s = time.perf_counter() - wall0
-    sol.stats.extra.update({"period_s": period, "samples": samples, "averagings": avg.evaluations, "ripple_correction": ripple,
+    sol.stats.extra.update({"period_s": period, "samples": samples, "averagings": avg.evaluations,
+                            "full_averagings": avg.full_evaluations if coarse is not None else avg.evaluations,
+                            "ripple_correction": ripple,
                             "fast_volumes": avg.info.get("fast", [])})
     if reaverage_rtol is not None or extrapolate is not None:
         sol.stats.extra["reaverage_dT_used_K"] = [float(x) for x in avg.thresholds]
