@@ -188,6 +188,7 @@ class CompiledNetwork(CoefficientMeans):
                               (np.concatenate([A[ia], B[ib]]), np.concatenate([ia, start + ib]))), shape=(n, 2 * start))
         self._diag_op = dop.toarray() if n * 2 * start <= 40000 else dop
         self._D_small = self.D.toarray() if n * start <= 40000 else None
+        self._bnd_plan = None  # the paths that touch a boundary (boundary_heat_rates), found at first use
 
     # ------------------------------------------------------------ basics
     def boundary_T(self, t) -> np.ndarray:
@@ -372,6 +373,34 @@ class CompiledNetwork(CoefficientMeans):
     def boundary_rates(self, Q) -> np.ndarray:
         """Heat received by each boundary [W] from the exchange rates ``Q``."""
         return self.Db @ Q
+
+    def boundary_heat_rates(self, coefs: Coefs, Tx) -> np.ndarray:
+        """Heat received by each boundary [W] at the state ``Tx``: :meth:`boundary_rates` of :meth:`energy_rate`'s
+        ``Q`` (the same templates on the same numbers, summed in the same order), from the paths that touch a
+        boundary only (a damper: the outer surfaces' few convection paths of its hundreds)."""
+        plan = getattr(self, "_bnd_plan", None)
+        if plan is None:
+            paths = np.flatnonzero((self.A_all >= self.n) | (self.B_all >= self.n))
+            per_kind = {}
+            for k in _EXCHANGE:
+                s = self.kind_slices[k]
+                j = paths[(paths >= s.start) & (paths < s.stop)] - s.start
+                if len(j):
+                    per_kind[k] = (j, self.a[k][j], self.b[k][j])
+            plan = self._bnd_plan = (paths, per_kind, sps.csr_matrix(self.Db[:, paths]))
+        paths, per_kind, Db = plan
+        if not len(paths):
+            return np.zeros(self.nb)
+        q = np.empty(len(paths))
+        at = 0
+        for k, (j, a, b) in per_kind.items():
+            m = len(self.a[k])
+            sub = tuple(c[..., j] if (np.ndim(c) and np.shape(c)[-1] == m) else c for c in coefs.exchange[k])
+            q[at:at + len(j)] = TEMPLATES[k].q(sub, np.take(Tx, a, axis=0), np.take(Tx, b, axis=0))
+            at += len(j)
+        if coefs.dQ is not None:
+            q = q + coefs.dQ[paths]
+        return Db @ q
 
     def jacobian(self, coefs: Coefs, Tx) -> sps.csc_matrix:
         """Sparse ``d(dE/dt)/dT`` [W/K] from the templates' symbolic derivatives."""

@@ -220,7 +220,10 @@ class LinearSolver:
             A = np.zeros((n, n))
             A[system._pat_indices, np.repeat(np.arange(n), np.diff(system._pat_indptr))] = data
             self.factorizations += 1
-            self._dense = sla.lu_factor(A, check_finite=False)
+            # LAPACK's getrf directly (what lu_factor calls, without its wrapper's ~10 us); a singular matrix takes
+            # lu_factor's own path (its warning)
+            lu, piv, info = lapack.dgetrf(A)
+            self._dense = (lu, piv) if info == 0 else sla.lu_factor(A, check_finite=False)
             self.lu = None
             return
         self.factor(sps.csc_matrix((data, system._pat_indices, system._pat_indptr), shape=(n, n)))
@@ -307,6 +310,8 @@ class LinearSolver:
         if self._dense is not None:
             import scipy.linalg as sla
 
+            if self._dense[1].dtype == np.int32 and b.dtype == np.float64 and b.ndim == 1:
+                return lapack.dgetrs(self._dense[0], self._dense[1], b)[0]  # lu_solve's own call, without its wrapper
             return sla.lu_solve(self._dense, b, check_finite=False)
         return self.lu.solve(b)
 

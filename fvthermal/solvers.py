@@ -65,6 +65,18 @@ def newton_residual(system, M, T, histE, bh, dE, curved=None) -> np.ndarray:
     return F
 
 
+def _extrapolate(pts, tn) -> np.ndarray:
+    """The Lagrange polynomial through the states ``pts`` = [(t_i, T_i)], evaluated at ``tn`` [K]."""
+    Tp = None
+    for i, (ti, Ti) in enumerate(pts):
+        li = 1.0
+        for j, (tj, _) in enumerate(pts):
+            if j != i:
+                li *= (tn - tj) / (ti - tj)
+        Tp = li * Ti if Tp is None else Tp + li * Ti
+    return Tp
+
+
 @dataclass
 class _Hist:
     E: np.ndarray
@@ -317,6 +329,8 @@ def solve_implicit(
         # a source of its own coefficients (the period means): Newton starts from the extrapolated state, whose
         # distance to the solution is the step's local error rather than its whole change
         Tk = T_lag.copy() if (_coef_fn is not None and T_lag is not T) else T.copy()
+        if _coef_fn is not None and method == "bdf2" and len(hist_T) >= 3:
+            Tk = _extrapolate(hist_T, tn)  # quadratic through the last three states: off by BDF2's local error only
         converged = False
         last_norm = None
         need_refactor = False
@@ -378,8 +392,16 @@ def solve_implicit(
                 Tx = np.concatenate([Tk, bT]) if system.nb else Tk
                 if coefficients == "newton":
                     coefs = coef_fn(tn, Tk)
-                dE, Q = system.energy_rate(coefs, Tx)
-                stats.rhs_evaluations += 1
+                if _coef_fn is not None and not save_heat_rates:
+                    # a period-mean source whose history keeps no path rates: the ledger needs only the boundaries'
+                    # heats at the converged state (dE is not used again: the next step has its own coefficients)
+                    Q = None
+                    Qb = system.boundary_heat_rates(coefs, Tx)
+                    stats.extra["boundary_evaluations"] = stats.extra.get("boundary_evaluations", 0) + 1
+                else:
+                    dE, Q = system.energy_rate(coefs, Tx)
+                    Qb = None
+                    stats.rhs_evaluations += 1
                 conv_eval = (coefs, bT, dE, Q) if static_net else None
                 converged = True
                 break
@@ -422,7 +444,7 @@ def solve_implicit(
             out = _output_step(ts, coefs)
             if out is not None:
                 rec.store_exact(*out)
-        Lr = _ledger_rates(system, coefs, Q, Tk)
+        Lr = _ledger_rates(system, coefs, Q, Tk, Qb)
         new = _Hist(system.energy(Mn, Tk), Mn.copy(), histL + bh * Lr)
         prev, cur = cur, new
         last_eval = conv_eval

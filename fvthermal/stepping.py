@@ -87,12 +87,16 @@ class _Recorder:
             raise SolverError(f"solver stopped before the output time {self.t_eval[self.k]:.6g} s")
 
 
-def _ledger_rates(system, coefs, Q, T):
-    """The rates of the ledger's entries: source powers, gas work, boundary heats (the order of the ledger)."""
+def _ledger_rates(system, coefs, Q, T, Qb=None):
+    """The rates of the ledger's entries: source powers, gas work, boundary heats (the order of the ledger); the
+    boundary heats from the path rates ``Q``, or given (``Qb``: :meth:`~fvthermal.compiled.CompiledNetwork.boundary_heat_rates`)."""
     parts = [coefs.source]
     if len(system.gas_idx):
         parts.append(system.gas_work(coefs, T))
-    parts.append(system.boundary_rates(Q) if system.nb else np.zeros(0))
+    if Qb is not None:
+        parts.append(Qb)
+    else:
+        parts.append(system.boundary_rates(Q) if system.nb else np.zeros(0))
     return np.concatenate(parts)
 
 
