@@ -376,31 +376,31 @@ class CompiledNetwork(CoefficientMeans):
 
     def boundary_heat_rates(self, coefs: Coefs, Tx) -> np.ndarray:
         """Heat received by each boundary [W] at the state ``Tx``: :meth:`boundary_rates` of :meth:`energy_rate`'s
-        ``Q`` (the same templates on the same numbers, summed in the same order), from the paths that touch a
-        boundary only (a damper: the outer surfaces' few convection paths of its hundreds)."""
+        ``Q`` (the same templates on the same numbers; the sum to round-off), from the paths that touch a boundary
+        only (a damper: the outer surfaces' few convection paths of its hundreds)."""
         plan = getattr(self, "_bnd_plan", None)
         if plan is None:
             paths = np.flatnonzero((self.A_all >= self.n) | (self.B_all >= self.n))
-            per_kind = {}
+            per_kind = []
             for k in _EXCHANGE:
                 s = self.kind_slices[k]
                 j = paths[(paths >= s.start) & (paths < s.stop)] - s.start
                 if len(j):
-                    per_kind[k] = (j, self.a[k][j], self.b[k][j])
-            plan = self._bnd_plan = (paths, per_kind, sps.csr_matrix(self.Db[:, paths]))
+                    per_kind.append((TEMPLATES[k]._q, k, len(self.a[k]), j, self.a[k][j], self.b[k][j]))
+            plan = self._bnd_plan = (paths, per_kind, self.Db[:, paths].toarray())
         paths, per_kind, Db = plan
         if not len(paths):
             return np.zeros(self.nb)
-        q = np.empty(len(paths))
-        at = 0
-        for k, (j, a, b) in per_kind.items():
-            m = len(self.a[k])
-            sub = tuple(c[..., j] if (np.ndim(c) and np.shape(c)[-1] == m) else c for c in coefs.exchange[k])
-            q[at:at + len(j)] = TEMPLATES[k].q(sub, np.take(Tx, a, axis=0), np.take(Tx, b, axis=0))
-            at += len(j)
+        parts = []
+        for q, k, m, j, a, b in per_kind:
+            # each coefficient on the boundary paths: a path array is gathered, a scalar (or samples x 1) broadcasts
+            sub = [c[..., j] if (isinstance(c, np.ndarray) and c.ndim and c.shape[-1] == m) else c for c in coefs.exchange[k]]
+            r = q(*sub, Tx[a], Tx[b])
+            parts.append(r if getattr(r, "shape", None) == (len(j),) else np.broadcast_to(r, (len(j),)))
+        qb = parts[0] if len(parts) == 1 else np.concatenate(parts)
         if coefs.dQ is not None:
-            q = q + coefs.dQ[paths]
-        return Db @ q
+            qb = qb + coefs.dQ[paths]
+        return Db @ qb
 
     def jacobian(self, coefs: Coefs, Tx) -> sps.csc_matrix:
         """Sparse ``d(dE/dt)/dT`` [W/K] from the templates' symbolic derivatives."""

@@ -28,6 +28,8 @@ _PLANS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 #: the bordered solve from this many volumes (below, SuperLU factorises as fast: reference damper, 1014 volumes,
 #: 0.51 ms against 0.54 ms; at 10 014 volumes 22 ms against 6.6 ms, the solves equal)
 BORDERED_MIN_N = 2000
+#: the largest border block (chain volumes x border volumes) the bordered solve keeps dense
+DENSE_COUPLINGS = 65536
 
 
 class BorderedPlan:
@@ -63,6 +65,14 @@ class BorderedPlan:
         self.rF, self.cF = where[row[self.iF]], where[col[self.iF]]
         self.iD = np.flatnonzero(rb & cb)
         self.fD = where[row[self.iD]] * self.k + where[col[self.iD]]
+        # the couplings' sparse structures, built once: each factorisation only fills their values (a scipy matrix
+        # built from coordinates costs ~0.1 ms, as much as the tridiagonal factorisation of 1000 volumes)
+        E0 = sps.csc_matrix((np.arange(1.0, len(self.iE) + 1), (self.rE, self.cE)), shape=(m, self.k))
+        F0 = sps.csr_matrix((np.arange(1.0, len(self.iF) + 1), (self.rF, self.cF)), shape=(self.k, m))
+        E0.sort_indices()
+        F0.sort_indices()
+        self.E_struct = (E0.data.astype(np.int64) - 1, E0.indices, E0.indptr)
+        self.F_struct = (F0.data.astype(np.int64) - 1, F0.indices, F0.indptr)
         # the rest as runs of consecutive volumes when it keeps the volume order (a few border volumes cut the chain):
         # a solve gathers and scatters it by slices, several times cheaper than by an index array at 10^5 volumes
         cut = np.flatnonzero(np.diff(rest) != 1) + 1 if m else np.zeros(0, np.int64)
@@ -88,6 +98,13 @@ class BorderedPlan:
             return
         for v0, v1, s0 in self.runs:
             x[v0:v1] = v[s0:s0 + v1 - v0]
+
+
+def _filled(kind, struct, values, shape):
+    """The compressed sparse matrix of a fixed structure ``(order, indices, indptr)`` holding ``values[order]`` (the
+    same matrix as built from the coordinates, whose duplicates there are none of)."""
+    order, indices, indptr = struct
+    return kind((values[order], indices, indptr), shape=shape)
 
 
 def bordered_plan(system, dense_degree: int = 16, max_border: int = 16, max_band: int = 8):
@@ -143,9 +160,14 @@ class LinearSolver:
     then solve with the stored factors even after the matrix has moved a
     little (a modified Newton / defect correction); the caller refactors when
     the contraction rate says the stored factors no longer serve.
+
+    ``bordered_min_n``: the fewest volumes for the bordered solve (default :data:`BORDERED_MIN_N`); a caller that
+    factorises at every step asks for it on smaller networks, where its factorisation is the cheaper one (the
+    reference damper at 1014 volumes: about half SuperLU's) though each solve costs a little more.
     """
 
-    def __init__(self):
+    def __init__(self, bordered_min_n: int | None = None):
+        self.bordered_min_n = bordered_min_n
         self.lu = None
         self.factorizations = 0
         self._dense = None
@@ -209,7 +231,8 @@ class LinearSolver:
             self.lu = None
             return
         self._band = None
-        plan = bordered_plan(system) if n >= BORDERED_MIN_N else None
+        min_n = getattr(self, "bordered_min_n", None)
+        plan = bordered_plan(system) if n >= (BORDERED_MIN_N if min_n is None else min_n) else None
         if plan is not None:
             self._factor_bordered(plan, data)
             return
@@ -237,7 +260,13 @@ class LinearSolver:
         dE, dF = data[plan.iE], data[plan.iF]
         Ed = np.zeros((m, k), order="F")  # the right-hand sides of B W = E, column-major as LAPACK takes them
         Ed[plan.rE, plan.cE] = dE
-        F = sps.csr_matrix((dF, (plan.rF, plan.cF)), shape=(k, m))
+        dense = m * k <= DENSE_COUPLINGS  # a short chain: the couplings as dense blocks (BLAS, no sparse matrices)
+        if dense:
+            F = np.zeros(k * m)
+            F[plan.rF * m + plan.cF] = dF
+            F = F.reshape(k, m)
+        else:
+            F = _filled(sps.csr_matrix, plan.F_struct, dF, (k, m))
         D = np.zeros(k * k)
         D[plan.fD] = data[plan.iD]
         D = D.reshape(k, k)
@@ -263,7 +292,8 @@ class LinearSolver:
         W = self._solve_B(Ed)  # B^-1 E, k right-hand sides at once: only for the Schur complement, not kept
         W[np.abs(W) < 1e-280] = 0.0  # the tails along a long chain underflow; subnormals would make F @ W crawl
         S = D - F @ W
-        E = sps.csc_matrix((dE, (plan.rE, plan.cE)), shape=(m, k))  # the solve applies E, not B^-1 E (by columns: k few)
+        # the solve applies E, not B^-1 E (by columns: k few)
+        E = Ed if dense else _filled(sps.csc_matrix, plan.E_struct, dE, (m, k))
         Slu, Spiv, info = lapack.dgetrf(S)
         if info != 0 or not np.all(np.isfinite(Slu)):
             raise SolverError("bordered LU failed: the Schur complement is singular")

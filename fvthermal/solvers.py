@@ -35,7 +35,7 @@ from .errors import SolverError
 from .solution import Solution, SolverStats
 from .stepping import _Progress, _Recorder, _as_system, _check_finite, _default_t_eval, _initial, _ledger_rates, _make_solution  # noqa: F401
 from .explicit import explicit_stable_step, solve_explicit  # noqa: F401  (re-exported)
-from .linalg import LinearSolver  # noqa: F401  (re-exported)
+from .linalg import BORDERED_MIN_N, LinearSolver, bordered_plan  # noqa: F401  (LinearSolver re-exported)
 from .coefficient_sources import CoefficientSource, LaggedSource
 from .steady import solve_steady  # noqa: F401  (re-exported)
 from .ivp_reference import solve_ivp_reference  # noqa: F401  (re-exported)
@@ -219,8 +219,16 @@ def solve_implicit(
     curved = np.flatnonzero(system.c1)  # the volumes whose u(T) is not linear
     has_liquid = bool(system.liquid.any())
     exact_matrix = False
+    lin_kw = {}
     if reuse_lu is None:
         reuse_lu = system.n > 200
+        if reuse_lu and _coef_fn is not None and system.n < BORDERED_MIN_N and bordered_plan(system) is not None:
+            # a period-mean source on a chain with a few dense couplings (the refined damper below 2000 volumes): its
+            # bordered factorisation costs about half SuperLU's, little more than the two or three extra modified-
+            # Newton iterations a reused one takes, so every step gets its own (two iterations: the reference damper
+            # at 1014 volumes, 116 evaluations in 57 steps against 268 in 63 with reused SuperLU factors)
+            reuse_lu = False
+            lin_kw = {"bordered_min_n": 0}
     # a network whose coefficients depend on neither t nor T: evaluated once, and the rates of the last converged
     # state serve as the next step's first residual (same coefficients, same temperatures, same boundary values)
     static_net = _coef_fn is None and _coef_interval is None and transfer is None and system.all_static
@@ -322,15 +330,17 @@ def solve_implicit(
                 mdot_step = (m_new - m_cur) / bh
             coefs = system.with_mdot(coefs, mdot_step, where=transfer_where)
         Mn = M if (fixed_mass or not has_liquid) else histM + bh * system.mass_rate(coefs)
-        if has_liquid and np.any(Mn[system.liquid] <= 0):
+        if has_liquid and (not fixed_mass or stats.steps == 0) and np.any(Mn[system.liquid] <= 0):  # fixed: checked once
             i = int(np.flatnonzero(system.liquid & (Mn <= 0))[0])
             raise SolverError(f"liquid {system.names[i]!r} would empty (mass {Mn[i]:.3g} kg) at t = {tn:.6g} s")
         bT = system.boundary_T(tn)
         # a source of its own coefficients (the period means): Newton starts from the extrapolated state, whose
         # distance to the solution is the step's local error rather than its whole change
         Tk = T_lag.copy() if (_coef_fn is not None and T_lag is not T) else T.copy()
+        T_pred = None
         if _coef_fn is not None and method == "bdf2" and len(hist_T) >= 3:
-            Tk = _extrapolate(hist_T, tn)  # quadratic through the last three states: off by BDF2's local error only
+            # quadratic through the last three states: off by BDF2's local error only (and the error estimate's predictor)
+            Tk = T_pred = _extrapolate(hist_T[-3:], tn)
         converged = False
         last_norm = None
         need_refactor = False
@@ -361,7 +371,7 @@ def solve_implicit(
                         entry, borrowed = lus[near], True
                 fresh = entry is None
                 if fresh:
-                    entry = (LinearSolver(), coefs)
+                    entry = (LinearSolver(**lin_kw), coefs)
                 while len(lus) >= max(1, _lu_cache):
                     lus.pop(next(iter(lus)))
                 lus[ckey] = entry
@@ -382,7 +392,7 @@ def solve_implicit(
             last_norm = norm
             Tk = Tk + delta
             stats.newton_iterations += 1
-            if not np.all(np.isfinite(Tk)):
+            if not (np.isfinite(norm) if _coef_fn is not None else np.all(np.isfinite(Tk))):  # a NaN or inf in delta
                 break
             # a linear network solved with this step's exact matrix (factorised for it now, with lagged coefficients):
             # the first correction is the solution to round-off, no confirming iteration is needed
@@ -423,7 +433,13 @@ def solve_implicit(
         if error_tol_K is not None:
             pts = hist_T[-3:] if method == "bdf2" else hist_T[-2:]
             need = 3 if method == "bdf2" else 2
-            if len(pts) >= need:
+            if len(pts) >= need and T_pred is not None:
+                err_ratio = (2.0 / 11.0) * float(np.max(np.abs(Tk - T_pred))) / error_tol_K  # the same predictor
+                if err_ratio > 1.0 and h > dt_min * 1.0001:
+                    stats.rejected += 1
+                    h = max(h * max(0.2, 0.9 * err_ratio ** (-1.0 / need)), dt_min)
+                    continue
+            elif len(pts) >= need:
                 # Lagrange extrapolation of the previous states to tn
                 Tp = np.zeros_like(Tk)
                 for i, (ti, Ti) in enumerate(pts):

@@ -60,9 +60,13 @@ class Template:
     def _fits(r, coefs, Ta_):
         """Whether a result already has the broadcast shape (the common case: every argument is a path array)."""
         sh = getattr(r, "shape", None)
-        if sh is None or sh != np.shape(Ta_):
+        if sh is None or sh != (Ta_.shape if type(Ta_) is np.ndarray else np.shape(Ta_)):
             return False
-        return all(np.ndim(c) <= len(sh) for c in coefs)
+        n = len(sh)
+        for c in coefs:  # (a loop, not all() over a generator: this runs at every rate evaluation)
+            if (c.ndim if type(c) is np.ndarray else np.ndim(c)) > n:
+                return False
+        return True
 
     def q(self, coefs, Ta_, Tb_):
         """Heat rate, broadcast over the coefficient arrays (paths, or samples x paths)."""
