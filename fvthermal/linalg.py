@@ -61,6 +61,7 @@ class BorderedPlan:
         self.fB = (self.kl + self.ku + off) * m + where[col[selB]]
         self.iE = np.flatnonzero(~rb & cb)
         self.rE, self.cE = where[row[self.iE]], where[col[self.iE]]
+        self.fE = self.cE * m + self.rE  # the place of each E entry in E's column-major (m x k) storage
         self.iF = np.flatnonzero(rb & ~cb)
         self.rF, self.cF = where[row[self.iF]], where[col[self.iF]]
         self.iD = np.flatnonzero(rb & cb)
@@ -258,8 +259,9 @@ class LinearSolver:
         ab = np.zeros((2 * kl + ku + 1, m))
         ab.flat[plan.fB] = data[plan.iB]
         dE, dF = data[plan.iE], data[plan.iF]
-        Ed = np.zeros((m, k), order="F")  # the right-hand sides of B W = E, column-major as LAPACK takes them
-        Ed[plan.rE, plan.cE] = dE
+        Ed = np.zeros(m * k)  # the right-hand sides of B W = E, column-major as LAPACK takes them
+        Ed[plan.fE] = dE
+        Ed = Ed.reshape((m, k), order="F")
         dense = m * k <= DENSE_COUPLINGS  # a short chain: the couplings as dense blocks (BLAS, no sparse matrices)
         if dense:
             F = np.zeros(k * m)
@@ -290,7 +292,9 @@ class LinearSolver:
             Bf = ("gb", lu, piv)
         self._border = (plan, Bf, None, None, None, None)
         W = self._solve_B(Ed)  # B^-1 E, k right-hand sides at once: only for the Schur complement, not kept
-        W[np.abs(W) < 1e-280] = 0.0  # the tails along a long chain underflow; subnormals would make F @ W crawl
+        aW = np.abs(W)
+        if aW.min() < 1e-280:  # the tails along a long chain underflow; subnormals would make F @ W crawl
+            W[aW < 1e-280] = 0.0
         S = D - F @ W
         # the solve applies E, not B^-1 E (by columns: k few)
         E = Ed if dense else _filled(sps.csc_matrix, plan.E_struct, dE, (m, k))
