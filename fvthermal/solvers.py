@@ -131,7 +131,9 @@ def solve_implicit(
 
     ``reuse_lu`` keeps the LU factors across steps while the modified Newton
     iteration still contracts fast (default: for networks above 200 volumes,
-    where factorising costs more than a few extra iterations); otherwise the
+    where factorising costs more than a few extra iterations, except a
+    period-mean source's chain with a few dense couplings below 2000 volumes,
+    which factorises each step by the bordered solve); otherwise the
     matrix is refactorised at every step whose coefficients changed. The
     factorisations of the last few (step, coefficients) pairs are kept, and
     adaptive steps are taken from a ladder of sizes (powers of 2^(1/4) times
@@ -141,6 +143,11 @@ def solve_implicit(
     Advection paths that carry ``transferred`` move exactly the mass the
     antiderivative gives over each step (BDF2: its BDF derivative), so the
     liquid masses equal ``M0 + D m(t)`` to round-off at any step (docs/model.md §4).
+
+    With a source of its own coefficients (the period means, docs/model.md §8) each step's Newton iteration starts
+    from the quadratic extrapolation of the last three states (off by the local error only: one correction and a
+    confirming evaluation a step), and, when the history keeps no path rates, the converged state's ledger takes the
+    boundaries' heats from the boundary paths alone (:meth:`~fvthermal.compiled.CompiledNetwork.boundary_heat_rates`).
 
     ``source`` supplies the coefficients (:mod:`fvthermal.coefficient_sources`): the network's own, lagged
     (default, :class:`~fvthermal.coefficient_sources.LaggedSource`), or the period or window means of the
