@@ -175,6 +175,7 @@ class CompiledNetwork(CoefficientMeans):
         self._j_sign = np.concatenate(jsign) if nexch else np.zeros(0)
         self._j_which = np.concatenate(jwhich) if nexch else np.zeros(0, np.int64)
         self._j_path = np.concatenate(jpath) if nexch else np.zeros(0, np.int64)
+        self._j_flat = self._j_which * start + self._j_path  # the same entries of the (2, paths) dq, by one flat take
         self.nnz = pattern.nnz
         # bandwidth of the pattern in the volume order (a chain numbered along itself is tridiagonal)
         pcol = np.repeat(np.arange(n), np.diff(pattern.indptr))
@@ -417,7 +418,7 @@ class CompiledNetwork(CoefficientMeans):
             dq[0, s], dq[1, s] = da, db
         data = np.zeros(self.nnz)
         if not jacobian_scatter(self, dq, data):  # large networks: one numba pass (fvthermal.rates_numba)
-            vals = self._j_sign * dq[self._j_which, self._j_path]
+            vals = self._j_sign * dq.ravel().take(self._j_flat)
             data = np.bincount(self._j_pos, weights=vals, minlength=self.nnz)
         if len(self.gas_idx):
             m, R, V, Vd = coefs.gas
