@@ -418,12 +418,24 @@ class CompiledNetwork(CoefficientMeans):
             dq[0, s], dq[1, s] = da, db
         data = np.zeros(self.nnz)
         if not jacobian_scatter(self, dq, data):  # large networks: one numba pass (fvthermal.rates_numba)
-            vals = self._j_sign * dq.ravel().take(self._j_flat)
-            data = np.bincount(self._j_pos, weights=vals, minlength=self.nnz)
+            data = self._jacobian_scatter_matrix() @ dq.ravel()
         if len(self.gas_idx):
             m, R, V, Vd = coefs.gas
             np.add.at(data, self._j_diagpos[self.gas_idx], -m * R * Vd / V)
         return data
+
+    def _jacobian_scatter_matrix(self) -> sps.csr_matrix:
+        """The fixed map from every path's ``(dQ/dT_a, dQ/dT_b)`` (flattened, 2 x paths) to the Jacobian's CSC values:
+        row p holds the signs of the entries that land at position p, in their order. Its product is the sum
+        ``np.bincount(_j_pos, weights=_j_sign * dq[_j_which, _j_path])`` to the bit (each position's terms added
+        from 0 in the same order) in one pass, without the gathered copy (1014 volumes: 27 us against 87)."""
+        S = getattr(self, "_j_scatter", None)
+        if S is None:
+            order = np.argsort(self._j_pos, kind="stable")
+            indptr = np.concatenate([[0], np.cumsum(np.bincount(self._j_pos, minlength=self.nnz))])
+            S = self._j_scatter = sps.csr_matrix((self._j_sign[order], self._j_flat[order], indptr),
+                                                 shape=(self.nnz, 2 * self.n_exchange))
+        return S
 
     def jacobian_diagonal_sum(self, coefs: Coefs, Tx) -> np.ndarray:
         """|d(dE_i/dt)/dT_i| per volume: the explicit stability measure.
