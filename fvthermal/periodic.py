@@ -57,7 +57,7 @@ from .averaged import period_samples  # noqa: F401  (re-exported)
 from .ripple import _fast_set, _sample_rates, initial_mean_offset, ripple_correction  # noqa: F401  (re-exported)
 from .solvers import LinearSolver, _as_system, _initial, solve_implicit, solve_steady
 
-__all__ = ["EXTRAPOLATE_TOL", "COARSE_SAMPLES", "solve_periodic_averaged", "solve_periodic_steady", "averaging_error_estimate", "period_samples", "mean_masses", "ripple_correction"]
+__all__ = ["EXTRAPOLATE_TOL", "COARSE_SAMPLES", "coarse_rule", "solve_periodic_averaged", "solve_periodic_steady", "averaging_error_estimate", "period_samples", "mean_masses", "ripple_correction"]
 
 #: the default tolerance [K] of the averaged coefficients' extrapolation between averagings (:class:`_Averager`),
 #: measured on the reference damper over the 6000 s test: against the resolved explicit reference (every probe,
@@ -495,6 +495,18 @@ def _dot(x, y=None) -> float:
     return float(np.einsum("i,i->", x, x if y is None else y))
 
 
+def coarse_rule(samples: int, coarse_samples: int | None):
+    """The coarse rule nested in a full rule of ``samples`` points: every stride-th of its samples (a rectangle rule
+    of ``coarse_samples`` points), as a slice of the full rule's rows; None when ``coarse_samples`` is None or does
+    not divide ``samples`` at least 4 times (:class:`_Averager`'s ``coarse``)."""
+    if coarse_samples is None:
+        return None
+    if int(coarse_samples) != coarse_samples or coarse_samples < 8:
+        raise SolverError(f"periodic: coarse_samples={coarse_samples!r}, allowed: integer >= 8 (or None)")
+    stride = int(samples) // int(coarse_samples)
+    return slice(stride // 2, None, stride) if stride >= 4 and stride * int(coarse_samples) == int(samples) else None
+
+
 def solve_periodic_averaged(
     system,
     period: float,
@@ -569,11 +581,7 @@ def solve_periodic_averaged(
         raise SolverError(f"periodic: extrapolate={extrapolate!r}, allowed: finite > 0 (or None)")
     if reaverage_rtol is not None:  # the measured threshold of held averages, as asked
         extrapolate = None
-    if coarse_samples is not None and (int(coarse_samples) != coarse_samples or coarse_samples < 8):
-        raise SolverError(f"periodic: coarse_samples={coarse_samples!r}, allowed: integer >= 8 (or None)")
-    stride = len(ts) // int(coarse_samples) if coarse_samples else 0
-    # the coarse rule: every stride-th of the full rule's samples (a rectangle rule of coarse_samples points)
-    coarse = slice(stride // 2, None, stride) if extrapolate is not None and stride >= 4 and stride * int(coarse_samples) == len(ts) else None
+    coarse = coarse_rule(len(ts), coarse_samples) if extrapolate is not None else None
 
     def first_averaging(T):  # with the flows the mean masses are integrated from, and the coarse rule's averages
         got = system.coefficients_mean(ts, T, want_mdot=True, subset=coarse)

@@ -42,12 +42,14 @@ class _TimedMean:
         return False
 
 
-def averaged_ivp(system, period, span, T0, t_eval, *, rtol, atol, samples=2048, reaverage_dT=1.0, extrapolate=None):
+def averaged_ivp(system, period, span, T0, t_eval, *, rtol, atol, samples=2048, reaverage_dT=1.0, extrapolate=None,
+                 coarse_samples=None):
     """solve_ivp BDF on the period-averaged network, with the same averaging as the periodic solver.
 
     dT/dt = R(T) / (Mbar c(T)), R the energy rate of the period-averaged coefficients (refreshed when T has
     moved by ``reaverage_dT``; with ``extrapolate``, extrapolated between averagings along their secant and
-    re-averaged on its error estimate, as the periodic solver does by default: :class:`fvthermal.periodic._Averager`),
+    re-averaged on its error estimate, and with ``coarse_samples`` made mostly by the coarse rule corrected by the
+    full one, as the periodic solver does by default: :class:`fvthermal.periodic._Averager`),
     Mbar the period-mean masses; analytic sparse Jacobian from the templates. The wall time counts the same setup
     as the periodic solver's (the sample grid, the mean masses, the first averaging).
     """
@@ -59,10 +61,12 @@ def averaged_ivp(system, period, span, T0, t_eval, *, rtol, atol, samples=2048, 
     ts = per.period_samples(period, samples)
     T0v = np.broadcast_to(np.asarray(T0, float), (system.n,)).copy()
     # the same setup as the periodic solver's: one averaging gives the first averages and the flows of the mean masses
-    first = system.coefficients_mean(ts, T0v, want_mdot=True)
+    coarse = per.coarse_rule(len(ts), coarse_samples) if extrapolate is not None else None
+    first = system.coefficients_mean(ts, T0v, want_mdot=True, subset=coarse)
+    first, first_coarse = first if coarse is not None else (first, None)
     Mbar = per.mean_masses(system, ts, period, T0v, mdot_samples=first.samples["mdot"])
-    avg = per._Averager(system, ts, reaverage_dT, period, Mbar, ripple=False, extrapolate=extrapolate)
-    avg.seed(T0v, first)
+    avg = per._Averager(system, ts, reaverage_dT, period, Mbar, ripple=False, extrapolate=extrapolate, coarse=coarse)
+    avg.seed(T0v, first, first_coarse)
     c1 = system.c1
     nfev = [0]
 
@@ -85,7 +89,8 @@ def averaged_ivp(system, period, span, T0, t_eval, *, rtol, atol, samples=2048, 
     if not res.success:
         raise RuntimeError(f"solve_ivp on the averaged network failed: {res.message}")
     return {"t": res.t, "T": res.y.T, "wall_s": wall, "steps": count[0], "rhs_evaluations": int(res.nfev),
-            "jacobian_evaluations": int(res.njev), "lu_decompositions": int(res.nlu), "averagings": avg.evaluations}
+            "jacobian_evaluations": int(res.njev), "lu_decompositions": int(res.nlu), "averagings": avg.evaluations,
+            "full_averagings": avg.full_evaluations if coarse is not None else avg.evaluations}
 
 
 #: the tight reference of the same-physics comparison: the averaged network re-averaged whenever a temperature has
@@ -150,11 +155,12 @@ def same_physics(model, system, span, rtols, budget):
                            "wall_s": float(st.wall_s),
                            "steps": int(st.steps), "rhs_evaluations": int(st.rhs_evaluations),
                            "lu_decompositions": int(st.factorizations), "averagings": int(st.extra.get("averagings", 0)),
+                           "full_averagings": int(st.extra.get("full_averagings", st.extra.get("averagings", 0))),
                            "averaging_s": avg_timer.s, "stepping_s": float(st.wall_s) - avg_timer.s, "max_err_K": e_ours,
                            "max_probe_err_K": probe_err(psol.T)}
             policies = {"held": dict(samples=dflt["samples"], reaverage_dT=dflt["reaverage_dT"]),
                         "extrapolated": dict(samples=dflt["samples"], reaverage_dT=dflt["reaverage_dT"],
-                                     extrapolate=per.EXTRAPOLATE_TOL)}
+                                             extrapolate=per.EXTRAPOLATE_TOL, coarse_samples=kw.get("coarse_samples", per.COARSE_SAMPLES))}
             matched = []
             for name, pol in policies.items():
                 for rtol in rtols:
@@ -165,7 +171,7 @@ def same_physics(model, system, span, rtols, budget):
                     e = err(r["T"])
                     row = {"averages": name, "rtol": rtol, "atol": 1e-6,
                            **{k: r[k] for k in ("wall_s", "steps", "rhs_evaluations", "jacobian_evaluations",
-                                                "lu_decompositions", "averagings")},
+                                                "lu_decompositions", "averagings", "full_averagings")},
                            "averaging_s": sys_t.s, "stepping_s": r["wall_s"] - sys_t.s, "max_err_K": e,
                            "max_probe_err_K": probe_err(r["T"])}
                     out["solve_ivp"].append(row)
