@@ -30,13 +30,14 @@ METHOD_LATEX = {
     "tube_ext": r"h = \max\!\left(C_{ext} Re_L^{m_{ext}} Pr^{1/3} \frac{k}{L},\, h_{fan},\, h_{free}\right),\; "
                 r"Re_L = \frac{|\dot x| L}{\nu}\quad\text{(moving tube in air; fan: Churchill--Bernstein; free: Popiel--Churchill)}",
     "rod_ext": r"h = \max(h_{free}, h_{fan})\quad\text{(vertical cylinder, Popiel--Churchill; fan cross-flow)}",
-    "gap": r"h = \frac{2 k\,(k_{eff}/k)}{D \ln(r_2/r_1)}\quad\text{(gas gap: conduction, or Raithby--Hollands)};\; "
-           r"\text{with } gas\_gap = oil\_film:\; h = \frac{Nu_\delta\, k}{\delta},\; Nu_\delta = 1.88,\; "
-           r"\delta = \left(\frac{3 \nu^2 Re_f}{4 g}\right)^{1/3}\quad\text{(Nusselt's laminar falling oil film)}",
+    "gap": r"h = \frac{2 k\,(k_{eff}/k)}{D \ln(r_2/r_1)}\quad\text{(gas gap: conduction, or Raithby--Hollands)}",
 }
 
-#: The rules of paths that are not a convection method's, as LaTeX: the guide's return flow (docs/model.md §5).
+#: Rules that are not one convection method's own, as LaTeX: the gas gap's oil film (docs/model.md §7) and the guide's
+#: return flow (§5).
 OTHER_LATEX = {
+    "oil_film": r"h = \frac{Nu_\delta\, k}{\delta},\; Nu_\delta = 1.88,\; \delta = \left(\frac{3 \nu^2 Re_f}{4 g}\right)^{1/3}"
+                r"\quad\text{(gap with gas\_gap = oil\_film: Nusselt's laminar falling film)}",
     "guide_return": r"G = \rho\,c_p\,Q\quad\text{(oil returning past the rod guide, flow } Q = "
                     r"oil.guide\_return\_ml\_s\text{; a conduction from the oil to the guide segment)}",
 }
@@ -136,6 +137,7 @@ def latex_document(model) -> str:
     lines += [r"\end{longtable}", r"\subsection*{Convection methods}", r"\begin{itemize}"]
     for m, tex in METHOD_LATEX.items():
         lines.append(r"\item " + _tt(m) + f": ${tex}$")
+    lines.append(r"\item " + _tt("oil_film") + f": ${OTHER_LATEX['oil_film']}$")
     if guide_return_G(model):
         lines.append(r"\item " + _tt("guide_return") + f": ${OTHER_LATEX['guide_return']}$")
     lines += [r"\end{itemize}", r"\subsection*{Paths}",
