@@ -5,10 +5,15 @@ the :class:`Coefs` a solver step uses."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import compress, repeat
+from operator import attrgetter, is_
 
 import numpy as np
 
 from .elements import Signal
+
+_NUMBERS = {float, int, np.float64, np.int64}
+_group, _index = attrgetter("group"), attrgetter("index")
 
 __all__ = ["Coefs", "TimePartCache"]
 
@@ -70,10 +75,24 @@ class _CoefArray:
         self.const = np.zeros(self.n)
         groups: dict = {}
         self.calls = []
-        kinds = set(map(type, specs))
-        if kinds == {Signal} and len({id(s.group) for s in specs}) == 1:  # one group gives every entry (bulk)
-            groups[specs[0].group] = (np.arange(self.n), np.fromiter((s.index for s in specs), np.int64, self.n))
-        elif kinds and kinds <= {float, int, np.float64, np.int64}:  # constants only
+        types = list(map(type, specs))
+        kinds = set(types)
+        signal = Signal in kinds
+        numbers = kinds - {Signal} <= _NUMBERS
+        if signal and numbers and len(set(map(id, map(_group, compress(specs, map(is_, types, repeat(Signal))))))) == 1:
+            # the bulk: one group gives every Signal entry, numbers the rest (C loops over 10^5 entries)
+            if kinds == {Signal}:
+                pos = np.arange(self.n)
+                sig = specs
+            else:
+                is_sig = list(map(is_, types, repeat(Signal)))
+                pos = np.flatnonzero(np.array(is_sig, dtype=bool))
+                sig = list(compress(specs, is_sig))
+                rest = np.ones(self.n, dtype=bool)
+                rest[pos] = False
+                self.const[rest] = list(map(float, compress(specs, rest.tolist())))
+            groups[sig[0].group] = (pos, np.fromiter(map(_index, sig), np.int64, len(sig)))
+        elif kinds and numbers:  # constants only
             self.const = np.array(specs, dtype=float)
         else:
             for i, s in enumerate(specs):

@@ -18,13 +18,14 @@ Energy of volume i: ``E_i = M_i u_i(T_i)``, ``u_i = c0_i (T - Tr_i) + c1_i/2 (T 
 
 from __future__ import annotations
 
+from itertools import compress
 from operator import attrgetter
 
 import numpy as np
 import scipy.sparse as sps
 
 from .errors import NetworkError, SolverError
-from .elements import Gas, Junction, Liquid, Solid, Source
+from .elements import Gas, Junction, Liquid, Solid
 from .coefficients import Coefs, TimePartCache, _CoefArray
 from .compiled_means import _EXCHANGE, CoefficientMeans, _sample_mean  # noqa: F401 (_sample_mean: re-exported)
 from .symbolic import TEMPLATES
@@ -38,25 +39,28 @@ class CompiledNetwork(CoefficientMeans):
     """Arrays and sparse operators of a validated :class:`~fvthermal.network.Network`."""
 
     def __init__(self, network):
-        network.validate()
+        checked = network._validated()  # network.validate(), keeping the paths' split and end indices it computed
         self.network = network
         self.title = network.title
         self.names = list(network.volumes)
         self.boundary_names = list(network.boundaries)
         self.n = n = len(self.names)
         self.nb = len(self.boundary_names)
-        ext_index = {nm: i for i, nm in enumerate(self.names + self.boundary_names)}
-        self.index = {nm: i for i, nm in enumerate(self.names)}
+        self.index = dict(zip(self.names, range(n)))
         vols = list(network.volumes.values())
         self.boundaries = list(network.boundaries.values())
-        self.kinds = np.array([v.kind for v in vols])
+        self.kinds = np.array(list(map(attrgetter("kind"), vols)))
         self.M0 = np.zeros(n)
         self.c0 = np.zeros(n)
         self.c1 = np.zeros(n)
         self.Tr = np.full(n, 293.15)
-        solid = np.array([isinstance(v, Solid) for v in vols], dtype=bool).reshape(n)  # the many, at once
+        # the many solids at once (C loops over the volumes: a refined network has ~10^5)
+        vol_types = list(map(type, vols))
+        solid_types = {t for t in set(vol_types) if issubclass(t, Solid)}
+        solid_list = list(map(solid_types.__contains__, vol_types))
+        solid = np.array(solid_list, dtype=bool).reshape(n)
         self.M0[solid] = 1.0
-        self.c0[solid] = [float(v.C) for v, s in zip(vols, solid.tolist()) if s]
+        self.c0[solid] = list(map(float, map(attrgetter("C"), compress(vols, solid_list))))
         for i in np.flatnonzero(~solid).tolist():
             v = vols[i]
             if isinstance(v, Liquid):
@@ -72,21 +76,29 @@ class CompiledNetwork(CoefficientMeans):
         self._bT = np.array([b.temperature(0.0) for b in self.boundaries]) if self._const_bT else None
 
         # ---- paths by kind (in the network's order within each kind), their ends and coefficient specs
-        by_kind = {k: [] for k in (*_EXCHANGE, "source")}
-        for p in network.paths.values():
-            by_kind["source" if isinstance(p, Source) else p.kind].append(p)
-        srcs = by_kind.pop("source")
+        # (the exchange paths' ends are the indices validate() computed, taken per kind: the same numbers)
+        code = {k: c for c, k in enumerate(_EXCHANGE)}
+        ex = checked.ex
+        try:
+            kind = np.fromiter(map(code.__getitem__, map(attrgetter("kind"), ex)), dtype=np.int64, count=len(ex))
+        except KeyError as exc:
+            raise NetworkError(f"network {self.title!r}: path kind {exc.args[0]!r}; allowed: {', '.join(_EXCHANGE)}, source") from None
+        order = np.argsort(kind, kind="stable")  # by kind, in the network's order within each kind
+        cut = np.searchsorted(kind[order], np.arange(len(_EXCHANGE) + 1)).tolist()
+        grouped = list(map(ex.__getitem__, order.tolist()))
+        a_by, b_by = checked.a[order], checked.b[order]
+        by_kind = {k: grouped[cut[c]:cut[c + 1]] for c, k in enumerate(_EXCHANGE)}
+        self.a = {k: a_by[cut[c]:cut[c + 1]].copy() for c, k in enumerate(_EXCHANGE)}
+        self.b = {k: b_by[cut[c]:cut[c + 1]].copy() for c, k in enumerate(_EXCHANGE)}
+        srcs = checked.src
         src_names = [p.name for p in srcs]
         src_vol = [self.index[p.volume] for p in srcs]
         src_specs = [p.Q for p in srcs]
         spec_fields = {"conduction": ("G",), "convection": ("h", "area"), "radiation": ("exchange_factor", "area"),
                        "advection": ("mdot",)}
-        self.path_names = {k: [p.name for p in by_kind[k]] for k in _EXCHANGE}
-        ends = {k: tuple(list(map(ext_index.__getitem__, map(attrgetter(e), by_kind[k]))) for e in "ab") for k in _EXCHANGE}
+        self.path_names = {k: list(map(attrgetter("name"), by_kind[k])) for k in _EXCHANGE}
         columns = {k: [list(map(attrgetter(f), by_kind[k])) for f in spec_fields[k]] for k in _EXCHANGE}
         transferred = [p.transferred for p in by_kind["advection"]]
-        self.a = {k: np.array(ends[k][0], dtype=np.int64) for k in _EXCHANGE}
-        self.b = {k: np.array(ends[k][1], dtype=np.int64) for k in _EXCHANGE}
         fields = {"conduction": ("G",), "convection": ("h", "A"), "radiation": ("F", "A"), "advection": ("mdot",)}
         self._coef = {
             k: tuple(_CoefArray(k, f, columns[k][j], self.path_names[k]) for j, f in enumerate(fields[k]))
@@ -95,7 +107,8 @@ class CompiledNetwork(CoefficientMeans):
         self.source_names = src_names
         self.source_vol = np.array(src_vol, dtype=np.int64)
         self._src = _CoefArray("source", "Q", src_specs, src_names)
-        gases = [(i, v) for i, v in enumerate(vols) if isinstance(v, Gas)]
+        gas_types = {t for t in set(vol_types) if issubclass(t, Gas)}
+        gases = [(i, vols[i]) for i in compress(range(n), map(gas_types.__contains__, vol_types))]
         self.gas_idx = np.array([i for i, _ in gases], dtype=np.int64)
         self.gas_names = [v.name for _, v in gases]
         self._gas_m = np.array([v.mass for _, v in gases])

@@ -410,9 +410,10 @@ def _column_ok(values, positive: bool, allow_zero: bool) -> bool:
 def _indices(index: dict, names) -> np.ndarray:
     """``index[name]`` of each name, -1 for a name not in ``index``."""
     names = list(names)
-    if index.keys() >= set(names):
+    try:
         return np.fromiter(map(index.__getitem__, names), dtype=np.int64, count=len(names))
-    return np.array([index.get(n, -1) for n in names], dtype=np.int64)
+    except KeyError:  # an unknown name: -1 for it
+        return np.array([index.get(n, -1) for n in names], dtype=np.int64)
 
 
 def build_many(cls, **columns) -> list:

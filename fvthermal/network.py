@@ -31,7 +31,9 @@ Coefficients
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from itertools import compress
 from operator import attrgetter
+from typing import NamedTuple
 
 import numpy as np
 
@@ -62,6 +64,31 @@ __all__ = [
 
 
 # ---------------------------------------------------------------- network
+def _end_index(index: dict, paths: list, field: str) -> np.ndarray:
+    """``index[p.<field>]`` of each path, -1 for an unknown name (one C loop when every name is known)."""
+    get = attrgetter(field)
+    try:
+        return np.fromiter(map(index.__getitem__, map(get, paths)), dtype=np.int64, count=len(paths))
+    except KeyError:
+        return _indices(index, map(get, paths))
+
+
+class _Ends(NamedTuple):
+    """What :meth:`Network._validated` computed: every path and its type, the exchange paths and the sources (each in
+    the network's order), the exchange paths' end indices ``a``, ``b`` and the sources' volume indices ``s`` (volumes,
+    then boundaries; -1 for an unknown name), whether any end is wrong, and the index of every name."""
+
+    paths: list
+    types: list
+    ex: list
+    src: list
+    a: np.ndarray
+    b: np.ndarray
+    s: np.ndarray
+    bad: bool
+    index: dict
+
+
 @dataclass
 class Network:
     """A mutable collection of volumes, boundaries and heat paths.
@@ -135,29 +162,48 @@ class Network:
 
     def validate(self) -> None:
         """Check names, ends and that every volume reaches a boundary (if any); raise :class:`NetworkError`."""
+        self._validated()
+
+    def _validated(self) -> "_Ends":
+        """:meth:`validate`, returning what it computed (:class:`_Ends`: the paths split into exchange paths and
+        sources, in the network's order, and their end indices), which the compiler reuses."""
         if not self.volumes:
             raise NetworkError(f"network {self.title!r} has no volumes")
-        a, b, bad = self._end_indices()
-        if bad:
+        ends = self._end_indices()
+        if ends.bad:
             self._check_paths()  # names the first bad path
         else:
-            for p in self.paths.values():
-                if isinstance(p, Advection):
-                    self._check_advection(p)
-        self._check_reaches_boundary(a, b)
+            adv = {t for t in set(ends.types) if issubclass(t, Advection)}
+            for p in compress(ends.paths, map(adv.__contains__, ends.types)) if adv else ():
+                self._check_advection(p)
+        self._check_reaches_boundary(ends.a, ends.b)
+        return ends
 
-    def _end_indices(self):
-        """(a, b) indices of the exchange paths' ends (volumes, then boundaries; -1 if unknown) and whether any path
-        fails a check of :meth:`_check_paths` other than the advection ones (an unknown end, a source on a boundary,
-        a path joining a volume to itself or two boundaries)."""
-        index = {n: i for i, n in enumerate([*self.volumes, *self.boundaries])}
+    def _end_indices(self) -> "_Ends":
+        """The exchange paths and sources (network order), the (a, b) indices of the exchange paths' ends (volumes,
+        then boundaries; -1 if unknown), the source volumes' indices and whether any path fails a check of
+        :meth:`_check_paths` other than the advection ones (an unknown end, a source on a boundary, a path joining
+        a volume to itself or two boundaries)."""
+        index = dict(zip([*self.volumes, *self.boundaries], range(len(self.volumes) + len(self.boundaries))))
         nv = len(self.volumes)
-        ex, src = [], []
-        for p in self.paths.values():
-            (src if isinstance(p, Source) else ex).append(p)
-        a, b, s = (_indices(index, map(attrgetter(f), L)) for f, L in (("a", ex), ("b", ex), ("volume", src)))
+        paths = list(self.paths.values())
+        types = list(map(type, paths))
+        src_types = {t for t in set(types) if issubclass(t, Source)}
+        ex, src = paths, []
+        if src_types:  # the few sources apart, by type (C loops and slices: a refined network has ~10^5 paths)
+            at = np.flatnonzero(np.fromiter(map(src_types.__contains__, types), dtype=bool, count=len(types))).tolist()
+            src = list(map(paths.__getitem__, at))
+            if len(at) <= 16:
+                ex = []
+                for lo, hi in zip([-1, *at], [*at, len(paths)]):
+                    ex += paths[lo + 1:hi]
+            else:
+                keep = np.ones(len(paths), dtype=bool)
+                keep[at] = False
+                ex = list(compress(paths, keep.tolist()))
+        a, b, s = (_end_index(index, L, f) for f, L in (("a", ex), ("b", ex), ("volume", src)))
         bad = np.any(a < 0) or np.any(b < 0) or np.any((s < 0) | (s >= nv)) or np.any(a == b) or np.any((a >= nv) & (b >= nv))
-        return a, b, bool(bad)
+        return _Ends(paths, types, ex, src, a, b, s, bool(bad), index)
 
     def _check_advection(self, p) -> None:
         for end in (p.a, p.b):
