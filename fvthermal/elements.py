@@ -104,7 +104,7 @@ class SignalGroup:
         return _instances(Signal, ("group", "index"), zip([self] * (stop - start), range(start, stop)))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Signal:
     """Entry ``index`` of a :class:`SignalGroup`."""
 
@@ -384,9 +384,14 @@ def _instances(cls, fields, rows) -> list:
     make = _MAKERS.get((cls, fields))
     if make is None:
         args = ", ".join(f"v{i}" for i in range(len(fields)))
-        body = "".join(f"        d[{f!r}] = v{i}\n" for i, f in enumerate(fields))
-        src = (f"def make(new, cls, rows):\n    out = []\n    ap = out.append\n    for {args}, in rows:\n"
-               f"        o = new(cls)\n        d = o.__dict__\n{body}        ap(o)\n    return out\n")
+        if "__slots__" in vars(cls):
+            body = "".join(f"        sa(o, {f!r}, v{i})\n" for i, f in enumerate(fields))
+            src = (f"def make(new, cls, rows):\n    out = []\n    ap = out.append\n    sa = object.__setattr__\n    for {args}, in rows:\n"
+                   f"        o = new(cls)\n{body}        ap(o)\n    return out\n")
+        else:
+            body = "".join(f"        d[{f!r}] = v{i}\n" for i, f in enumerate(fields))
+            src = (f"def make(new, cls, rows):\n    out = []\n    ap = out.append\n    for {args}, in rows:\n"
+                   f"        o = new(cls)\n        d = o.__dict__\n{body}        ap(o)\n    return out\n")
         ns: dict = {}
         exec(src, ns)  # noqa: S102 - a fixed template over the dataclass's own field names
         make = _MAKERS[(cls, fields)] = ns["make"]

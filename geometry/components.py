@@ -457,6 +457,17 @@ def _per_segment(text, ns, centres, where) -> np.ndarray:
     return np.array([float(evaluate(text, {**ns, "z": z}, where)) for z in centres])
 
 
+def _numbered(pat: str, i0: int, n: int) -> tuple:
+    """``pat.format(i=i0 + k)`` for k < n. A pattern of plain text around one ``{i}`` formats an int as ``str``: those
+    names are joined directly (the same strings, about twice as fast; a refined part names ~10^5 segments)."""
+    parts = pat.split("{i}")
+    if len(parts) == 2 and not any(c in parts[0] + parts[1] for c in "{}"):
+        head, tail = parts
+        numbers = map(str, range(i0, i0 + n))
+        return tuple(head + k + tail for k in numbers) if tail else tuple(map(head.__add__, numbers))
+    return tuple(pat.format(i=i0 + i) for i in range(n))
+
+
 def _resolve_part(spec, d, ns, subdivisions, materials) -> ResolvedPart:
     name = d["name"]
     w = f"layout {spec.name!r}: part {name!r}"
@@ -472,7 +483,7 @@ def _resolve_part(spec, d, ns, subdivisions, materials) -> ResolvedPart:
         names = (d["single_name"],)
     else:
         pat, i0 = d.get("names", name + "{i}"), int(d.get("first_index", 1))
-        names = tuple(pat.format(i=i0 + i) for i in range(n))
+        names = _numbered(pat, i0, n)
     centres = 0.5 * (edges[:-1] + edges[1:])
     r_in, r_out = (_per_segment(e, ns, centres, w + " " + k) for e, k in ((d.get("r_in", 0.0), "r_in"), (d["r_out"], "r_out")))
     if np.any(r_in < 0) or np.any(r_out <= r_in):

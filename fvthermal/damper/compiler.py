@@ -30,7 +30,8 @@ the streams have moved (``Advection.transferred``) of a second, small group
 from __future__ import annotations
 
 import math
-from operator import attrgetter
+from itertools import compress, repeat
+from operator import attrgetter, itemgetter, not_
 
 import numpy as np
 
@@ -209,10 +210,12 @@ class LayoutCompiler:
                             averager=sig.averager, step_grid=sig.step_grid, compiled=sig)
         self._attach(group, sig)
         paths = list(net.paths.values())
-        srcs = [p for p in paths if isinstance(p, Source)]
-        exch = [p for p in paths if not isinstance(p, Source)]
-        ends = {*map(attrgetter("volume"), srcs), *map(attrgetter("a"), exch), *map(attrgetter("b"), exch)}
-        lonely = [v for v in net.volumes if v not in ends]
+        is_src = list(map(issubclass, map(type, paths), repeat(Source)))  # C loops: a refined damper has ~3 x 10^5 paths
+        exch = list(compress(paths, map(not_, is_src)))
+        ends = set(map(attrgetter("volume"), compress(paths, is_src)))
+        ends.update(map(attrgetter("a"), exch))
+        ends.update(map(attrgetter("b"), exch))
+        lonely = [v for v in net.volumes if v not in ends] if not ends.issuperset(net.volumes) else []
         if lonely:
             raise ConfigError(f"layout {R.name!r}: volume {lonely[0]!r} has no heat path (no rule reaches it); give its "
                               f"surfaces a wets or contact rule")
@@ -278,7 +281,7 @@ class LayoutCompiler:
             r = obj.r_out if side == "outer" else obj.r_in
             perim = self.ev(rule["perimeter"], where + ".perimeter") if "perimeter" in rule else 2 * math.pi * r[js]
             cols = (lo[js], hi[js], obj.frame[1], a0, a1, b0, b1, perim, *shift, self._moves(obj))
-            self._add_convs(fluid, [obj.names[j] for j in js.tolist()], method, prm, cols, eps)
+            self._add_convs(fluid, list(map(obj.names.__getitem__, js.tolist())), method, prm, cols, eps)
         else:
             up = side == "top"
             if hasattr(obj, "segments"):
@@ -344,14 +347,14 @@ class LayoutCompiler:
             prm = dict(prm)
             prms = [prm] * n  # one parameter set, shared by the rule's paths (never changed after the build)
         fn = fluid.name
-        if fluid.kind == "ambient":
-            self.conv.extend((f"{w}-{fn}", w, fn, method, q, r) for w, q, r in zip(walls, prms, rows))
+        if fluid.kind == "ambient":  # (zip's tuples: name, a, b, method, parameters, row)
+            self.conv.extend(zip([f"{w}-{fn}" for w in walls], walls, repeat(fn), repeat(method), prms, rows))
         else:
-            self.conv.extend((f"{fn}-{w}", fn, w, method, q, r) for w, q, r in zip(walls, prms, rows))
+            self.conv.extend(zip([f"{fn}-{w}" for w in walls], repeat(fn), walls, repeat(method), prms, rows))
         self._conv_blocks.append((method, prms, n))
         if self.radiation and eps > 0 and fluid.kind == "ambient":
             rad_rows = self.rows.add_block(*cols)
-            self.rad.extend((f"rad:{w}-{fn}", w, fn, eps, r) for w, r in zip(walls, rad_rows))
+            self.rad.extend(zip([f"rad:{w}-{fn}" for w in walls], walls, repeat(fn), repeat(eps), rad_rows))
 
     # ------------------------------------------------------------ solid contacts
     def _half(self, part, j, side, where, override=None, area=None):
@@ -383,9 +386,18 @@ class LayoutCompiler:
     @staticmethod
     def _radial_halves(part, side, idx) -> np.ndarray:
         """Per-length radial half resistances [K m/W] of the segments ``idx`` of ``part`` towards ``side``."""
-        u, inv = np.unique(idx, return_inverse=True)
-        k, ri, ro = part.material.k, part.r_in[u].tolist(), part.r_out[u].tolist()
-        return np.array([_radial_half(a, b, k, side) for a, b in zip(ri, ro)], dtype=float)[inv.ravel()]
+        # once per distinct (r_in, r_out) bit pattern of the segments (a refined part repeats a few shells ~10^5 times)
+        ri, ro = part.r_in[np.asarray(idx).ravel()], part.r_out[np.asarray(idx).ravel()]
+        bi, bo = ri.view(np.int64), ro.view(np.int64)
+        order = np.lexsort((bo, bi))
+        first = np.ones(len(order), dtype=bool)
+        first[1:] = (np.diff(bi[order]) != 0) | (np.diff(bo[order]) != 0)
+        k = part.material.k
+        vals = np.array([_radial_half(a, b, k, side) for a, b in zip(ri[order][first].tolist(), ro[order][first].tolist())],
+                        dtype=float)
+        out = np.empty(len(order))
+        out[order] = vals[np.cumsum(first) - 1]
+        return out
 
     def _pairs(self, pa, pb, wa, wb):
         """(i, j) of the segments of ``pa`` and ``pb`` whose axial intervals (widened by wa, wb) can overlap over the
@@ -425,14 +437,13 @@ class LayoutCompiler:
             return
         lo_a, hi_a, blo, bhi = lo_a[keep], hi_a[keep], blo[keep], bhi[keep]
         Rl = self._radial_halves(pa, sa, I) + self._radial_halves(pb, sb, J) + self.Rc / (2 * math.pi * ra[I])
-        na, nb = pa.names, pb.names
-        ends = [(na[i], nb[j]) for i, j in zip(I.tolist(), J.tolist())]
+        A, B = list(map(pa.names.__getitem__, I.tolist())), list(map(pb.names.__getitem__, J.tolist()))
+        names = [f"{a}-{b}" for a, b in zip(A, B)]
         if slide:
             rows = self.rows.add_block(lo_a, hi_a, pa.frame[1], blo, pb.frame[1], bhi, pb.frame[1], 1.0 / Rl, mb, mb, ma)
-            self.slide.extend((f"{a}-{b}", a, b, r) for (a, b), r in zip(ends, rows))
+            self.slide.extend(zip(names, A, B, rows))
         else:
-            self.net.extend(build_many(Conduction, name=[f"{a}-{b}" for a, b in ends], a=[a for a, _ in ends],
-                                       b=[b for _, b in ends], G=(omax / Rl).tolist()))
+            self.net.extend(build_many(Conduction, name=names, a=A, b=B, G=(omax / Rl).tolist()))
 
     def _radiation(self, rule, where):
         if not self.radiation:
@@ -524,7 +535,7 @@ class LayoutCompiler:
     def _attach(self, group, sig):
         net = self.net
         nc, ns, nr = len(self.conv), len(self.slide), len(self.rad)
-        cols = lambda rows: ([r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows])  # noqa: E731
+        cols = lambda rows: tuple(list(map(itemgetter(k), rows)) for k in range(3))  # noqa: E731
         name, a, b = cols(self.conv)
         net.extend(build_many(Convection, name=name, a=a, b=b, h=group.entries(sig.off_h, sig.off_h + nc),
                               area=group.entries(sig.off_A, sig.off_A + nc)))

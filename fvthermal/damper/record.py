@@ -10,6 +10,7 @@ constants of the configuration the coefficients need.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from operator import itemgetter
 from types import MappingProxyType
 from typing import Any
 
@@ -143,12 +144,15 @@ def layout_record(c) -> LayoutRecord:
     """The frozen record of compiler ``c`` (after its rules are compiled and ``c.classes`` frozen)."""
     cfg = c.cfg
     ht = cfg.get("heat_transfer")
-    order = [r[-1] for r in c.conv] + [r[-1] for r in c.slide] + [r[-1] for r in c.rad]
-    methods = tuple(r[3] for r in c.conv)
-    paths = {m: np.flatnonzero(np.array([q == m for q in methods], dtype=bool)) for m in dict.fromkeys(methods)}
+    last = itemgetter(-1)  # C loops over the paths (a refined damper has ~10^5 of each)
+    order = [*map(last, c.conv), *map(last, c.slide), *map(last, c.rad)]
+    methods = tuple(map(itemgetter(3), c.conv))
+    code = {m: k for k, m in enumerate(dict.fromkeys(methods))}
+    of = np.fromiter(map(code.__getitem__, methods), dtype=np.int64, count=len(methods))
+    paths = {m: np.flatnonzero(of == k) for m, k in code.items()}
     net = c.net
     return LayoutRecord(
-        name=c.R.name, conv_names=tuple(r[0] for r in c.conv), conv_methods=methods,
+        name=c.R.name, conv_names=tuple(map(itemgetter(0), c.conv)), conv_methods=methods,
         method_paths=MappingProxyType(paths), n_slide=len(c.slide), n_rad=len(c.rad), rows=tuple(c.rows.arrays(order)),
         stroke=tuple(c.R.stroke), classes=c.classes, liquids=tuple(c.liquids),
         idx_ch=np.array([net.index_of(f.name) for f in c.liquids], dtype=int), gas=c.gas,
