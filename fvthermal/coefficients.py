@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from itertools import compress, repeat
-from operator import attrgetter, is_
+from operator import attrgetter, is_, not_
 
 import numpy as np
 
@@ -77,22 +77,22 @@ class _CoefArray:
         self.calls = []
         types = list(map(type, specs))
         kinds = set(types)
-        signal = Signal in kinds
         numbers = kinds - {Signal} <= _NUMBERS
-        if signal and numbers and len(set(map(id, map(_group, compress(specs, map(is_, types, repeat(Signal))))))) == 1:
-            # the bulk: one group gives every Signal entry, numbers the rest (C loops over 10^5 entries)
-            if kinds == {Signal}:
+        sig = None
+        if Signal in kinds and numbers:  # Signals (and numbers): one group gives every Signal entry? (C loops)
+            is_sig = None if kinds == {Signal} else list(map(is_, types, repeat(Signal)))
+            sig = specs if is_sig is None else list(compress(specs, is_sig))
+            if len(set(map(_group, sig))) != 1:  # (a group hashes by identity)
+                sig = None
+        if sig is not None:  # the bulk: one group gives every Signal entry, numbers the rest
+            if is_sig is None:
                 pos = np.arange(self.n)
-                sig = specs
             else:
-                is_sig = list(map(is_, types, repeat(Signal)))
-                pos = np.flatnonzero(np.array(is_sig, dtype=bool))
-                sig = list(compress(specs, is_sig))
-                rest = np.ones(self.n, dtype=bool)
-                rest[pos] = False
-                self.const[rest] = list(map(float, compress(specs, rest.tolist())))
+                mask = np.array(is_sig, dtype=bool)
+                pos = np.flatnonzero(mask)
+                self.const[~mask] = list(map(float, compress(specs, map(not_, is_sig))))
             groups[sig[0].group] = (pos, np.fromiter(map(_index, sig), np.int64, len(sig)))
-        elif kinds and numbers:  # constants only
+        elif kinds and kinds <= _NUMBERS:  # constants only
             self.const = np.array(specs, dtype=float)
         else:
             for i, s in enumerate(specs):

@@ -49,13 +49,13 @@ class CompiledNetwork(CoefficientMeans):
         self.index = dict(zip(self.names, range(n)))
         vols = list(network.volumes.values())
         self.boundaries = list(network.boundaries.values())
-        self.kinds = np.array(list(map(attrgetter("kind"), vols)))
+        # the many volumes by type (C loops: a refined network has ~10^5); kind is a class attribute
+        vol_types = list(map(type, vols))
+        self.kinds = np.array(list(map({t: t.kind for t in set(vol_types)}.__getitem__, vol_types)))
         self.M0 = np.zeros(n)
         self.c0 = np.zeros(n)
         self.c1 = np.zeros(n)
         self.Tr = np.full(n, 293.15)
-        # the many solids at once (C loops over the volumes: a refined network has ~10^5)
-        vol_types = list(map(type, vols))
         solid_types = {t for t in set(vol_types) if issubclass(t, Solid)}
         solid_list = list(map(solid_types.__contains__, vol_types))
         solid = np.array(solid_list, dtype=bool).reshape(n)
@@ -77,14 +77,14 @@ class CompiledNetwork(CoefficientMeans):
 
         # ---- paths by kind (in the network's order within each kind), their ends and coefficient specs
         # (the exchange paths' ends are the indices validate() computed, taken per kind: the same numbers)
-        code = {k: c for c, k in enumerate(_EXCHANGE)}
         ex = checked.ex
-        try:
-            kind = np.fromiter(map(code.__getitem__, map(attrgetter("kind"), ex)), dtype=np.int64, count=len(ex))
-        except KeyError as exc:
-            raise NetworkError(f"network {self.title!r}: path kind {exc.args[0]!r}; allowed: {', '.join(_EXCHANGE)}, source") from None
+        code = {t: _EXCHANGE.index(t.kind) if t.kind in _EXCHANGE else -1 for t in set(checked.ex_types)}  # kind: a class attribute
+        if -1 in code.values():
+            odd = next(t.kind for t, c in code.items() if c < 0)
+            raise NetworkError(f"network {self.title!r}: path kind {odd!r}; allowed: {', '.join(_EXCHANGE)}, source")
+        kind = np.fromiter(map(code.__getitem__, checked.ex_types), dtype=np.int8, count=len(ex))
         order = np.argsort(kind, kind="stable")  # by kind, in the network's order within each kind
-        cut = np.searchsorted(kind[order], np.arange(len(_EXCHANGE) + 1)).tolist()
+        cut = np.searchsorted(kind[order], np.arange(len(_EXCHANGE) + 1, dtype=np.int8)).tolist()
         grouped = list(map(ex.__getitem__, order.tolist()))
         a_by, b_by = checked.a[order], checked.b[order]
         by_kind = {k: grouped[cut[c]:cut[c + 1]] for c, k in enumerate(_EXCHANGE)}

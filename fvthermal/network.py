@@ -73,14 +73,27 @@ def _end_index(index: dict, paths: list, field: str) -> np.ndarray:
         return _indices(index, map(get, paths))
 
 
+def _without(items: list, at: list) -> list:
+    """``items`` without the (few, ascending) positions ``at``: by slices, or by a mask when there are many."""
+    if len(at) <= 16:
+        out = []
+        for lo, hi in zip([-1, *at], [*at, len(items)]):
+            out += items[lo + 1:hi]
+        return out
+    keep = np.ones(len(items), dtype=bool)
+    keep[at] = False
+    return list(compress(items, keep.tolist()))
+
+
 class _Ends(NamedTuple):
-    """What :meth:`Network._validated` computed: every path and its type, the exchange paths and the sources (each in
-    the network's order), the exchange paths' end indices ``a``, ``b`` and the sources' volume indices ``s`` (volumes,
+    """What :meth:`Network._validated` computed: every path and its type, the exchange paths (and their types) and the
+    sources (each in the network's order), the exchange paths' end indices ``a``, ``b`` and the sources' volume indices ``s`` (volumes,
     then boundaries; -1 for an unknown name), whether any end is wrong, and the index of every name."""
 
     paths: list
     types: list
     ex: list
+    ex_types: list
     src: list
     a: np.ndarray
     b: np.ndarray
@@ -129,10 +142,15 @@ class Network:
         for kinds, store, taken in ((PATH_TYPES, self.paths, (self.paths,)),
                                     (VOLUME_TYPES, self.volumes, (self.volumes, self.boundaries))):
             if elements and set(map(type, elements)) <= set(kinds):
-                new = dict(zip(map(attrgetter("name"), elements), elements))
-                if len(new) == len(elements) and all(t.keys().isdisjoint(new) for t in taken):
-                    store.update(new)
-                    return self
+                names = list(map(attrgetter("name"), elements))
+                if all(t.keys().isdisjoint(names) for t in taken):
+                    n0 = len(store)
+                    store.update(zip(names, elements))
+                    if len(store) == n0 + len(elements):
+                        return self
+                    for nm in names:  # a name repeated among them (each was new): undone, then one at a time
+                        store.pop(nm, None)
+                break
         for e in elements:  # one at a time: a duplicate is refused by name
             self.add(e)
         return self
@@ -189,21 +207,14 @@ class Network:
         paths = list(self.paths.values())
         types = list(map(type, paths))
         src_types = {t for t in set(types) if issubclass(t, Source)}
-        ex, src = paths, []
+        ex, ex_types, src = paths, types, []
         if src_types:  # the few sources apart, by type (C loops and slices: a refined network has ~10^5 paths)
             at = np.flatnonzero(np.fromiter(map(src_types.__contains__, types), dtype=bool, count=len(types))).tolist()
             src = list(map(paths.__getitem__, at))
-            if len(at) <= 16:
-                ex = []
-                for lo, hi in zip([-1, *at], [*at, len(paths)]):
-                    ex += paths[lo + 1:hi]
-            else:
-                keep = np.ones(len(paths), dtype=bool)
-                keep[at] = False
-                ex = list(compress(paths, keep.tolist()))
+            ex, ex_types = _without(paths, at), _without(types, at)
         a, b, s = (_end_index(index, L, f) for f, L in (("a", ex), ("b", ex), ("volume", src)))
         bad = np.any(a < 0) or np.any(b < 0) or np.any((s < 0) | (s >= nv)) or np.any(a == b) or np.any((a >= nv) & (b >= nv))
-        return _Ends(paths, types, ex, src, a, b, s, bool(bad), index)
+        return _Ends(paths, types, ex, ex_types, src, a, b, s, bool(bad), index)
 
     def _check_advection(self, p) -> None:
         for end in (p.a, p.b):
@@ -253,7 +264,8 @@ class Network:
         # every exchange path joins its two ends (sources join nothing)
         nv, nn = len(self.volumes), len(self.volumes) + len(self.boundaries)
         _, label = connected_components(coo_matrix((np.ones(len(a)), (a, b)), shape=(nn, nn)), directed=False)
-        isolated = [v for v, lab in zip(self.volumes, np.isin(label[:nv], label[nv:])) if not lab]
+        names = list(self.volumes)
+        isolated = [names[i] for i in np.flatnonzero(~np.isin(label[:nv], label[nv:])).tolist()]
         if isolated:
             raise NetworkError(
                 f"volume(s) {', '.join(map(repr, isolated))} have no heat path to any boundary "

@@ -217,13 +217,21 @@ def gc_paused():
 
     A refined build creates ~10^6 small acyclic objects (volumes, paths, signal entries, names); each collection of
     the oldest generation walks all of them, which cost about a third of a 10^5-volume build (benchmarks/README.md). Nothing in a
-    build needs the cycle collector: reference counting frees what it drops, and a collection runs once it resumes."""
+    build needs the cycle collector: reference counting frees what it drops, and a collection runs once it resumes.
+
+    What the build made lives as long as the model, so on leaving, every tracked object is moved to the oldest
+    generation (``gc.freeze()`` then ``gc.unfreeze()``, skipped when the process keeps frozen objects of its own):
+    otherwise the first young collection walks them all to find nothing to free (~0.15 s at 10^5 rod segments), and
+    the next one again. Cyclic garbage that was young is then freed by the next full collection instead."""
     was = gc.isenabled()
     gc.disable()
     try:
         yield
     finally:
         if was:
+            if not gc.get_freeze_count():
+                gc.freeze()
+                gc.unfreeze()
             gc.enable()
 
 
