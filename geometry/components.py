@@ -354,16 +354,17 @@ class ResolvedLayout:
                 radial = np.minimum(ra[..., 1], rb[..., 1]) - np.maximum(ra[..., 0], rb[..., 0])
                 if not np.any(radial > 1e-9):
                     continue
-                s_lo = (a.edges[:-1] + a.frame[0])[:, None]
-                s_hi = (a.edges[1:] + a.frame[0])[:, None]
-                z_lo = (b.edges[:-1] + b.frame[0])[None, :]
-                z_hi = (b.edges[1:] + b.frame[0])[None, :]
+                # the axial overlap only of the pairs that overlap radially (elementwise: the same values), row-major
+                I, J = np.nonzero(radial > 1e-9)
+                s_lo, s_hi = a.edges[:-1][I] + a.frame[0], a.edges[1:][I] + a.frame[0]
+                z_lo, z_hi = b.edges[:-1][J] + b.frame[0], b.edges[1:][J] + b.frame[0]
                 _, omax = overlap_extrema(s_lo, s_hi, a.frame[1], z_lo, b.frame[1], z_hi, b.frame[1], x0, x1)
-                bad = (omax > 1e-9) & (radial > 1e-9)
-                if np.any(bad):
-                    i_a, i_b = map(int, np.argwhere(bad)[0])
+                bad = np.flatnonzero(omax > 1e-9)
+                if len(bad):
+                    k = int(bad[0])
+                    i_a, i_b = int(I[k]), int(J[k])
                     raise GeometryError(f"parts {a.name!r} ({a.names[i_a]}) and {b.name!r} ({b.names[i_b]}) overlap in space by "
-                                        f"{float(omax[i_a, i_b]):.4g} m axially and {float(radial[i_a, i_b]):.4g} m radially "
+                                        f"{float(omax[k]):.4g} m axially and {float(radial[i_a, i_b]):.4g} m radially "
                                         f"within the stroke")
 
     def _check_clearance(self, a, b) -> None:

@@ -189,7 +189,7 @@ class LayoutCompiler:
             net.extend(build_many(Solid, name=p.names, C=(masses * float(cp)).tolist()))
             self._kmap.update(dict.fromkeys(p.names, p.material.k))
         net.add(Boundary(self.amb.name, self.T_amb))
-        self._vol_index = {n: i for i, n in enumerate(net.volumes)}  # net.index_of, for the rules' walls
+        self._vol_index = dict(zip(net.volumes, range(len(net.volumes))))  # net.index_of, for the rules' walls
         for p in R.parts.values():
             self._axial_chain(p)
         for i, rule in enumerate(R.rules.get("wets", [])):
