@@ -175,14 +175,24 @@ class CompiledNetwork(CoefficientMeans):
         diag = np.arange(n)
         jr = np.concatenate(jr + [diag])
         jc = np.concatenate(jc + [diag])
-        pattern = sps.csc_matrix((np.ones(len(jr)), (jr, jc)), shape=(n, n))
+        nexch = len(jr) - n
+        # the pattern from the diagonal and the entries off it: an end's own entries (e, e), half of all, lie on the
+        # diagonal already (the same pattern from about half the entries)
+        er, ec = jr[:nexch], jc[:nexch]
+        off_diag = er != ec
+        pattern = sps.csc_matrix((np.ones(int(off_diag.sum()) + n), (np.concatenate([er[off_diag], diag]),
+                                                                      np.concatenate([ec[off_diag], diag]))), shape=(n, n))
         pattern.sum_duplicates()
         pattern.sort_indices()
         self._pat_indices, self._pat_indptr = pattern.indices, pattern.indptr
-        # position of each COO entry in the CSC data array
+        # position of each COO entry in the CSC data array (an entry on the diagonal: its volume's diagonal position)
         lookup = sps.csc_matrix((np.arange(1, pattern.nnz + 1, dtype=float), pattern.indices, pattern.indptr), shape=(n, n))
-        pos = np.asarray(lookup[jr, jc]).ravel().astype(np.int64) - 1
-        nexch = len(jr) - n
+        pos = np.empty(len(jr), dtype=np.int64)
+        pos[nexch:] = np.asarray(lookup[diag, diag]).ravel().astype(np.int64) - 1
+        epos = pos[:nexch]  # a view: written in place
+        epos[~off_diag] = pos[nexch:][er[~off_diag]]
+        if off_diag.any():  # (scipy answers an empty index with a matrix)
+            epos[off_diag] = np.asarray(lookup[er[off_diag], ec[off_diag]]).ravel().astype(np.int64) - 1
         self._j_pos = pos[:nexch]
         self._j_diagpos = pos[nexch:]
         self._j_sign = np.concatenate(jsign) if nexch else np.zeros(0)

@@ -89,7 +89,7 @@ class LayoutCompiler:
         self.net = Network(cfg.get("title", "damper"))
         self.rows = Rows()
         self.conv, self.slide, self.rad = [], [], []
-        self._conv_blocks = []  # (method, parameter dicts, count) per rule, in the order of conv
+        self._conv_blocks = []  # (method, parameter dicts, count, one shared dict) per rule, in the order of conv
         self.clamps, self.info, self.used = (), {}, set()
         ht = cfg.get("heat_transfer")
         self.Rc = float(ht["contact_resistance_m2K_W"])
@@ -292,7 +292,7 @@ class LayoutCompiler:
                 wall, area = obj.name, self.ev(rule["area"], where + ".area")
             prm = dict(prm, up=up)
             if getattr(meth, "reads_fluid", False):
-                prm["fluid"] = idx(fname)
+                prm["fluid"] = self._vol_index[fname] if fname in self._vol_index else idx(fname)
             self._add_convs(fluid, [wall], method, prm, (0.0, 1.0, 0.0, -1e3, 0.0, 1e3, 0.0, area, 0.0, 0.0, 0.0), eps)
 
     #: ρ c_p of the returning oil is taken at this temperature [K] (80 °C: a stabilisation temperature; ρ c_p moves
@@ -351,7 +351,7 @@ class LayoutCompiler:
             self.conv.extend(zip([f"{w}-{fn}" for w in walls], walls, repeat(fn), repeat(method), prms, rows))
         else:
             self.conv.extend(zip([f"{fn}-{w}" for w in walls], repeat(fn), walls, repeat(method), prms, rows))
-        self._conv_blocks.append((method, prms, n))
+        self._conv_blocks.append((method, prms, n, not get_method(method).reads_wall))
         if self.radiation and eps > 0 and fluid.kind == "ambient":
             rad_rows = self.rows.add_block(*cols)
             self.rad.extend(zip([f"rad:{w}-{fn}" for w in walls], walls, repeat(fn), repeat(eps), rad_rows))
@@ -519,15 +519,15 @@ class LayoutCompiler:
         for i in order, filled rule by rule instead of path by path."""
         classes = ConvectionClasses(len(self.conv))
         i = 0
-        for method, prms, n in self._conv_blocks:
+        for method, prms, n, shared in self._conv_blocks:
             cols = classes.classes.setdefault(method, {k: [] for k in ("path", *prms[0])})
             cols["path"].extend(range(i, i + n))
-            if n and all(q is prms[0] for q in prms):
+            if n and (shared or all(q is prms[0] for q in prms)):
                 for k, v in prms[0].items():
                     cols[k].extend([v] * n)
             else:
                 for k in prms[0]:
-                    cols[k].extend([q[k] for q in prms])
+                    cols[k].extend(map(itemgetter(k), prms))
             i += n
         classes.freeze()
         return classes
