@@ -102,7 +102,7 @@ class SignalGroup:
         """The entries ``start .. stop - 1`` as a list of :class:`Signal` (one range check for all)."""
         if not 0 <= start <= stop <= self.size:
             raise NetworkError(f"signal group {self.name!r}: entries {start}..{stop - 1} outside 0..{self.size - 1}")
-        return _instances(Signal, ("group", "index"), zip([self] * (stop - start), range(start, stop)))
+        return _signals(self, range(start, stop))
 
 
 @dataclass(frozen=True, slots=True)
@@ -399,6 +399,20 @@ def _instances(cls, fields, rows) -> list:
         exec(src, ns)  # noqa: S102 - a fixed template over the dataclass's own field names
         make = _MAKERS[(cls, fields)] = ns["make"]
     return make(object.__new__, cls, rows)
+
+
+def _signals(group: SignalGroup, indices: range) -> list:
+    """``[Signal(group, i) for i in indices]`` without ``__init__`` (the caller checked the range): each slot stored by
+    its descriptor (a refined damper makes ~4 x 10^5 entries)."""
+    new, cls, set_group, set_index = object.__new__, Signal, Signal.group.__set__, Signal.index.__set__
+    out = []
+    ap = out.append
+    for i in indices:
+        o = new(cls)
+        set_group(o, group)
+        set_index(o, i)
+        ap(o)
+    return out
 
 
 def _column_ok(values, positive: bool, allow_zero: bool) -> bool:
