@@ -5,10 +5,15 @@ the :class:`Coefs` a solver step uses."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import compress, repeat
+from operator import attrgetter, is_, not_
 
 import numpy as np
 
 from .elements import Signal
+
+_NUMBERS = {float, int, np.float64, np.int64}
+_group, _index = attrgetter("group"), attrgetter("index")
 
 __all__ = ["Coefs", "TimePartCache"]
 
@@ -70,10 +75,24 @@ class _CoefArray:
         self.const = np.zeros(self.n)
         groups: dict = {}
         self.calls = []
-        kinds = set(map(type, specs))
-        if kinds == {Signal} and len({id(s.group) for s in specs}) == 1:  # one group gives every entry (bulk)
-            groups[specs[0].group] = (np.arange(self.n), np.fromiter((s.index for s in specs), np.int64, self.n))
-        elif kinds and kinds <= {float, int, np.float64, np.int64}:  # constants only
+        types = list(map(type, specs))
+        kinds = set(types)
+        numbers = kinds - {Signal} <= _NUMBERS
+        sig = None
+        if Signal in kinds and numbers:  # Signals (and numbers): one group gives every Signal entry? (C loops)
+            is_sig = None if kinds == {Signal} else list(map(is_, types, repeat(Signal)))
+            sig = specs if is_sig is None else list(compress(specs, is_sig))
+            if len(set(map(_group, sig))) != 1:  # (a group hashes by identity)
+                sig = None
+        if sig is not None:  # the bulk: one group gives every Signal entry, numbers the rest
+            if is_sig is None:
+                pos = np.arange(self.n)
+            else:
+                mask = np.array(is_sig, dtype=bool)
+                pos = np.flatnonzero(mask)
+                self.const[~mask] = list(map(float, compress(specs, map(not_, is_sig))))
+            groups[sig[0].group] = (pos, np.fromiter(map(_index, sig), np.int64, len(sig)))
+        elif kinds and kinds <= _NUMBERS:  # constants only
             self.const = np.array(specs, dtype=float)
         else:
             for i, s in enumerate(specs):

@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from types import MemberDescriptorType
 from typing import Callable, Union
 
 import numpy as np
@@ -101,10 +102,10 @@ class SignalGroup:
         """The entries ``start .. stop - 1`` as a list of :class:`Signal` (one range check for all)."""
         if not 0 <= start <= stop <= self.size:
             raise NetworkError(f"signal group {self.name!r}: entries {start}..{stop - 1} outside 0..{self.size - 1}")
-        return _instances(Signal, ("group", "index"), zip([self] * (stop - start), range(start, stop)))
+        return _signals(self, range(start, stop))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Signal:
     """Entry ``index`` of a :class:`SignalGroup`."""
 
@@ -384,13 +385,34 @@ def _instances(cls, fields, rows) -> list:
     make = _MAKERS.get((cls, fields))
     if make is None:
         args = ", ".join(f"v{i}" for i in range(len(fields)))
-        body = "".join(f"        d[{f!r}] = v{i}\n" for i, f in enumerate(fields))
-        src = (f"def make(new, cls, rows):\n    out = []\n    ap = out.append\n    for {args}, in rows:\n"
-               f"        o = new(cls)\n        d = o.__dict__\n{body}        ap(o)\n    return out\n")
+        if all(isinstance(getattr(cls, f, None), MemberDescriptorType) for f in fields):
+            # slots (Signal): each stored by its own descriptor, faster than object.__setattr__
+            sets = "".join(f"    s{i} = cls.{f}.__set__\n" for i, f in enumerate(fields))
+            body = "".join(f"        s{i}(o, v{i})\n" for i in range(len(fields)))
+            src = (f"def make(new, cls, rows):\n    out = []\n    ap = out.append\n{sets}    for {args}, in rows:\n"
+                   f"        o = new(cls)\n{body}        ap(o)\n    return out\n")
+        else:
+            body = "".join(f"        d[{f!r}] = v{i}\n" for i, f in enumerate(fields))
+            src = (f"def make(new, cls, rows):\n    out = []\n    ap = out.append\n    for {args}, in rows:\n"
+                   f"        o = new(cls)\n        d = o.__dict__\n{body}        ap(o)\n    return out\n")
         ns: dict = {}
         exec(src, ns)  # noqa: S102 - a fixed template over the dataclass's own field names
         make = _MAKERS[(cls, fields)] = ns["make"]
     return make(object.__new__, cls, rows)
+
+
+def _signals(group: SignalGroup, indices: range) -> list:
+    """``[Signal(group, i) for i in indices]`` without ``__init__`` (the caller checked the range): each slot stored by
+    its descriptor (a refined damper makes ~4 x 10^5 entries)."""
+    new, cls, set_group, set_index = object.__new__, Signal, Signal.group.__set__, Signal.index.__set__
+    out = []
+    ap = out.append
+    for i in indices:
+        o = new(cls)
+        set_group(o, group)
+        set_index(o, i)
+        ap(o)
+    return out
 
 
 def _column_ok(values, positive: bool, allow_zero: bool) -> bool:
@@ -410,9 +432,10 @@ def _column_ok(values, positive: bool, allow_zero: bool) -> bool:
 def _indices(index: dict, names) -> np.ndarray:
     """``index[name]`` of each name, -1 for a name not in ``index``."""
     names = list(names)
-    if index.keys() >= set(names):
+    try:
         return np.fromiter(map(index.__getitem__, names), dtype=np.int64, count=len(names))
-    return np.array([index.get(n, -1) for n in names], dtype=np.int64)
+    except KeyError:  # an unknown name: -1 for it
+        return np.array([index.get(n, -1) for n in names], dtype=np.int64)
 
 
 def build_many(cls, **columns) -> list:

@@ -354,16 +354,17 @@ class ResolvedLayout:
                 radial = np.minimum(ra[..., 1], rb[..., 1]) - np.maximum(ra[..., 0], rb[..., 0])
                 if not np.any(radial > 1e-9):
                     continue
-                s_lo = (a.edges[:-1] + a.frame[0])[:, None]
-                s_hi = (a.edges[1:] + a.frame[0])[:, None]
-                z_lo = (b.edges[:-1] + b.frame[0])[None, :]
-                z_hi = (b.edges[1:] + b.frame[0])[None, :]
+                # the axial overlap only of the pairs that overlap radially (elementwise: the same values), row-major
+                I, J = np.nonzero(radial > 1e-9)
+                s_lo, s_hi = a.edges[:-1][I] + a.frame[0], a.edges[1:][I] + a.frame[0]
+                z_lo, z_hi = b.edges[:-1][J] + b.frame[0], b.edges[1:][J] + b.frame[0]
                 _, omax = overlap_extrema(s_lo, s_hi, a.frame[1], z_lo, b.frame[1], z_hi, b.frame[1], x0, x1)
-                bad = (omax > 1e-9) & (radial > 1e-9)
-                if np.any(bad):
-                    i_a, i_b = map(int, np.argwhere(bad)[0])
+                bad = np.flatnonzero(omax > 1e-9)
+                if len(bad):
+                    k = int(bad[0])
+                    i_a, i_b = int(I[k]), int(J[k])
                     raise GeometryError(f"parts {a.name!r} ({a.names[i_a]}) and {b.name!r} ({b.names[i_b]}) overlap in space by "
-                                        f"{float(omax[i_a, i_b]):.4g} m axially and {float(radial[i_a, i_b]):.4g} m radially "
+                                        f"{float(omax[k]):.4g} m axially and {float(radial[i_a, i_b]):.4g} m radially "
                                         f"within the stroke")
 
     def _check_clearance(self, a, b) -> None:
@@ -457,6 +458,17 @@ def _per_segment(text, ns, centres, where) -> np.ndarray:
     return np.array([float(evaluate(text, {**ns, "z": z}, where)) for z in centres])
 
 
+def _numbered(pat: str, i0: int, n: int) -> tuple:
+    """``pat.format(i=i0 + k)`` for k < n. A pattern of plain text around one ``{i}`` formats an int as ``str``: those
+    names are joined directly (the same strings, about twice as fast; a refined part names ~10^5 segments)."""
+    parts = pat.split("{i}")
+    if len(parts) == 2 and not any(c in parts[0] + parts[1] for c in "{}"):
+        head, tail = parts
+        numbers = map(str, range(i0, i0 + n))
+        return tuple(head + k + tail for k in numbers) if tail else tuple(map(head.__add__, numbers))
+    return tuple(pat.format(i=i0 + i) for i in range(n))
+
+
 def _resolve_part(spec, d, ns, subdivisions, materials) -> ResolvedPart:
     name = d["name"]
     w = f"layout {spec.name!r}: part {name!r}"
@@ -472,7 +484,7 @@ def _resolve_part(spec, d, ns, subdivisions, materials) -> ResolvedPart:
         names = (d["single_name"],)
     else:
         pat, i0 = d.get("names", name + "{i}"), int(d.get("first_index", 1))
-        names = tuple(pat.format(i=i0 + i) for i in range(n))
+        names = _numbered(pat, i0, n)
     centres = 0.5 * (edges[:-1] + edges[1:])
     r_in, r_out = (_per_segment(e, ns, centres, w + " " + k) for e, k in ((d.get("r_in", 0.0), "r_in"), (d["r_out"], "r_out")))
     if np.any(r_in < 0) or np.any(r_out <= r_in):
