@@ -11,9 +11,18 @@ def evaluate_targets(report: dict, mode_name: str) -> list:
     base = {r["solver"]: r for r in report.get("baseline", [])}
     p = base.get("periodic")
     if p and p.get("speedup_vs_explicit"):
-        out.append({"target": "default solver >= 300x faster than explicit (full test)", "value": p["speedup_vs_explicit"],
-                    "limit": TARGETS["default_speedup_min"], "met": p["speedup_vs_explicit"] >= TARGETS["default_speedup_min"],
-                    "binding": full})
+        row = {"target": "default solver >= 300x faster than explicit (full test)", "value": p["speedup_vs_explicit"],
+               "limit": TARGETS["default_speedup_min"], "met": p["speedup_vs_explicit"] >= TARGETS["default_speedup_min"],
+               "binding": full}
+        ev = (report.get("floor") or {}).get("explicit_vs_tuned") or {}
+        ex = base.get("explicit") or {}
+        if ev.get("numpy_step_us") and ex.get("steps") and p.get("wall_s"):
+            # the explicit baseline is compiled (numba) where it can be; the plain numpy step is what the target was set against
+            numpy_s = ev["numpy_step_us"] * 1e-6 * ex["steps"]
+            row["detail"] = (f"explicit Euler as run ({ev.get('path', 'numpy')}): {ex['wall_s']:.1f} s; with its numpy step "
+                             f"({ev['numpy_step_us']:.0f} us x {ex['steps']} steps = {numpy_s:.0f} s) the default is "
+                             f"{numpy_s / p['wall_s']:.0f}x faster")
+        out.append(row)
         out.append({"target": "default solver: every probe within 0.05 K of the reference (whole history)", "value": p["max_dev_K"],
                     "limit": TARGETS["default_max_dev_K"], "met": p["max_dev_K"] <= TARGETS["default_max_dev_K"], "binding": full})
     for key in ("growth", "growth_alt"):
