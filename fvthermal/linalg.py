@@ -62,6 +62,10 @@ class BorderedPlan:
         self.iE = np.flatnonzero(~rb & cb)
         self.rE, self.cE = where[row[self.iE]], where[col[self.iE]]
         self.fE = self.cE * m + self.rE  # the place of each E entry in E's column-major (m x k) storage
+        # the border volumes coupled to the chain at all (E's nonzero columns): B W = E is solved for those only (the
+        # others' columns of W are 0; reference damper at 1014 volumes: 5 of 14), and each E entry's place among them
+        self.cEnz = np.unique(self.cE)
+        self.fEnz = np.searchsorted(self.cEnz, self.cE) * m + self.rE
         self.iF = np.flatnonzero(rb & ~cb)
         self.rF, self.cF = where[row[self.iF]], where[col[self.iF]]
         self.iD = np.flatnonzero(rb & cb)
@@ -291,10 +295,24 @@ class LinearSolver:
                 raise SolverError(f"banded LU failed (info = {info}): the system matrix is singular")
             Bf = ("gb", lu, piv)
         self._border = (plan, Bf, None, None, None, None)
-        W = self._solve_B(Ed)  # B^-1 E, k right-hand sides at once: only for the Schur complement, not kept
-        aW = np.abs(W)
-        if aW.min() < 1e-280:  # the tails along a long chain underflow; subnormals would make F @ W crawl
-            W[aW < 1e-280] = 0.0
+        # B^-1 E, only for the Schur complement (not kept): the nonzero columns' right-hand sides at once, the other
+        # columns 0 (the same numbers as solving all k: each column is solved alone, a zero one to 0)
+        nz = plan.cEnz
+        if len(nz) < k:
+            Enz = np.zeros(m * len(nz))
+            Enz[plan.fEnz] = dE
+            Wnz = self._solve_B(Enz.reshape((m, len(nz)), order="F"), overwrite=True)
+        else:
+            Wnz = self._solve_B(Ed)
+        if Wnz.size:
+            aW = np.abs(Wnz)
+            if aW.min() < 1e-280:  # the tails along a long chain underflow; subnormals would make F @ W crawl
+                Wnz[aW < 1e-280] = 0.0
+        if len(nz) < k:
+            W = np.zeros((m, k))
+            W[:, nz] = Wnz
+        else:
+            W = Wnz
         S = D - F @ W
         # the solve applies E, not B^-1 E (by columns: k few)
         E = Ed if dense else _filled(sps.csc_matrix, plan.E_struct, dE, (m, k))

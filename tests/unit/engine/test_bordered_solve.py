@@ -73,6 +73,8 @@ def test_bordered_solve_equals_superlu(which, damper_system):
     plan = bordered_plan(s)
     assert plan is not None and plan.kl == plan.ku == 1 and 3 <= plan.k <= 32
     assert s.band[0] + s.band[1] > 8  # not banded as numbered: the plain band path does not apply
+    if which == "damper":  # border volumes without a coupling to the chain: B W = E is solved for the others only
+        assert 0 < len(plan.cEnz) < plan.k
     Ad, A = _matrix(s)
     if which == "hubs":
         assert abs(A - A.T).max() > 0  # advection: not symmetric
