@@ -403,6 +403,28 @@ class CompiledNetwork(CoefficientMeans):
             qb = qb + coefs.dQ[paths]
         return Db @ qb
 
+    def rate_remainder(self, coefs: Coefs, Tx, dT) -> np.ndarray:
+        """``dE/dt(T + dT) - dE/dt(T) - J(T) dT`` [W] per volume, with ``coefs`` held and the boundaries fixed: the
+        templates' Taylor remainders (:meth:`~fvthermal.symbolic.Template.remainder`) on the paths of the kinds not
+        linear in T only (radiation; advection, whose ``u(T)`` may be quadratic), summed to the volumes. Sources and gas
+        work are linear in T (docs/model.md §5), so a network without such paths gives 0."""
+        plan = getattr(self, "_rem_plan", None)
+        if plan is None:
+            plan = []
+            for k in _EXCHANGE:
+                s = self.kind_slices[k]
+                if s.start != s.stop and not TEMPLATES[k].linear:
+                    Dk = self.D[:, s]
+                    plan.append((k, self.a[k], self.b[k], Dk.toarray() if self.n * (s.stop - s.start) <= 40000 else Dk.tocsr()))
+            self._rem_plan = plan
+        out = np.zeros(self.n)
+        if not plan:
+            return out
+        dTx = np.concatenate([dT, np.zeros(self.nb)]) if self.nb else dT
+        for k, a, b, Dk in plan:
+            out += Dk @ TEMPLATES[k].remainder(coefs.exchange[k], Tx[a], Tx[b], dTx[a], dTx[b])
+        return out
+
     def jacobian(self, coefs: Coefs, Tx) -> sps.csc_matrix:
         """Sparse ``d(dE/dt)/dT`` [W/K] from the templates' symbolic derivatives."""
         return sps.csc_matrix((self.jacobian_data(coefs, Tx), self._pat_indices, self._pat_indptr), shape=(self.n, self.n))

@@ -351,16 +351,29 @@ def solve_implicit(
         converged = False
         last_norm = None
         need_refactor = False
+        taylor = None  # (state, correction) of a first correction by this step's exact Jacobian (a period-mean source)
         for it in range(max_newton):
-            Tx = np.concatenate([Tk, bT]) if system.nb else Tk
-            if coefficients == "newton" and it > 0:
-                coefs = coef_fn(tn, Tk)
-            if it == 0 and last_eval is not None and last_eval[0] is coefs and last_eval[1] is bT:
-                dE, Q = last_eval[2], last_eval[3]  # the rates of the state this step starts from, already evaluated
+            if taylor is not None:
+                # that correction leaves as residual only the Taylor remainder past first order (the quadratic u(T) of
+                # the oil, the nonlinear paths), evaluated on those few paths instead of the whole rate set
+                T_0, d_0 = taylor
+                taylor = None
+                F = bh * system.rate_remainder(coefs, Tx, d_0)
+                if len(curved):
+                    F[curved] -= (0.5 * Mn[curved] * system.c1[curved]) * d_0[curved] ** 2
+                np.negative(F, out=F)
+                stats.extra["remainder_evaluations"] = stats.extra.get("remainder_evaluations", 0) + 1
+                Tx = None
             else:
-                dE, Q = system.energy_rate(coefs, Tx)
-                stats.rhs_evaluations += 1
-            F = newton_residual(system, Mn, Tk, histE, bh, dE, curved)
+                Tx = np.concatenate([Tk, bT]) if system.nb else Tk
+                if coefficients == "newton" and it > 0:
+                    coefs = coef_fn(tn, Tk)
+                if it == 0 and last_eval is not None and last_eval[0] is coefs and last_eval[1] is bT:
+                    dE, Q = last_eval[2], last_eval[3]  # the rates of the state this step starts from, already evaluated
+                else:
+                    dE, Q = system.energy_rate(coefs, Tx)
+                    stats.rhs_evaluations += 1
+                F = newton_residual(system, Mn, Tk, histE, bh, dE, curved)
             if it == 0:
                 # factors for this step size and these coefficients: reuse the cached ones when the matrix is the same
                 # (static or unchanged averaged coefficients), or, with reuse_lu, while Newton still contracts fast
@@ -385,13 +398,19 @@ def solve_implicit(
                 lin = entry[0]
             if it == 0:  # this step's matrix exactly: factorised now, or cached for static coefficients and constant masses
                 exact_matrix = fresh or (coefs.static and not has_liquid)
+            exact_here = False
             if fresh or need_refactor:
+                if Tx is None:
+                    Tx = np.concatenate([Tk, bT]) if system.nb else Tk
                 Ad = -bh * system.jacobian_data(coefs, Tx)
                 Ad[system._j_diagpos] += Mn * system.specific_heat(Tk)
                 lin.factor_pattern(system, Ad)
                 nfact[0] += 1
                 fresh = False
+                exact_here = True
             delta = -lin.solve(F)
+            if exact_here and _coef_fn is not None and coefficients == "lagged":
+                taylor = (Tk, delta)
             norm = float(np.max(np.abs(delta))) if len(delta) else 0.0
             need_refactor = last_norm is not None and norm > (0.3 if borrowed else 0.1) * last_norm
             if need_refactor:

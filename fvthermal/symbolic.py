@@ -83,6 +83,36 @@ class Template:
         shape = self._shape(coefs, Ta_)
         return np.broadcast_to(da, shape), np.broadcast_to(db, shape)
 
+    def _remainder_fn(self):
+        """The lambdified Taylor remainder (None when it is 0: a template linear in the temperatures), built once."""
+        try:
+            return self.__dict__["_rem"]
+        except KeyError:
+            pass
+        da_, db_ = sp.symbols("dT_a dT_b")
+        moved = self.expr.subs({Ta: Ta + da_, Tb: Tb + db_}, simultaneous=True)
+        r = sp.expand(moved - self.expr - da_ * sp.diff(self.expr, Ta) - db_ * sp.diff(self.expr, Tb))
+        fn = None if r == 0 else sp.lambdify(list(self.coefficients) + [Ta, Tb, da_, db_], r, "numpy")
+        object.__setattr__(self, "_rem", fn)
+        return fn
+
+    @property
+    def linear(self) -> bool:
+        """Whether ``Q`` is linear in ``(T_a, T_b)`` (its Taylor remainder is identically 0)."""
+        return self._remainder_fn() is None
+
+    def remainder(self, coefs, Ta_, Tb_, dTa, dTb):
+        """``Q(T_a + dT_a, T_b + dT_b) - Q(T_a, T_b) - dQ/dT_a dT_a - dQ/dT_b dT_b``: the template's Taylor remainder
+        past first order, expanded symbolically (no cancellation of the large terms: radiation's
+        ``6 T_a^2 dT_a^2 + 4 T_a dT_a^3 + dT_a^4``, advection's ``c1/2 dT^2`` per side), broadcast like :meth:`q`.
+        A Newton correction by the exact Jacobian at ``T`` leaves this as the new state's residual (up to round-off)."""
+        fn = self._remainder_fn()
+        shape = self._shape(coefs, Ta_)
+        if fn is None:
+            return np.zeros(shape)
+        r = fn(*coefs, Ta_, Tb_, dTa, dTb)
+        return r if getattr(r, "shape", None) == shape else np.broadcast_to(r, shape)
+
 
 _G, _h, _A, _F, _mp, _mn, _c0, _c1, _Tr, _Q, _m, _R, _V, _Vd = sp.symbols(
     "G h A F mdot_p mdot_n c_0 c_1 T_r Q m R V Vdot"

@@ -64,10 +64,54 @@ def test_averaged_run_closes_its_ledger_with_two_evaluations_per_step():
     assert abs(sol.ledger.residual) <= 1e-10
     assert sol.ledger.input_J > 0
     st = sol.stats
-    # the first evaluation at the extrapolated state, the second confirms it: two per step (the first steps, without
-    # three states to extrapolate from, may take a third)
-    assert st.rhs_evaluations <= 2 * st.steps + 6
+    # one evaluation at the extrapolated state; the correction by the step's exact Jacobian is confirmed by its Taylor
+    # remainder (the radiating lid's path only), not a second evaluation (the first steps may take a third)
+    assert st.rhs_evaluations <= st.steps + 6
+    assert st.extra["remainder_evaluations"] >= st.steps - 3
     assert st.extra["boundary_evaluations"] == st.steps
+
+
+@pytest.mark.parametrize("kind", ["conduction", "convection", "radiation", "advection"])
+def test_template_remainder_is_the_difference_past_first_order(kind):
+    from fvthermal.symbolic import TEMPLATES
+
+    t = TEMPLATES[kind]
+    rng = np.random.default_rng(7)
+    n = 50
+    Ta, Tb = rng.uniform(280.0, 420.0, n), rng.uniform(280.0, 420.0, n)
+    coefs = {"conduction": (rng.uniform(0.1, 5.0, n),), "convection": (rng.uniform(5, 500, n), rng.uniform(1e-3, 0.1, n)),
+             "radiation": (rng.uniform(0.1, 1.0, n), rng.uniform(1e-3, 0.1, n)),
+             "advection": (rng.uniform(0, 0.1, n), rng.uniform(0, 0.1, n), 1800.0, 3.6, 293.15)}[kind]
+    for scale in (1.0, 1e-3):
+        da, db = rng.uniform(-2, 2, n) * scale, rng.uniform(-2, 2, n) * scale
+        ga, gb = t.dq(coefs, Ta, Tb)
+        direct = t.q(coefs, Ta + da, Tb + db) - t.q(coefs, Ta, Tb) - ga * da - gb * db
+        r = t.remainder(coefs, Ta, Tb, da, db)
+        assert r.shape == (n,)
+        if kind in ("conduction", "convection"):
+            assert t.linear and not np.any(r)
+        else:
+            assert not t.linear
+            # second order: its size scales as the square of the change (the direct difference loses digits there)
+            q = np.abs(t.q(coefs, Ta, Tb))
+            np.testing.assert_allclose(r, direct, rtol=1e-6, atol=1e-13 * np.max(q))
+            assert np.max(np.abs(r)) > 0
+
+
+def test_rate_remainder_is_the_rates_past_their_jacobian(reference_damper_system):
+    s = reference_damper_system
+    rng = np.random.default_rng(5)
+    T = rng.uniform(300.0, 360.0, s.n)
+    c = s.coefficients_mean(per.period_samples(1.0 / 1.5, 64), T)
+    Tx = s.extended(0.0, T)
+    dT = rng.uniform(-1.0, 1.0, s.n)
+    J = s.jacobian(c, Tx)
+    direct = s.energy_rate(c, s.extended(0.0, T + dT))[0] - s.energy_rate(c, Tx)[0] - J @ dT
+    r = s.rate_remainder(c, Tx, dT)
+    scale = np.max(np.abs(s.energy_rate(c, Tx)[0]))
+    tol = 1e-9 * scale  # the direct difference's round-off
+    assert np.max(np.abs(r)) > 100 * tol  # the oil's quadratic u(T) carried by its streams
+    np.testing.assert_allclose(r, direct, rtol=0, atol=tol)
 
 
 def test_boundary_heat_rates_are_the_path_rates_sum():
