@@ -69,6 +69,12 @@ class BorderedPlan:
         self.iF = np.flatnonzero(rb & ~cb)
         self.rF, self.cF = where[row[self.iF]], where[col[self.iF]]
         self.iD = np.flatnonzero(rb & cb)
+        # a tridiagonal rest: each B entry's place in its diagonal (0: below, 1: on, 2: above; LAPACK's dl, d, du laid
+        # end to end, m - 1, m and m - 1 long), so a factorisation fills them without the band array
+        self.tri_flat = None
+        if self.kl == 1 and self.ku == 1:
+            jB = where[col[selB]]
+            self.tri_flat = np.where(off == 1, jB, np.where(off == 0, (m - 1) + jB, (2 * m - 1) + jB - 1))
         self.fD = where[row[self.iD]] * self.k + where[col[self.iD]]
         # the couplings' sparse structures, built once: each factorisation only fills their values (a scipy matrix
         # built from coordinates costs ~0.1 ms, as much as the tridiagonal factorisation of 1000 volumes)
@@ -260,8 +266,12 @@ class LinearSolver:
         """Factorise by the Schur complement of the border (module docstring): B banded (LAPACK), S dense."""
         self.factorizations += 1
         m, k, kl, ku = plan.m, plan.k, plan.kl, plan.ku
-        ab = np.zeros((2 * kl + ku + 1, m))
-        ab.flat[plan.fB] = data[plan.iB]
+        if plan.tri_flat is not None:  # the three diagonals straight from the values (the band array's same numbers)
+            tri = np.zeros(3 * m - 2)
+            tri[plan.tri_flat] = data[plan.iB]
+        else:
+            ab = np.zeros((2 * kl + ku + 1, m))
+            ab.flat[plan.fB] = data[plan.iB]
         dE, dF = data[plan.iE], data[plan.iF]
         Ed = np.zeros(m * k)  # the right-hand sides of B W = E, column-major as LAPACK takes them
         Ed[plan.fE] = dE
@@ -278,7 +288,7 @@ class LinearSolver:
         D = D.reshape(k, k)
         if kl == 1 and ku == 1:
             # a tridiagonal rest: LAPACK's tridiagonal LU (gttrf), LDL^T (pttrf) when symmetric positive definite
-            du, d, dl = ab[1, 1:], ab[2], ab[3, :-1]
+            dl, d, du = tri[:m - 1], tri[m - 1:2 * m - 1], tri[2 * m - 1:]
             Bf = None
             if np.array_equal(du, dl):
                 dd, ee, info = lapack.dpttrf(d, dl)
