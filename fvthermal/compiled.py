@@ -443,7 +443,14 @@ class CompiledNetwork(CoefficientMeans):
             data = self._jacobian_scatter_matrix() @ dq.ravel()
         if len(self.gas_idx):
             m, R, V, Vd = coefs.gas
-            np.add.at(data, self._j_diagpos[self.gas_idx], -m * R * Vd / V)
+            gpos = getattr(self, "_gas_diagpos", None)
+            if gpos is None:
+                gpos = self._gas_diagpos = self._j_diagpos[self.gas_idx]
+                self._gas_diag_unique = len(np.unique(gpos)) == len(gpos)
+            if self._gas_diag_unique:
+                data[gpos] += -m * R * Vd / V  # one term per position (each gas its own volume): np.add.at's sums
+            else:
+                np.add.at(data, gpos, -m * R * Vd / V)
         return data
 
     def _jacobian_scatter_matrix(self) -> sps.csr_matrix:

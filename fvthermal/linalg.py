@@ -251,8 +251,12 @@ class LinearSolver:
         if n <= 64:  # dense LU: the values go straight into the dense matrix (no sparse matrix built per step)
             import scipy.linalg as sla
 
-            A = np.zeros((n, n))
-            A[system._pat_indices, np.repeat(np.arange(n), np.diff(system._pat_indptr))] = data
+            flat = getattr(system, "_dense_flat", None)  # each pattern entry's place in the dense matrix, found once
+            if flat is None:
+                flat = system._dense_flat = system._pat_indices * n + np.repeat(np.arange(n), np.diff(system._pat_indptr))
+            A = np.zeros(n * n)
+            A[flat] = data
+            A = A.reshape(n, n)
             self.factorizations += 1
             # LAPACK's getrf directly (what lu_factor calls, without its wrapper's ~10 us); a singular matrix takes
             # lu_factor's own path (its warning)
