@@ -51,9 +51,16 @@ class _Recorder:
             return
         t0 = self.prev[0]
         cur = (t, T, M, Q, S)
-        while self.k < len(self.t_eval) and self.t_eval[self.k] <= t + 1e-9 * max(1.0, abs(t)):
-            w = 1.0 if t == t0 else min(1.0, max(0.0, (self.t_eval[self.k] - t0) / (t - t0)))
+        k0 = k1 = self.k
+        lim = t + 1e-9 * max(1.0, abs(t))
+        while k1 < len(self.t_eval) and self.t_eval[k1] <= lim:
+            k1 += 1
+        if k1 - k0 == 1:
+            w = 1.0 if t == t0 else min(1.0, max(0.0, (self.t_eval[k0] - t0) / (t - t0)))
             self._store(self.prev, cur, w)
+        elif k1 > k0:  # several output times in the step: the same interpolation, all at once (the same numbers)
+            w = np.ones(k1 - k0) if t == t0 else np.minimum(1.0, np.maximum(0.0, (self.t_eval[k0:k1] - t0) / (t - t0)))
+            self._store(self.prev, cur, w[:, None])
         self.prev = (t, T.copy(), M.copy(), None if Q is None else Q.copy(), S.copy())
 
     def interior(self, t0, t1):
@@ -74,13 +81,17 @@ class _Recorder:
         self._store((None, T, M, Q, S), (None, T, M, Q, S), 1.0)
 
     def _store(self, p, c, w):
+        """Record ``(1 - w) p + w c`` at the next output time (``w`` a number), or at the next ``len(w)`` ones (``w``
+        a column of weights)."""
         k = self.k
-        self.T[k] = (1 - w) * p[1] + w * c[1]
-        self.M[k] = (1 - w) * p[2] + w * c[2]
+        kk = k + (len(w) if isinstance(w, np.ndarray) else 1)
+        sl = slice(k, kk) if isinstance(w, np.ndarray) else k
+        self.T[sl] = (1 - w) * p[1] + w * c[1]
+        self.M[sl] = (1 - w) * p[2] + w * c[2]
         if self.save_q and p[3] is not None and c[3] is not None:
-            self.Q[k] = (1 - w) * p[3] + w * c[3]
-        self.S[k] = (1 - w) * p[4] + w * c[4]
-        self.k += 1
+            self.Q[sl] = (1 - w) * p[3] + w * c[3]
+        self.S[sl] = (1 - w) * p[4] + w * c[4]
+        self.k = kk
 
     def done(self):
         if self.k < len(self.t_eval):
