@@ -331,7 +331,7 @@ class LinearSolver:
         # the solve applies E, not B^-1 E (by columns: k few)
         E = Ed if dense else _filled(sps.csc_matrix, plan.E_struct, dE, (m, k))
         Slu, Spiv, info = lapack.dgetrf(S)
-        if info != 0 or not np.all(np.isfinite(Slu)):
+        if info != 0 or not np.isfinite(Slu).all():
             raise SolverError("bordered LU failed: the Schur complement is singular")
         self._border = (plan, Bf, E, F, Slu, Spiv)
         self._dense = None

@@ -343,11 +343,12 @@ def solve_implicit(
         bT = system.boundary_T(tn)
         # a source of its own coefficients (the period means): Newton starts from the extrapolated state, whose
         # distance to the solution is the step's local error rather than its whole change
-        Tk = T_lag.copy() if (_coef_fn is not None and T_lag is not T) else T.copy()
         T_pred = None
         if _coef_fn is not None and method == "bdf2" and len(hist_T) >= 3:
             # quadratic through the last three states: off by BDF2's local error only (and the error estimate's predictor)
             Tk = T_pred = _extrapolate(hist_T[-3:], tn)
+        else:
+            Tk = T_lag.copy() if (_coef_fn is not None and T_lag is not T) else T.copy()
         converged = False
         last_norm = None
         need_refactor = False
@@ -411,7 +412,7 @@ def solve_implicit(
             delta = -lin.solve(F)
             if exact_here and _coef_fn is not None and coefficients == "lagged":
                 taylor = (Tk, delta)
-            norm = float(np.max(np.abs(delta))) if len(delta) else 0.0
+            norm = float(np.abs(delta).max()) if len(delta) else 0.0
             need_refactor = last_norm is not None and norm > (0.3 if borrowed else 0.1) * last_norm
             if need_refactor:
                 borrowed = False
@@ -450,7 +451,7 @@ def solve_implicit(
             raise SolverError(
                 f"Newton did not converge at t = {tn:.6g} s (dt = {h:.3g} s, last correction {last_norm!r} K); no result written"
             )
-        dTmax = float(np.max(np.abs(Tk - T)))
+        dTmax = float(np.abs(Tk - T).max())
         if max_dT is not None and dTmax > 1.5 * max_dT and h > dt_min * 1.0001:
             stats.rejected += 1
             h = max(h * max(0.2, 0.9 * max_dT / dTmax), dt_min)
@@ -460,7 +461,7 @@ def solve_implicit(
             pts = hist_T[-3:] if method == "bdf2" else hist_T[-2:]
             need = 3 if method == "bdf2" else 2
             if len(pts) >= need and T_pred is not None:
-                err_ratio = (2.0 / 11.0) * float(np.max(np.abs(Tk - T_pred))) / error_tol_K  # the same predictor
+                err_ratio = (2.0 / 11.0) * float(np.abs(Tk - T_pred).max()) / error_tol_K  # the same predictor
                 if err_ratio > 1.0 and h > dt_min * 1.0001:
                     stats.rejected += 1
                     h = max(h * max(0.2, 0.9 * err_ratio ** (-1.0 / need)), dt_min)
