@@ -146,7 +146,9 @@ def solve_implicit(
 
     With a source of its own coefficients (the period means, docs/model.md §8) each step's Newton iteration starts
     from the quadratic extrapolation of the last three states (off by the local error only: one correction and a
-    confirming evaluation a step), and, when the history keeps no path rates, the converged state's ledger takes the
+    confirming residual a step; after a correction by the step's exact Jacobian that residual is the Taylor remainder
+    past first order, :meth:`~fvthermal.compiled.CompiledNetwork.rate_remainder` on the paths not linear in T and the
+    quadratic u(T), not a second rate evaluation), and, when the history keeps no path rates, the converged state's ledger takes the
     boundaries' heats from the boundary paths alone (:meth:`~fvthermal.compiled.CompiledNetwork.boundary_heat_rates`).
 
     ``source`` supplies the coefficients (:mod:`fvthermal.coefficient_sources`): the network's own, lagged
