@@ -62,9 +62,19 @@ class BorderedPlan:
         self.iE = np.flatnonzero(~rb & cb)
         self.rE, self.cE = where[row[self.iE]], where[col[self.iE]]
         self.fE = self.cE * m + self.rE  # the place of each E entry in E's column-major (m x k) storage
+        # the border volumes coupled to the chain at all (E's nonzero columns): B W = E is solved for those only (the
+        # others' columns of W are 0; reference damper at 1014 volumes: 5 of 14), and each E entry's place among them
+        self.cEnz = np.unique(self.cE)
+        self.fEnz = np.searchsorted(self.cEnz, self.cE) * m + self.rE
         self.iF = np.flatnonzero(rb & ~cb)
         self.rF, self.cF = where[row[self.iF]], where[col[self.iF]]
         self.iD = np.flatnonzero(rb & cb)
+        # a tridiagonal rest: each B entry's place in its diagonal (0: below, 1: on, 2: above; LAPACK's dl, d, du laid
+        # end to end, m - 1, m and m - 1 long), so a factorisation fills them without the band array
+        self.tri_flat = None
+        if self.kl == 1 and self.ku == 1:
+            jB = where[col[selB]]
+            self.tri_flat = np.where(off == 1, jB, np.where(off == 0, (m - 1) + jB, (2 * m - 1) + jB - 1))
         self.fD = where[row[self.iD]] * self.k + where[col[self.iD]]
         # the couplings' sparse structures, built once: each factorisation only fills their values (a scipy matrix
         # built from coordinates costs ~0.1 ms, as much as the tridiagonal factorisation of 1000 volumes)
@@ -241,8 +251,12 @@ class LinearSolver:
         if n <= 64:  # dense LU: the values go straight into the dense matrix (no sparse matrix built per step)
             import scipy.linalg as sla
 
-            A = np.zeros((n, n))
-            A[system._pat_indices, np.repeat(np.arange(n), np.diff(system._pat_indptr))] = data
+            flat = getattr(system, "_dense_flat", None)  # each pattern entry's place in the dense matrix, found once
+            if flat is None:
+                flat = system._dense_flat = system._pat_indices * n + np.repeat(np.arange(n), np.diff(system._pat_indptr))
+            A = np.zeros(n * n)
+            A[flat] = data
+            A = A.reshape(n, n)
             self.factorizations += 1
             # LAPACK's getrf directly (what lu_factor calls, without its wrapper's ~10 us); a singular matrix takes
             # lu_factor's own path (its warning)
@@ -256,8 +270,12 @@ class LinearSolver:
         """Factorise by the Schur complement of the border (module docstring): B banded (LAPACK), S dense."""
         self.factorizations += 1
         m, k, kl, ku = plan.m, plan.k, plan.kl, plan.ku
-        ab = np.zeros((2 * kl + ku + 1, m))
-        ab.flat[plan.fB] = data[plan.iB]
+        if plan.tri_flat is not None:  # the three diagonals straight from the values (the band array's same numbers)
+            tri = np.zeros(3 * m - 2)
+            tri[plan.tri_flat] = data[plan.iB]
+        else:
+            ab = np.zeros((2 * kl + ku + 1, m))
+            ab.flat[plan.fB] = data[plan.iB]
         dE, dF = data[plan.iE], data[plan.iF]
         Ed = np.zeros(m * k)  # the right-hand sides of B W = E, column-major as LAPACK takes them
         Ed[plan.fE] = dE
@@ -274,7 +292,7 @@ class LinearSolver:
         D = D.reshape(k, k)
         if kl == 1 and ku == 1:
             # a tridiagonal rest: LAPACK's tridiagonal LU (gttrf), LDL^T (pttrf) when symmetric positive definite
-            du, d, dl = ab[1, 1:], ab[2], ab[3, :-1]
+            dl, d, du = tri[:m - 1], tri[m - 1:2 * m - 1], tri[2 * m - 1:]
             Bf = None
             if np.array_equal(du, dl):
                 dd, ee, info = lapack.dpttrf(d, dl)
@@ -291,15 +309,29 @@ class LinearSolver:
                 raise SolverError(f"banded LU failed (info = {info}): the system matrix is singular")
             Bf = ("gb", lu, piv)
         self._border = (plan, Bf, None, None, None, None)
-        W = self._solve_B(Ed)  # B^-1 E, k right-hand sides at once: only for the Schur complement, not kept
-        aW = np.abs(W)
-        if aW.min() < 1e-280:  # the tails along a long chain underflow; subnormals would make F @ W crawl
-            W[aW < 1e-280] = 0.0
+        # B^-1 E, only for the Schur complement (not kept): the nonzero columns' right-hand sides at once, the other
+        # columns 0 (the same numbers as solving all k: each column is solved alone, a zero one to 0)
+        nz = plan.cEnz
+        if len(nz) < k:
+            Enz = np.zeros(m * len(nz))
+            Enz[plan.fEnz] = dE
+            Wnz = self._solve_B(Enz.reshape((m, len(nz)), order="F"), overwrite=True)
+        else:
+            Wnz = self._solve_B(Ed)
+        if Wnz.size:
+            aW = np.abs(Wnz)
+            if aW.min() < 1e-280:  # the tails along a long chain underflow; subnormals would make F @ W crawl
+                Wnz[aW < 1e-280] = 0.0
+        if len(nz) < k:
+            W = np.zeros((m, k))
+            W[:, nz] = Wnz
+        else:
+            W = Wnz
         S = D - F @ W
         # the solve applies E, not B^-1 E (by columns: k few)
         E = Ed if dense else _filled(sps.csc_matrix, plan.E_struct, dE, (m, k))
         Slu, Spiv, info = lapack.dgetrf(S)
-        if info != 0 or not np.all(np.isfinite(Slu)):
+        if info != 0 or not np.isfinite(Slu).all():
             raise SolverError("bordered LU failed: the Schur complement is singular")
         self._border = (plan, Bf, E, F, Slu, Spiv)
         self._dense = None

@@ -146,7 +146,9 @@ def solve_implicit(
 
     With a source of its own coefficients (the period means, docs/model.md §8) each step's Newton iteration starts
     from the quadratic extrapolation of the last three states (off by the local error only: one correction and a
-    confirming evaluation a step), and, when the history keeps no path rates, the converged state's ledger takes the
+    confirming residual a step; after a correction by the step's exact Jacobian that residual is the Taylor remainder
+    past first order, :meth:`~fvthermal.compiled.CompiledNetwork.rate_remainder` on the paths not linear in T and the
+    quadratic u(T), not a second rate evaluation), and, when the history keeps no path rates, the converged state's ledger takes the
     boundaries' heats from the boundary paths alone (:meth:`~fvthermal.compiled.CompiledNetwork.boundary_heat_rates`).
 
     ``source`` supplies the coefficients (:mod:`fvthermal.coefficient_sources`): the network's own, lagged
@@ -343,24 +345,38 @@ def solve_implicit(
         bT = system.boundary_T(tn)
         # a source of its own coefficients (the period means): Newton starts from the extrapolated state, whose
         # distance to the solution is the step's local error rather than its whole change
-        Tk = T_lag.copy() if (_coef_fn is not None and T_lag is not T) else T.copy()
         T_pred = None
         if _coef_fn is not None and method == "bdf2" and len(hist_T) >= 3:
             # quadratic through the last three states: off by BDF2's local error only (and the error estimate's predictor)
             Tk = T_pred = _extrapolate(hist_T[-3:], tn)
+        else:
+            Tk = T_lag.copy() if (_coef_fn is not None and T_lag is not T) else T.copy()
         converged = False
         last_norm = None
         need_refactor = False
+        taylor = None  # (state, correction) of a first correction by this step's exact Jacobian (a period-mean source)
         for it in range(max_newton):
-            Tx = np.concatenate([Tk, bT]) if system.nb else Tk
-            if coefficients == "newton" and it > 0:
-                coefs = coef_fn(tn, Tk)
-            if it == 0 and last_eval is not None and last_eval[0] is coefs and last_eval[1] is bT:
-                dE, Q = last_eval[2], last_eval[3]  # the rates of the state this step starts from, already evaluated
+            if taylor is not None:
+                # that correction leaves as residual only the Taylor remainder past first order (the quadratic u(T) of
+                # the oil, the nonlinear paths), evaluated on those few paths instead of the whole rate set
+                T_0, d_0 = taylor
+                taylor = None
+                F = bh * system.rate_remainder(coefs, Tx, d_0)
+                if len(curved):
+                    F[curved] -= (0.5 * Mn[curved] * system.c1[curved]) * d_0[curved] ** 2
+                np.negative(F, out=F)
+                stats.extra["remainder_evaluations"] = stats.extra.get("remainder_evaluations", 0) + 1
+                Tx = None
             else:
-                dE, Q = system.energy_rate(coefs, Tx)
-                stats.rhs_evaluations += 1
-            F = newton_residual(system, Mn, Tk, histE, bh, dE, curved)
+                Tx = np.concatenate([Tk, bT]) if system.nb else Tk
+                if coefficients == "newton" and it > 0:
+                    coefs = coef_fn(tn, Tk)
+                if it == 0 and last_eval is not None and last_eval[0] is coefs and last_eval[1] is bT:
+                    dE, Q = last_eval[2], last_eval[3]  # the rates of the state this step starts from, already evaluated
+                else:
+                    dE, Q = system.energy_rate(coefs, Tx)
+                    stats.rhs_evaluations += 1
+                F = newton_residual(system, Mn, Tk, histE, bh, dE, curved)
             if it == 0:
                 # factors for this step size and these coefficients: reuse the cached ones when the matrix is the same
                 # (static or unchanged averaged coefficients), or, with reuse_lu, while Newton still contracts fast
@@ -385,14 +401,20 @@ def solve_implicit(
                 lin = entry[0]
             if it == 0:  # this step's matrix exactly: factorised now, or cached for static coefficients and constant masses
                 exact_matrix = fresh or (coefs.static and not has_liquid)
+            exact_here = False
             if fresh or need_refactor:
+                if Tx is None:
+                    Tx = np.concatenate([Tk, bT]) if system.nb else Tk
                 Ad = -bh * system.jacobian_data(coefs, Tx)
                 Ad[system._j_diagpos] += Mn * system.specific_heat(Tk)
                 lin.factor_pattern(system, Ad)
                 nfact[0] += 1
                 fresh = False
+                exact_here = True
             delta = -lin.solve(F)
-            norm = float(np.max(np.abs(delta))) if len(delta) else 0.0
+            if exact_here and _coef_fn is not None and coefficients == "lagged":
+                taylor = (Tk, delta)
+            norm = float(np.abs(delta).max()) if len(delta) else 0.0
             need_refactor = last_norm is not None and norm > (0.3 if borrowed else 0.1) * last_norm
             if need_refactor:
                 borrowed = False
@@ -431,7 +453,7 @@ def solve_implicit(
             raise SolverError(
                 f"Newton did not converge at t = {tn:.6g} s (dt = {h:.3g} s, last correction {last_norm!r} K); no result written"
             )
-        dTmax = float(np.max(np.abs(Tk - T)))
+        dTmax = float(np.abs(Tk - T).max())
         if max_dT is not None and dTmax > 1.5 * max_dT and h > dt_min * 1.0001:
             stats.rejected += 1
             h = max(h * max(0.2, 0.9 * max_dT / dTmax), dt_min)
@@ -441,7 +463,7 @@ def solve_implicit(
             pts = hist_T[-3:] if method == "bdf2" else hist_T[-2:]
             need = 3 if method == "bdf2" else 2
             if len(pts) >= need and T_pred is not None:
-                err_ratio = (2.0 / 11.0) * float(np.max(np.abs(Tk - T_pred))) / error_tol_K  # the same predictor
+                err_ratio = (2.0 / 11.0) * float(np.abs(Tk - T_pred).max()) / error_tol_K  # the same predictor
                 if err_ratio > 1.0 and h > dt_min * 1.0001:
                     stats.rejected += 1
                     h = max(h * max(0.2, 0.9 * err_ratio ** (-1.0 / need)), dt_min)
