@@ -208,6 +208,104 @@ def _with_fields(c, new, clip=True):
     return out
 
 
+class _Layout:
+    """The float arrays of a network's averaged coefficients (:func:`_fields`, in its order) laid end to end in one
+    vector, so that the averager's comparisons, blends and corrections are a few whole-vector operations instead of
+    a few per field. Elementwise and in the same order as the field-by-field functions (:func:`_moving_fields`,
+    :func:`_blend`), so the same values to the bit. Empty arrays are left out (they never move)."""
+
+    def __init__(self, c):
+        f = _fields(c)
+        self.keys = [k for k, y in f.items() if isinstance(y, np.ndarray) and y.dtype.kind == "f" and y.size]
+        self.shapes = [f[k].shape for k in self.keys]
+        sizes = [f[k].size for k in self.keys]
+        ends = np.cumsum(sizes).tolist()
+        self.starts = np.array([e - n for n, e in zip(sizes, ends)], dtype=np.intp)
+        self.bounds = [(e - n, e) for n, e in zip(sizes, ends)]
+        self.size = ends[-1] if ends else 0
+        self.nonneg = np.repeat([_nonnegative(k) for k in self.keys], sizes).astype(bool)
+        # the structure every laid-out set must share: its exchange tuples' lengths, its gas tuple's, dQ or not
+        self.structure = (tuple((k, len(v)) for k, v in c.exchange.items()), len(c.gas), c.dQ is None)
+        self.flat_1d = all(len(sh) == 1 for sh in self.shapes)
+
+    def _get(self, c, key):
+        kind, j = key
+        if kind in c.exchange:
+            return c.exchange[kind][j]
+        return c.gas[j] if kind == "gas" else getattr(c, kind)
+
+    def flat(self, c):
+        """The vector of ``c``'s float arrays (computed once per set: kept on it), or None where ``c`` is not laid
+        out as this layout's."""
+        got = getattr(c, "_flat", None)
+        if got is not None and got[0] is self:
+            return got[1]
+        if not self.keys or (tuple((k, len(v)) for k, v in c.exchange.items()), len(c.gas), c.dQ is None) != self.structure:
+            return None
+        parts = [self._get(c, k) for k in self.keys]
+        for y, shape in zip(parts, self.shapes):
+            if not isinstance(y, np.ndarray) or y.dtype.kind != "f" or y.shape != shape:
+                return None
+        z = np.concatenate(parts if self.flat_1d else [y.ravel() for y in parts])
+        c._flat = (self, z)
+        return z
+
+    def moving(self, flats) -> np.ndarray:
+        """Per field of the layout: whether it differs (bitwise) between the vectors ``flats`` and the last of them."""
+        last = flats[-1].view(np.int64)
+        neq = np.zeros(self.size, dtype=bool)
+        for x in flats[:-1]:
+            if x is not flats[-1]:
+                neq |= x.view(np.int64) != last
+        return np.logical_or.reduceat(neq, self.starts) if self.size else np.zeros(0, dtype=bool)
+
+    def part(self, mask):
+        """``(elements, plan)`` of the fields flagged in ``mask``: their positions in the vector, and where each of
+        them lies in the gathered part (what :meth:`build` reads)."""
+        idx, fields, at = [], [], 0
+        for k, shape, (a, b), m in zip(self.keys, self.shapes, self.bounds, mask):
+            if m:
+                idx.append(np.arange(a, b))
+                fields.append((k, at, at + b - a, shape))
+                at += b - a
+        ex, other = {}, []
+        for k, a, b, shape in fields:
+            (ex.setdefault(k[0], []) if k[0] not in ("gas", "source", "mdot", "dQ", "dgas") else other).append(
+                (k, a, b, shape if len(shape) != 1 else None))
+        return (np.concatenate(idx) if idx else np.zeros(0, dtype=np.intp)), (fields, ex, other)
+
+    @staticmethod
+    def build(c, z, plan):
+        """The coefficients ``c`` with the fields of ``plan`` (:meth:`part`) replaced by their slices of ``z`` (the
+        dQ and dgas corrections too: what :func:`_blend` carries); the other arrays are ``c``'s own."""
+        _, ex_plan, other = plan
+        ex = dict(c.exchange)
+        for kind, lst in ex_plan.items():
+            t = list(ex[kind])
+            for (_, j), a, b, shape in lst:
+                t[j] = z[a:b] if shape is None else z[a:b].reshape(shape)
+            ex[kind] = tuple(t)
+        src, gas, mdot, dQ, dgas = c.source, c.gas, c.mdot, c.dQ, c.dgas
+        if other:
+            gas = list(gas)
+            for (kind, j), a, b, shape in other:
+                v = z[a:b] if shape is None else z[a:b].reshape(shape)
+                if kind == "gas":
+                    gas[j] = v
+                elif kind == "source":
+                    src = v
+                elif kind == "mdot":
+                    mdot = v
+                elif kind == "dQ":
+                    dQ = v
+                else:
+                    dgas = v
+            gas = tuple(gas)
+        out = Coefs(ex, src, gas, mdot, averaged=c.averaged)
+        out.dQ, out.dgas = dQ, dgas
+        return out
+
+
 class _Averager:
     """Caches the period-averaged coefficients, refreshed when T has moved by ``threshold`` K.
 
@@ -292,6 +390,9 @@ class _Averager:
         self.coefs = None
         self.hist = []  # (T, coefs, path length) of the last averagings, oldest first
         self._moving = None  # the fields that differ between them (:func:`_moving_fields`)
+        self._layout = self._coarse_layout = None  # the kept and the coarse averages laid out as vectors (_Layout)
+        self._flats = []  # the kept averagings' vectors (None: not laid out)
+        self._mv = None  # (their moving parts, where those are non-negative, the moving fields): what _blend_kept needs
         self.evaluations = 0
         self.info = {}
         self.thresholds = []
@@ -324,34 +425,66 @@ class _Averager:
         (:meth:`_full_place`). Where the coarse average is near zero or the ratio far from 1 (a net flow that
         cancels over the period), their difference is carried instead of the ratio."""
         fulls = self.fulls[-len(ws):]
+        if self._coarse_layout is None:
+            self._coarse_layout = _Layout(coarse)
+        lay = self._coarse_layout
+        fc = lay.flat(coarse)
         if self._full_moving is None:  # per pair of full averagings: the fields that move and their corrections, flat
-            keys = sorted(_moving_fields([coarse] + [c for f in fulls for c in f[1:]]))
-            self._full_moving = keys
-            f0 = _fields(coarse)
-            sizes = [np.size(f0[k]) for k in keys]
-            ends = np.cumsum(sizes).tolist()
-            self._slices = [(k, e - n, e, np.shape(f0[k])) for k, n, e in zip(keys, sizes, ends)]
-            self._nonneg = np.repeat([_nonnegative(k) for k in keys], sizes).astype(bool)
+            flats = [fc] + [lay.flat(c) for f in fulls for c in f[1:]]
+            self._flat_ok = all(f is not None for f in flats)
+            if not self._flat_ok:
+                return self._corrected_fields(coarse, ws, fulls)
+            idx, fields = lay.part(lay.moving(flats))
+            self._full_moving = [f[0] for f in fields[0]]
+            self._slices = (idx, fields)
+            self._nonneg = lay.nonneg[idx]
+            starts = np.array([a for _, a, _, _ in fields[0]], dtype=np.intp)
+            sizes = np.array([b - a for _, a, b, _ in fields[0]], dtype=np.intp)
             R, D = [], []
             for _, full, crs in fulls:
-                ff, fc = _fields(full), _fields(crs)
-                a = np.concatenate([np.ravel(ff[k]) for k in keys]) if keys else np.zeros(0)
-                b = np.concatenate([np.ravel(fc[k]) for k in keys]) if keys else np.zeros(0)
-                scale = np.repeat([float(np.max(np.abs(fc[k]), initial=0.0)) for k in keys], sizes)
+                a, b = lay.flat(full)[idx], lay.flat(crs)[idx]
+                scale = np.repeat(np.maximum.reduceat(np.abs(b), starts), sizes) if len(idx) else b
                 big = np.abs(b) > 1e-3 * scale
                 r = np.where(big, a / np.where(big, b, 1.0), 1.0)
                 ok = big & (r > 0.5) & (r < 2.0)
                 R.append(np.where(ok, r, 1.0))
                 D.append(np.where(ok, 0.0, a - b))
             self._R, self._D = np.array(R), np.array(D)
-        keys = self._full_moving
+        if not self._flat_ok or fc is None:
+            return self._corrected_fields(coarse, ws, fulls)
+        idx, fields = self._slices
+        if not fields[0]:
+            return coarse
+        w = np.asarray(ws, dtype=float)
+        flat = fc[idx] * (w @ self._R) + w @ self._D
+        np.maximum(flat, 0.0, out=flat, where=self._nonneg)
+        return lay.build(coarse, flat, fields)
+
+    def _corrected_fields(self, coarse, ws, fulls):
+        """:meth:`_corrected` field by field: averages not laid out as the first coarse rule's (the same values)."""
+        keys = sorted(_moving_fields([coarse] + [c for f in fulls for c in f[1:]]))
+        f0 = _fields(coarse)
+        sizes = [np.size(f0[k]) for k in keys]
+        nonneg = np.repeat([_nonnegative(k) for k in keys], sizes).astype(bool)
+        R, D = [], []
+        for _, full, crs in fulls:
+            ff, fc = _fields(full), _fields(crs)
+            a = np.concatenate([np.ravel(ff[k]) for k in keys]) if keys else np.zeros(0)
+            b = np.concatenate([np.ravel(fc[k]) for k in keys]) if keys else np.zeros(0)
+            scale = np.repeat([float(np.max(np.abs(fc[k]), initial=0.0)) for k in keys], sizes)
+            big = np.abs(b) > 1e-3 * scale
+            r = np.where(big, a / np.where(big, b, 1.0), 1.0)
+            ok = big & (r > 0.5) & (r < 2.0)
+            R.append(np.where(ok, r, 1.0))
+            D.append(np.where(ok, 0.0, a - b))
         if not keys:
             return coarse
-        fc = _fields(coarse)
         w = np.asarray(ws, dtype=float)
-        flat = np.concatenate([np.ravel(fc[k]) for k in keys]) * (w @ self._R) + w @ self._D
-        np.maximum(flat, 0.0, out=flat, where=self._nonneg)
-        return _with_fields(coarse, {k: flat[a:b].reshape(shape) for k, a, b, shape in self._slices}, clip=False)
+        flat = np.concatenate([np.ravel(f0[k]) for k in keys]) * (w @ np.array(R)) + w @ np.array(D)
+        np.maximum(flat, 0.0, out=flat, where=nonneg)
+        ends = np.cumsum(sizes).tolist()
+        return _with_fields(coarse, {k: flat[e - n:e].reshape(np.shape(f0[k])) for k, n, e in zip(keys, sizes, ends)},
+                            clip=False)
 
     def _estimate(self, t, T):
         """The averages at ``T`` by the coarse rule (``coarse``) corrected by the full rule's ratio to it, or a full
@@ -383,7 +516,35 @@ class _Averager:
         self.hist.append((T, coefs, tau))
         del self.hist[:-(self.order + 1)]
         self.coefs, self.T = coefs, T
-        self._moving = _moving_fields([h[1] for h in self.hist]) if self.extrapolate and len(self.hist) > 1 else None
+        self._moving = self._mv = None
+        if not self.extrapolate:
+            return
+        if self._layout is None:
+            self._layout = _Layout(coefs)
+        self._flats.append(self._layout.flat(coefs))
+        del self._flats[:-(self.order + 1)]
+        if len(self.hist) < 2:
+            return
+        if len(self._flats) == len(self.hist) and all(f is not None for f in self._flats):
+            idx, fields = self._layout.part(self._layout.moving(self._flats))
+            self._moving = {k for k, _, _, _ in fields[0]}
+            self._mv = ([f[idx] for f in self._flats], self._layout.nonneg[idx], fields)
+        else:
+            self._moving = _moving_fields([h[1] for h in self.hist])
+
+    def _blend_kept(self, ws):
+        """:func:`_blend` of the kept averagings with the weights ``ws``, on their vectors (the same values)."""
+        if self._mv is None:
+            return _blend([h[1] for h in self.hist], ws, self._moving)
+        last = self.hist[-1][1]
+        if ws[-1] == 1.0 and not any(ws[:-1]):
+            return last
+        X, nonneg, fields = self._mv
+        z = ws[-1] * X[-1]
+        for w, x in zip(ws[:-1], X[:-1]):
+            z = z + w * x
+        np.maximum(z, 0.0, out=z, where=nonneg)
+        return self._layout.build(last, z, fields)
 
     def seed(self, T, coefs, coarse=None):
         """Start from averages already computed at ``T`` (as if this averager had computed them), and the coarse
@@ -462,7 +623,7 @@ class _Averager:
             ws, off, _ = self._place(T)
         # extrapolating: trusted up to the measured threshold along the path, up to the held one off its line
         if moved is None or self.threshold <= 0 or moved > self.current or off > self.threshold:
-            pred = _blend([h[1] for h in self.hist], ws, self._moving) if ws is not None else None
+            pred = self._blend_kept(ws) if ws is not None else None
             p = len(self.hist) - 1  # the prediction's order
             coefs = self._average(T, t)
             if self.extrapolate and moved and self.threshold > 0:
@@ -485,7 +646,7 @@ class _Averager:
             self.evaluations += 1
             return coefs
         if ws is not None:
-            return _blend([h[1] for h in self.hist], ws, self._moving)
+            return self._blend_kept(ws)
         return self.coefs
 
 
