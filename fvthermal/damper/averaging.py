@@ -88,6 +88,7 @@ class _Grid:
         self.alpha, self.beta = alpha[keep], beta[keep]
         self.lo, self.hi = lo[keep].astype(np.int64), hi[keep].astype(np.int64)
         self.sloped = self.beta != 0
+        self.plans = {}  # per request (OverlapAverager._request): where its rows read (OverlapAverager._rows_plan)
 
 
 class OverlapAverager:
@@ -120,6 +121,7 @@ class OverlapAverager:
             col += n
         self.U = col
         self._grids = {}
+        self._requests = {}  # the requests sorted (:meth:`_request`), per pair of request arrays
         self.answered = 0
 
     def _grid(self, ts):
@@ -147,6 +149,38 @@ class OverlapAverager:
                 scale[cl.arr[k]["path"]] = cl.class_h(k, ctx1)[0]
         return H, scale
 
+    def _request(self, pairs, columns):
+        """What a request ``(pairs, columns)`` asks, sorted once (the engine asks the same arrays at every averaging):
+        which pairs are an h·A, an area alone, an h alone, a tail entry, or anything else, and where they go."""
+        key = (id(pairs), id(columns))
+        got = self._requests.get(key)
+        if got is not None and got[0] is pairs and got[1] is columns:
+            return got[2]
+        sig, nc = self.sig, self.nc
+        i, j = pairs[:, 0].copy(), pairs[:, 1].copy()
+        swap = (j >= 0) & (j < nc)  # (A, h) -> (h, A)
+        i[swap], j[swap] = j[swap], i[swap]
+        off_A, off_t = sig.off_A, sig.off_mdot
+        hA = (i < nc) & (j == i + off_A)  # h·A of one convection path
+        area = (j < 0) & (i >= off_A) & (i < off_t)  # an area or sliding conductance alone
+        hal = (j < 0) & (i < nc)  # an h alone
+        tl = (j < 0) & (i >= off_t)  # a flow, source or gas entry
+        rest = ~(hA | area | hal | tl)
+        cols_tail = columns >= off_t
+        req = dict(
+            n=len(i), i_hA=i[hA], n_area=int(area.sum()),
+            rows=np.concatenate([i[hA] - sig.off_h, i[area] - off_A]),
+            ucol=np.concatenate([self.u[i[hA]], np.zeros(int(area.sum()), np.int64)]),
+            dest=np.concatenate([np.flatnonzero(hA), np.flatnonzero(area)]),
+            hal=hal, i_hal=i[hal], u_hal=self.u[i[hal]], tl=tl, t_tl=i[tl] - off_t,
+            rest=rest, any_rest=bool(rest.any()), i_rest=i[rest], j_rest=j[rest],
+            cols_tail=cols_tail, all_tail=bool(cols_tail.all()), c_tail=columns[cols_tail] - off_t,
+            c_full=columns[~cols_tail], key=len(self._requests))
+        if len(self._requests) >= 8:
+            self._requests.pop(next(iter(self._requests)))
+        self._requests[key] = (pairs, columns, req)
+        return req
+
     def __call__(self, ts, T, weights, pairs, columns):
         sig = self.sig
         if len(pairs) and len(sig.var) < self.decline_factor * self.U:  # a small network: sampling is cheaper
@@ -155,49 +189,66 @@ class OverlapAverager:
         g = self._grid(ts)
         T = np.asarray(T, dtype=float)
         w = np.full(g.K, 1.0 / g.K) if weights is None else np.asarray(weights, dtype=float)
+        req = self._request(pairs, columns)
         delta = sig.delta(g.x, T)
         tail = sig.tail(g.x, g.v, g.F, T, delta)
         H, scale = self._h(g, T)
         WH = (w[:, None] * H)[g.order].astype(np.longdouble)
         P0 = np.concatenate([np.zeros((1, self.U), np.longdouble), np.cumsum(WH, axis=0)])
         P1 = np.concatenate([np.zeros((1, self.U), np.longdouble), np.cumsum(WH * g.xs[:, None], axis=0)])
-        i, j = pairs[:, 0].copy(), pairs[:, 1].copy()
-        swap = (j >= 0) & (j < self.nc)  # (A, h) -> (h, A)
-        i[swap], j[swap] = j[swap], i[swap]
-        off_A, off_t, nc = sig.off_A, sig.off_mdot, self.nc
-        hA = (i < nc) & (j == i + off_A)  # h·A of one convection path
-        area = (j < 0) & (i >= off_A) & (i < off_t)  # an area or sliding conductance alone
-        hal = (j < 0) & (i < nc)  # an h alone
-        tl = (j < 0) & (i >= off_t)  # a flow, source or gas entry
-        means = np.zeros(len(i))
-        rows = np.concatenate([i[hA] - sig.off_h, i[area] - off_A])
-        ucol = np.concatenate([self.u[i[hA]], np.zeros(int(area.sum()), np.int64)])
-        fac = np.concatenate([scale[i[hA]], np.ones(int(area.sum()))])
-        means[np.concatenate([np.flatnonzero(hA), np.flatnonzero(area)])] = fac * self._rows(g, rows, ucol, P0, P1, H, w, delta)
-        means[hal] = scale[i[hal]] * np.asarray(P0[-1, self.u[i[hal]]], dtype=float)
-        means[tl] = w @ tail[:, i[tl] - off_t]
-        rest = ~(hA | area | hal | tl)
-        cols_tail = columns >= off_t
+        PP = (P0, P1)
+        means = np.zeros(req["n"])
+        vals = self._rows(g, req, PP, H, w, delta)
+        nh = len(req["i_hA"])
+        dest = req["dest"]
+        means[dest[:nh]] = scale[req["i_hA"]] * vals[:nh]
+        means[dest[nh:]] = 1.0 * vals[nh:]
+        means[req["hal"]] = scale[req["i_hal"]] * np.asarray(P0[-1, req["u_hal"]], dtype=float)
+        means[req["tl"]] = w @ tail[:, req["t_tl"]]
         full = None
-        if rest.any() or not cols_tail.all():  # any other request: from the samples themselves
+        if req["any_rest"] or not req["all_tail"]:  # any other request: from the samples themselves
             full = sig.combine(sig.time_part(ts), T)
-            other = np.where(j[rest] >= 0, full[:, np.maximum(j[rest], 0)], 1.0)
-            means[rest] = w @ (full[:, i[rest]] * other)
+            jr = req["j_rest"]
+            other = np.where(jr >= 0, full[:, np.maximum(jr, 0)], 1.0)
+            means[req["rest"]] = w @ (full[:, req["i_rest"]] * other)
         self.answered += 1
+        cols_tail = req["cols_tail"]
         samples = np.empty((g.K, len(columns)))
-        samples[:, cols_tail] = tail[:, columns[cols_tail] - off_t]
+        samples[:, cols_tail] = tail[:, req["c_tail"]]
         if full is not None:
-            samples[:, ~cols_tail] = full[:, columns[~cols_tail]]
+            samples[:, ~cols_tail] = full[:, req["c_full"]]
         return means, samples
 
-    def _rows(self, g, rows, ucol, P0, P1, H, w, delta):
-        """Weighted mean of ``h_u(t) · overlap_row(x(t))`` for each (row, u)."""
-        sig = self.sig
-        out = np.empty(len(rows))
+    def _rows(self, g, req, PP, H, w, delta):
+        """Weighted mean of ``h_u(t) · overlap_row(x(t))`` for each (row, u) of the request ``req`` (:meth:`_request`),
+        from the prefix sums ``PP`` = (P0, P1) of ``w h`` and ``w h x``."""
+        plan = g.plans.get(req["key"])
+        if plan is None or plan[0] is not req:
+            plan = g.plans[req["key"]] = (req, self._rows_plan(g, req["rows"], req["ucol"]))
+        p = plan[1]
+        out = np.empty(len(req["rows"]))
+        P0, P1 = PP
+        out[p["k0"]] = p["c0"] * np.asarray(P0[-1, p["u0"]], dtype=float)
+        if p["n1"]:
+            f0, f1 = P0.ravel(), P1.ravel()
+            val = p["alpha"] * (f0[p["hi0"]] - f0[p["lo0"]])
+            sl = p["sl"]
+            val[sl] += p["beta"] * (f1[p["hi1"]] - f1[p["lo1"]])
+            out[p["k1"]] = np.bincount(p["row"], weights=np.asarray(val, dtype=float), minlength=p["n1"])
+        if len(p["k2"]):
+            ov = self.sig.overlaps_rows(g.x, p["r2"], delta)  # (K, n)
+            out[p["k2"]] = w @ (ov * H[:, p["u2"]])
+        return out
+
+    def _rows_plan(self, g, rows, ucol):
+        """Where :meth:`_rows` reads each (row, u) on the grid ``g``: the constant rows' values, the moving rows'
+        pieces (flat positions in the prefix sums), the rows that move with the expansion."""
+        sig, U = self.sig, self.U
         kind = self.kind[rows]
         k0 = kind == 0
-        out[k0] = sig.const_val[rows[k0]] * np.asarray(P0[-1, ucol[k0]], dtype=float)
+        p = dict(k0=k0, c0=sig.const_val[rows[k0]], u0=ucol[k0])
         k1 = np.flatnonzero(kind == 1)
+        p["k1"], p["n1"] = k1, len(k1)
         if len(k1):
             vp = self.var_pos[rows[k1]]
             cnt = g.count[vp]
@@ -205,16 +256,10 @@ class OverlapAverager:
             first = np.repeat(g.start[vp] - np.concatenate([[0], np.cumsum(cnt)[:-1]]), cnt)
             q = first + np.arange(int(cnt.sum()))
             u = np.repeat(ucol[k1], cnt)
-            U = P0.shape[1]
-            f0, f1 = P0.ravel(), P1.ravel()
             lo, hi = g.lo[q] * U + u, g.hi[q] * U + u
-            val = g.alpha[q] * (f0[hi] - f0[lo])
             sl = g.sloped[q]
-            val[sl] += g.beta[q][sl] * (f1[hi[sl]] - f1[lo[sl]])
-            row = np.repeat(np.arange(len(k1)), cnt)
-            out[k1] = np.bincount(row, weights=np.asarray(val, dtype=float), minlength=len(k1))
+            p.update(alpha=g.alpha[q], lo0=lo, hi0=hi, sl=sl, beta=g.beta[q][sl], lo1=lo[sl],
+                     hi1=hi[sl], row=np.repeat(np.arange(len(k1)), cnt))
         k2 = np.flatnonzero(kind == 2)
-        if len(k2):
-            ov = sig.overlaps_rows(g.x, rows[k2], delta)  # (K, n)
-            out[k2] = w @ (ov * H[:, ucol[k2]])
-        return out
+        p.update(k2=k2, r2=rows[k2], u2=ucol[k2])
+        return p
