@@ -131,13 +131,43 @@ class GroupMeans:
         return out
 
     # ------------------------------------------------------------ one averaging
-    def __call__(self, ts, T, weights):
+    def __call__(self, ts, T, weights, rows=None):
         """``(exchange fields, source, V samples, Vd samples, mdot samples)`` averaged over ``ts`` at ``T``, or None
-        where a group declined."""
-        answers = [g.averager(ts, T, weights, self.pairs[k], self.columns[k]) for k, g in enumerate(self.groups)]
-        if any(a is None for a in answers):
-            return None
-        K = len(ts)
+        where a group declined. With ``rows`` (indices of ``ts``, plain means) the pair of those over ``ts`` and over
+        ``ts[rows]``, each group answering both from one evaluation where its averager takes ``rows``."""
+        if rows is None:
+            answers = [g.averager(ts, T, weights, self.pairs[k], self.columns[k]) for k, g in enumerate(self.groups)]
+            return None if any(a is None for a in answers) else self._assemble(answers, len(ts))
+        both = []
+        for k, g in enumerate(self.groups):
+            if self._takes_rows(k):
+                got = g.averager(ts, T, None, self.pairs[k], self.columns[k], rows=rows)
+            else:
+                got = (g.averager(ts, T, None, self.pairs[k], self.columns[k]),
+                       g.averager(ts[rows], T, None, self.pairs[k], self.columns[k]))
+            if got is None or got[0] is None or got[1] is None:
+                return None
+            both.append(got)
+        return (self._assemble([a for a, _ in both], len(ts)),
+                self._assemble([b for _, b in both], len(np.arange(len(ts))[rows])))
+
+    def _takes_rows(self, k) -> bool:
+        """Whether group ``k``'s averager takes the keyword ``rows`` (:class:`~fvthermal.elements.SignalGroup`)."""
+        if not hasattr(self, "_rows_ok"):
+            self._rows_ok = {}
+        got = self._rows_ok.get(k)
+        if got is None:
+            import inspect
+
+            try:
+                got = "rows" in inspect.signature(self.groups[k].averager).parameters
+            except (TypeError, ValueError):
+                got = False
+            self._rows_ok[k] = got
+        return got
+
+    def _assemble(self, answers, K):
+        """The fields of one averaging from every group's answer ``(means, samples)``."""
 
         def mean_of(f):
             out = f.const.copy()

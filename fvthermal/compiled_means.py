@@ -42,10 +42,9 @@ class CoefficientMeans:
             if len(sub) == 0:
                 raise SolverError("coefficients_mean: an empty subset of the sample times")
             if self._mean_plan() is not None:
-                full = self._coefficients_mean_grouped(ts, T, want_mdot, None)
-                if full is not None:  # the groups' averagers: the coarse rule asked of them too
-                    part = self._coefficients_mean_grouped(ts[sub], T, False, None)
-                    return full, (part if part is not None else self._coefficients_mean(ts[sub], T))
+                got = self._coefficients_mean_grouped(ts, T, want_mdot, None, rows=sub)
+                if got is not None:  # the groups' averagers: the coarse rule asked of them with the full one
+                    return got
             per = max(1, int(2e7 // max(1, 2 * self.n_exchange + len(self.source_names) + 1)))
             if K <= per:
                 return self._coefficients_mean(ts, T, want_mdot, rows=sub)
@@ -85,14 +84,22 @@ class CoefficientMeans:
         samples = {"mdot": np.concatenate([c.samples["mdot"] for c, _ in parts])} if want_mdot else None
         return Coefs(ex, src, gas, mdot, averaged=True, samples=samples)
 
-    def _coefficients_mean_grouped(self, ts, T, want_mdot, weights) -> Coefs:
+    def _coefficients_mean_grouped(self, ts, T, want_mdot, weights, rows=None) -> Coefs:
         """:meth:`coefficients_mean` through the groups' averagers (:class:`fvthermal.averaged.GroupMeans`): the same
-        means, each product asked of the group that knows its structure; None where a group declined."""
-        got = self._plan(ts, T, weights)
+        means, each product asked of the group that knows its structure; None where a group declined. With
+        ``rows`` (plain means) the pair over ``ts`` and over ``ts[rows]`` (``want_mdot`` goes with the first)."""
+        got = self._plan(ts, T, weights, rows=rows) if rows is not None else self._plan(ts, T, weights)
         if got is None:
             return None
+        if rows is not None:
+            return (self._grouped_coefs(got[0], len(ts), want_mdot, None),
+                    self._grouped_coefs(got[1], len(got[1][2]), False, None))
+        return self._grouped_coefs(got, len(ts), want_mdot, weights)
+
+    def _grouped_coefs(self, got, K, want_mdot, weights) -> Coefs:
+        """The :class:`Coefs` of one averaging through the groups (:meth:`_coefficients_mean_grouped`)."""
         ex, src, V, Vd, m = got
-        mean = _sample_mean(weights, len(ts))
+        mean = _sample_mean(weights, K)
         exchange = {"conduction": ex["conduction"], "convection": (ex["convection"], np.ones(len(ex["convection"]))),
                     "radiation": (ex["radiation"], np.ones(len(ex["radiation"])))}
         c0, c1, Tr = self._adv_u

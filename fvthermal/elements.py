@@ -59,7 +59,9 @@ class SignalGroup:
         alone where ``j == -1``; ``columns`` (C,) for the values of those entries
         at each time, ``(K, C)``. It must equal the sample means of ``func`` to
         round-off, or return None to decline; the engine uses it when every averaged coefficient comes from
-        groups that have one.
+        groups that have one. An averager that takes the keyword ``rows`` (indices of ``ts``; plain means) answers
+        a coarse rule nested in the full one from the same evaluation: the pair of answers over ``ts`` and over
+        ``ts[rows]`` (:meth:`fvthermal.compiled_means.CoefficientMeans.coefficients_mean`'s ``subset``).
     step_grid : callable, optional
         ``step_grid(t0, dt, n)``: told by a fixed-step solver (explicit Euler)
         that its next scalar calls will be at ``t0 + k dt``, k < n, so that the

@@ -181,7 +181,11 @@ class OverlapAverager:
         self._requests[key] = (pairs, columns, req)
         return req
 
-    def __call__(self, ts, T, weights, pairs, columns):
+    def __call__(self, ts, T, weights, pairs, columns, rows=None):
+        """``(means, samples)`` of the request over ``ts`` (the engine's averager protocol,
+        :class:`fvthermal.elements.SignalGroup`), or None to decline. With ``rows`` (indices of ``ts``; plain means)
+        the pair of answers over ``ts`` and over ``ts[rows]``, the second from the first's samples of h and of the
+        tail (the same values: both are elementwise in the samples)."""
         sig = self.sig
         if len(pairs) and len(sig.var) < self.decline_factor * self.U:  # a small network: sampling is cheaper
             return None
@@ -193,6 +197,18 @@ class OverlapAverager:
         delta = sig.delta(g.x, T)
         tail = sig.tail(g.x, g.v, g.F, T, delta)
         H, scale = self._h(g, T)
+        out = self._answer(g, ts, T, w, req, tail, H, scale, delta)
+        self.answered += 1
+        if rows is None:
+            return out
+        sub = np.arange(g.K)[rows]
+        g2 = self._grid(ts[sub])
+        d2 = delta[sub] if np.ndim(delta) else delta
+        return out, self._answer(g2, ts[sub], T, np.full(g2.K, 1.0 / g2.K), req, tail[sub], H[sub], scale, d2)
+
+    def _answer(self, g, ts, T, w, req, tail, H, scale, delta):
+        """``(means, samples)`` of the request ``req`` on the grid ``g`` from the samples of the tail and of h."""
+        sig = self.sig
         WH = (w[:, None] * H)[g.order].astype(np.longdouble)
         P0 = np.concatenate([np.zeros((1, self.U), np.longdouble), np.cumsum(WH, axis=0)])
         P1 = np.concatenate([np.zeros((1, self.U), np.longdouble), np.cumsum(WH * g.xs[:, None], axis=0)])
@@ -211,9 +227,8 @@ class OverlapAverager:
             jr = req["j_rest"]
             other = np.where(jr >= 0, full[:, np.maximum(jr, 0)], 1.0)
             means[req["rest"]] = w @ (full[:, req["i_rest"]] * other)
-        self.answered += 1
         cols_tail = req["cols_tail"]
-        samples = np.empty((g.K, len(columns)))
+        samples = np.empty((g.K, len(req["cols_tail"])))
         samples[:, cols_tail] = tail[:, req["c_tail"]]
         if full is not None:
             samples[:, ~cols_tail] = full[:, req["c_full"]]

@@ -315,14 +315,15 @@ class DamperSignal:
             out[:, o_gas + 1] = c.gas.dV_dx * v[:, 0]
         return out
 
-    def averager(self, ts, T, weights, pairs, columns):
+    def averager(self, ts, T, weights, pairs, columns, rows=None):
         """Period means for the engine (:class:`fvthermal.network.SignalGroup` ``averager``): overlaps averaged
-        analytically against each shared h(t) (:mod:`fvthermal.damper.averaging`)."""
+        analytically against each shared h(t) (:mod:`fvthermal.damper.averaging`); with ``rows`` also over
+        ``ts[rows]``, from the same samples."""
         if self._averager is None:
             from .averaging import OverlapAverager
 
             self._averager = OverlapAverager(self)
-        return self._averager(ts, T, weights, pairs, columns)
+        return self._averager(ts, T, weights, pairs, columns, rows=rows)
 
 
 class _StepBlocks:

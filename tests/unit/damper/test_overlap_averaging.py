@@ -110,3 +110,25 @@ def test_the_shared_internal_h_columns_are_the_distinct_parameter_rows(over):
     got = np.stack([p["u_chamber"], p["u_D"], p["u_vfac"], p["u_floor"], p["u_L"]], axis=1)
     np.testing.assert_array_equal(got, uniq)
     np.testing.assert_array_equal(p["u_inv"], inv.ravel())
+
+
+@pytest.mark.parametrize("over", [CASES[1], CASES[2]], ids=["refined-clamped", "recommended-expansion"])
+def test_coarse_rule_from_the_full_rules_samples_equals_its_own_averaging(over, monkeypatch):
+    # the periodic averager's pair (the full rule and a coarse one nested in it, coefficients_mean's subset): the
+    # damper's group answers both from one evaluation of h and of the tail, with the same values as two averagings
+    monkeypatch.setattr(OverlapAverager, "decline_factor", 0.0)
+    over = dict(over)
+    if over.get("clamp") == "reference":
+        over["clamp"] = [clamping.clamp_to_dict(c) for c in clamping.reference_clamps(0.3)]
+    model = build_model(load_config().with_overrides(**over))
+    s = model.compile()
+    ts = period_samples(float(model.excitation.period), 512)
+    rule = slice(4, None, 8)
+    T = 300.0 + 60.0 * np.random.default_rng(5).random(s.n)
+    full, coarse = s.coefficients_mean(ts, T, want_mdot=True, subset=rule)
+    assert _averager(s).answered == 1  # one call answered both rules
+    ref_full, ref_coarse = s.coefficients_mean(ts, T, want_mdot=True), s.coefficients_mean(ts[rule], T)
+    for got, ref in ((full, ref_full), (coarse, ref_coarse)):
+        np.testing.assert_allclose(_flat(got), _flat(ref), rtol=1e-13, atol=1e-13 * np.max(np.abs(_flat(ref))))
+    np.testing.assert_array_equal(full.samples["mdot"], ref_full.samples["mdot"])
+    assert np.max(np.abs(_flat(coarse) - _flat(full))) > 1e-6 * np.max(np.abs(_flat(full)))  # two different rules
