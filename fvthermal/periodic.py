@@ -227,6 +227,42 @@ class _Layout:
         # the structure every laid-out set must share: its exchange tuples' lengths, its gas tuple's, dQ or not
         self.structure = (tuple((k, len(v)) for k, v in c.exchange.items()), len(c.gas), c.dQ is None)
         self.flat_1d = all(len(sh) == 1 for sh in self.shapes)
+        # the energy rates are linear in each of these alone: a source, a rate correction (sums)
+        self.additive = np.array([k[0] in ("source", "dQ", "dgas") for k in self.keys], dtype=bool)
+        # ... and in each factor of a template's product (docs/model.md §2: G; h A; F A; m R Vd / V) where the
+        # product's other factors are fixed; in the two gross flows of a stream together (mp u(Ta) - mn u(Tb))
+        self._products = {}
+        for n, k in enumerate(self.keys):
+            kind, j = k
+            if kind == "advection":
+                self._products.setdefault(("advection", "flows" if j < 2 else j), []).append(n)
+            elif kind in c.exchange or kind == "gas":
+                self._products.setdefault((kind, None), []).append(n)
+        self._parts = {}
+
+    def linear_part(self, differs):
+        """``(elements, plan)`` of the fields whose difference between two sets of averages gives the difference of
+        their energy rates (:meth:`~fvthermal.compiled.CompiledNetwork.energy_rate` is linear in it), where the
+        fields that differ, ``differs``, allow that (at most one factor of each product, a stream's two gross flows
+        together, a gas's V fixed, the advection's specific heats fixed); None where they do not."""
+        key = differs.tobytes()
+        got = self._parts.get(key)
+        if got is None:
+            ok = True
+            take = differs | self.additive
+            for (kind, what), fields in self._products.items():
+                n_diff = int(np.count_nonzero(differs[fields]))
+                if kind == "advection" and what != "flows":
+                    ok &= n_diff == 0
+                    continue
+                if kind == "gas":
+                    ok &= n_diff <= 1 and not any(differs[n] and self.keys[n][1] == 2 for n in fields)
+                elif kind != "advection":
+                    ok &= n_diff <= 1
+                if n_diff == 0:  # a product the same in both: its difference is zero (one factor, the flows: a - a)
+                    take[fields if kind == "advection" else fields[:1]] = True
+            got = self._parts[key] = self.part(take) if ok else None
+        return got
 
     def _get(self, c, key):
         kind, j = key
@@ -581,18 +617,35 @@ class _Averager:
         """
         sysm = self.system
         Tx = sysm.extended(t, T)
-        R = sysm.energy_rate(coefs, Tx)[0]
-        dR = R - sysm.energy_rate(pred, Tx)[0]
+        glob = (measure or self.error_measure) == "global"
+        dR = None if glob else self._rate_difference(coefs, pred, Tx)
+        if dR is None:
+            R = sysm.energy_rate(coefs, Tx)[0]
+            dR = R - sysm.energy_rate(pred, Tx)[0]
         if not len(dR):
             return 0.0
         G = sysm.jacobian_diagonal_sum(coefs, Tx)  # |J_ii| alone (at 10^5 volumes 1/20 of the whole Jacobian)
         err = float(np.max(np.abs(dR) / np.maximum(G, 1e-300)))
-        if (measure or self.error_measure) == "global":
+        if glob:
             step = 0.01  # K: the exchange rates are linear in the temperatures up to radiation's T^4 (1e-4 relative here)
             Gb = -float(np.sum(sysm.energy_rate(coefs, sysm.extended(t, T + step))[0] - R)) / step
             if Gb > 0:
                 err = max(err, abs(float(np.sum(dR))) / Gb)
         return err
+
+    def _rate_difference(self, coefs, pred, Tx):
+        """``R(coefs) - R(pred)`` at ``Tx`` by one evaluation, of the difference of the averages (the rates are
+        linear in them: :meth:`_Layout.linear_part`), or None where that does not apply (then two evaluations)."""
+        lay = self._layout
+        fa = lay.flat(coefs) if lay is not None else None
+        fb = lay.flat(pred) if fa is not None else None
+        if fb is None:
+            return None
+        got = lay.linear_part(lay.moving([fb, fa]))
+        if got is None:
+            return None
+        idx, plan = got
+        return self.system.energy_rate(lay.build(coefs, fa[idx] - fb[idx], plan), Tx)[0]
 
     def _place(self, T):
         """``(weights, off, s)``: the extrapolation's weights of the kept averagings at ``T``, how far ``T`` lies off

@@ -92,3 +92,25 @@ def test_a_run_on_vectors_equals_the_run_field_by_field(monkeypatch):
     ref = fv.solve_periodic_averaged(s, 1.0, (0.0, 2000.0), 300.0, **kw)
     assert fast.stats.extra["averagings"] == ref.stats.extra["averagings"] > 4
     assert np.array_equal(fast.T, ref.T)
+
+
+def test_rate_difference_by_one_evaluation_is_the_difference_of_two():
+    s = _network()
+    avg = per._Averager(s, TS, 1e9, ripple=False, extrapolate=1e-3)
+    for T in PATH[:2]:
+        avg._keep(T, s.coefficients_mean(TS, T))
+    Tq = PATH[2]
+    pred = avg._blend_kept(avg._place(Tq)[0])
+    c = s.coefficients_mean(TS, Tq)
+    Tx = s.extended(0.0, Tq)
+    two = s.energy_rate(c, Tx)[0] - s.energy_rate(pred, Tx)[0]
+    one = avg._rate_difference(c, pred, Tx)
+    assert np.max(np.abs(two)) > 1e-3  # the prediction is visibly off: a difference to measure
+    np.testing.assert_allclose(one, two, rtol=0, atol=1e-12 * np.max(np.abs(s.energy_rate(c, Tx)[0])))
+    # the fixed conduction (the same in both) drops out; with both factors of the convection's product different
+    # the rates are not linear in the difference: two evaluations
+    c2 = per._with_fields(c, {("convection", 1): 1.5 * c.exchange["convection"][1]})
+    assert avg._rate_difference(c2, pred, Tx) is None
+    G = s.jacobian_diagonal_sum(c2, Tx)
+    two2 = s.energy_rate(c2, Tx)[0] - s.energy_rate(pred, Tx)[0]
+    np.testing.assert_allclose(avg._rate_error(0.0, Tq, c2, pred), np.max(np.abs(two2) / G), rtol=1e-12)
