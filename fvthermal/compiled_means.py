@@ -118,7 +118,7 @@ class CoefficientMeans:
         """
         cache = {"_time": self.time_cache}
         if rows is not None:
-            whole, part = _sample_mean(None, len(ts)), (lambda x: np.mean(np.asarray(x)[rows], axis=0))
+            whole, part = _sample_mean(None, len(ts)), (lambda x: _plain_mean(np.asarray(x)[rows]))
             mean = lambda x: (whole(x), part(x))  # noqa: E731  (both rules from the same samples)
         else:
             mean = _sample_mean(weights, len(ts))
@@ -176,8 +176,17 @@ class CoefficientMeans:
         }
 
 
+def _plain_mean(x):
+    """``np.mean(x, axis=0)``: for float64 samples its own two operations (the sum, then the division by the count:
+    the same values to the bit) without its Python wrapper, which cost more than the sum on the averager's arrays."""
+    x = np.asarray(x)
+    if x.dtype == np.float64 and x.ndim:
+        return np.add.reduce(x, axis=0) / x.shape[0]
+    return np.mean(x, axis=0)
+
+
 def _sample_mean(weights, K):
     """The mean over K samples (axis 0) of an array (or of a row broadcast to them): plain, or weighted."""
     if weights is None:
-        return lambda x: np.mean(x, axis=0)
+        return _plain_mean
     return lambda x: weights @ np.broadcast_to(x, (K,) + np.shape(x)[1:])
