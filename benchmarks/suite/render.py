@@ -112,7 +112,8 @@ def render(doc: dict) -> str:
                 continue
             o = sp["ours"]
             L.append(f"    ours      : wall {o['wall_s']:.3f} s (averaging {o['averaging_s']:.3f} s), {o['steps']} steps, "
-                     f"{o['rhs_evaluations']} rhs, {o['lu_decompositions']} LU, {o['averagings']} averagings, err {o['max_err_K']:.2e} K")
+                     f"{o['rhs_evaluations']} rhs, {o['lu_decompositions']} LU, {o['averagings']} averagings "
+                     f"({o.get('full_averagings', o['averagings'])} full), err {o['max_err_K']:.2e} K")
             for r in sp["solve_ivp"]:
                 L.append(f"    solve_ivp ({r.get('averages', 'held')} averages) rtol {r['rtol']:.0e}: wall {r['wall_s']:.3f} s (averaging {r['averaging_s']:.3f} s), "
                          f"{r['steps']} steps, {r['rhs_evaluations']} rhs, {r['lu_decompositions']} LU, "

@@ -151,7 +151,10 @@ def same_physics(model, system, span, rtols, budget):
             e_ours = err(psol.T)
             st = psol.stats
             out["tight_reference"] = {k: tight[k] for k in ("wall_s", "steps", "rhs_evaluations", "averagings")}
-            out["ours"] = {"solver": "periodic (BDF2, modified Newton, sparse LU, secant-extrapolated averages)",
+            out["ours"] = {"solver": "periodic (BDF2, Newton from the quadratic predictor, one rate evaluation a step; dense LU "
+                                     "below 65 volumes, bordered below 2000; secant-extrapolated averages, mostly by the "
+                                     "coarse rule corrected by the full one)",
+                           "remainder_evaluations": int(st.extra.get("remainder_evaluations", 0)),
                            "wall_s": float(st.wall_s),
                            "steps": int(st.steps), "rhs_evaluations": int(st.rhs_evaluations),
                            "lu_decompositions": int(st.factorizations), "averagings": int(st.extra.get("averagings", 0)),
