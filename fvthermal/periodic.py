@@ -404,8 +404,13 @@ class _Averager:
     #: the first distance [in units of ``threshold``] a coarse-rule averager goes before its second full averaging
     full_first = 8.0
     #: the tolerance of the coarse rule's correction (the mean of its global error over an interval between full
-    #: averagings), in units of ``extrapolate``
-    full_share = 1.0
+    #: averagings), in units of ``extrapolate``. The global measure is the steady response of the slowest mode, an
+    #: upper bound of what a bias moves the network within an interval much shorter than its time constant, so 3 is
+    #: taken: on the reference damper over the 6000 s test, against the same stepper averaging at every step, 1 took
+    #: 7 full averagings (of 23) for 0.0138 K at 10^3 volumes and 6 (of 26) for 0.0058 K at 17; 3 takes 5 for
+    #: 0.0148 K and 5 for 0.0062 K (2: 6 for 0.0140 K at 10^3; 4: 5 for 0.0176 K), and the default run against the
+    #: resolved one moves from 0.0410 to 0.0417 K
+    full_share = 3.0
 
     def __init__(self, system, ts, threshold, period=None, masses=None, ripple=True, rtol=None, extrapolate=None,
                  coarse=None):
