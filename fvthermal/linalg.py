@@ -68,6 +68,11 @@ class BorderedPlan:
         self.fEnz = np.searchsorted(self.cEnz, self.cE) * m + self.rE
         self.iF = np.flatnonzero(rb & ~cb)
         self.rF, self.cF = where[row[self.iF]], where[col[self.iF]]
+        # likewise the border volumes the chain couples into (F's nonzero rows), and each F entry's place among them
+        # (row-major): the dense couplings are kept as those rows and E's nonzero columns only, so the Schur
+        # complement's update F W is the block of those rows and columns (the rest of F W is 0)
+        self.rFnz = np.unique(self.rF)
+        self.fFnz = np.searchsorted(self.rFnz, self.rF) * m + self.cF
         self.iD = np.flatnonzero(rb & cb)
         # a tridiagonal rest: each B entry's place in its diagonal (0: below, 1: on, 2: above; LAPACK's dl, d, du laid
         # end to end, m - 1, m and m - 1 long), so a factorisation fills them without the band array
@@ -277,14 +282,12 @@ class LinearSolver:
             ab = np.zeros((2 * kl + ku + 1, m))
             ab.flat[plan.fB] = data[plan.iB]
         dE, dF = data[plan.iE], data[plan.iF]
-        Ed = np.zeros(m * k)  # the right-hand sides of B W = E, column-major as LAPACK takes them
-        Ed[plan.fE] = dE
-        Ed = Ed.reshape((m, k), order="F")
         dense = m * k <= DENSE_COUPLINGS  # a short chain: the couplings as dense blocks (BLAS, no sparse matrices)
-        if dense:
-            F = np.zeros(k * m)
-            F[plan.rF * m + plan.cF] = dF
-            F = F.reshape(k, m)
+        nz, rnz = plan.cEnz, plan.rFnz
+        if dense:  # F's nonzero rows only (F[rnz])
+            F = np.zeros(len(rnz) * m)
+            F[plan.fFnz] = dF
+            F = F.reshape(len(rnz), m)
         else:
             F = _filled(sps.csr_matrix, plan.F_struct, dF, (k, m))
         D = np.zeros(k * k)
@@ -311,25 +314,33 @@ class LinearSolver:
         self._border = (plan, Bf, None, None, None, None)
         # B^-1 E, only for the Schur complement (not kept): the nonzero columns' right-hand sides at once, the other
         # columns 0 (the same numbers as solving all k: each column is solved alone, a zero one to 0)
-        nz = plan.cEnz
         if len(nz) < k:
             Enz = np.zeros(m * len(nz))
             Enz[plan.fEnz] = dE
-            Wnz = self._solve_B(Enz.reshape((m, len(nz)), order="F"), overwrite=True)
+            Enz = Enz.reshape((m, len(nz)), order="F")
+            Wnz = self._solve_B(Enz.copy(order="F") if dense else Enz, overwrite=True)
         else:
+            Ed = np.zeros(m * k)  # the right-hand sides of B W = E, column-major as LAPACK takes them
+            Ed[plan.fE] = dE
+            Enz = Ed = Ed.reshape((m, k), order="F")
             Wnz = self._solve_B(Ed)
         if Wnz.size:
             aW = np.abs(Wnz)
             if aW.min() < 1e-280:  # the tails along a long chain underflow; subnormals would make F @ W crawl
                 Wnz[aW < 1e-280] = 0.0
-        if len(nz) < k:
-            W = np.zeros((m, k))
-            W[:, nz] = Wnz
+        if dense:  # S = D - F W on the block of F's nonzero rows and W's nonzero columns (elsewhere D itself)
+            S = D.copy()
+            if len(rnz) and len(nz):
+                S[np.ix_(rnz, nz)] -= F @ Wnz
         else:
-            W = Wnz
-        S = D - F @ W
-        # the solve applies E, not B^-1 E (by columns: k few)
-        E = Ed if dense else _filled(sps.csc_matrix, plan.E_struct, dE, (m, k))
+            if len(nz) < k:
+                W = np.zeros((m, k))
+                W[:, nz] = Wnz
+            else:
+                W = Wnz
+            S = D - F @ W
+        # the solve applies E, not B^-1 E (by columns: k few; dense: E's nonzero columns only)
+        E = Enz if dense else _filled(sps.csc_matrix, plan.E_struct, dE, (m, k))
         Slu, Spiv, info = lapack.dgetrf(S)
         if info != 0 or not np.isfinite(Slu).all():
             raise SolverError("bordered LU failed: the Schur complement is singular")
@@ -353,8 +364,14 @@ class LinearSolver:
         plan, Bf, E, F, Slu, Spiv = self._border
         b1 = plan.gather(b)
         y = self._solve_B(b1)
-        x2 = lapack.dgetrs(Slu, Spiv, b[plan.border] - F @ y)[0]
-        r = E @ x2
+        if isinstance(F, np.ndarray):  # dense couplings, kept as F's nonzero rows and E's nonzero columns
+            b2 = b[plan.border]
+            b2[plan.rFnz] -= F @ y
+            x2 = lapack.dgetrs(Slu, Spiv, b2)[0]
+            r = E @ x2[plan.cEnz]
+        else:
+            x2 = lapack.dgetrs(Slu, Spiv, b[plan.border] - F @ y)[0]
+            r = E @ x2
         np.subtract(b1, r, out=r)
         x = np.empty(plan.n)
         plan.scatter(x, self._solve_B(r, overwrite=True))
