@@ -8,6 +8,7 @@ thermal outputs refer to, the ledger residual and the real-time factor of the wh
 """
 
 import gc
+import os
 import sys
 import time
 
@@ -39,3 +40,9 @@ for n in probes + ["oil_mean_K"]:
     print(f"  {n:<12} {end[n] - 273.15:7.2f} °C")
 print(f"  thermal outputs at t = {end['thermal_time_s']:g} s; ledger residual {end['ledger_residual']:.1e}; "
       f"mean power {np.mean(r['power_W'][1:]):.1f} W")
+# Even after that collection, pythonfmu's library can corrupt the heap while the interpreter shuts down (a run of the
+# CI's fresh environment aborted with "corrupted double-linked list" after printing everything above; the same
+# teardown fault is NTNU-IHB/PythonFMU#228). Everything is printed: leave without the interpreter's shutdown.
+sys.stdout.flush()
+sys.stderr.flush()
+os._exit(0)
