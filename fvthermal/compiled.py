@@ -206,6 +206,7 @@ class CompiledNetwork(CoefficientMeans):
         self.band = (int(max(0, off.max())) if len(off) else 0, int(max(0, -off.min())) if len(off) else 0)  # (kl, ku)
         kl, ku = self.band
         self._band_flat = (kl + ku + off) * n + pcol  # position of each pattern entry in LAPACK's (2kl+ku+1, n) storage
+        self._dense_flat = pattern.indices * n + pcol if n <= 64 else None  # ... and in a dense (n, n) matrix
         # the Jacobian's diagonal from (dQ/dT_a, dQ/dT_b) of every path: one small operator (dense for small networks)
         ia, ib = np.flatnonzero(A < n), np.flatnonzero(B < n)
         dop = sps.csr_matrix((np.concatenate([-np.ones(len(ia)), np.ones(len(ib))]),
@@ -466,14 +467,7 @@ class CompiledNetwork(CoefficientMeans):
             data = self._jacobian_scatter_matrix() @ dq.ravel()
         if len(self.gas_idx):
             m, R, V, Vd = coefs.gas
-            gpos = getattr(self, "_gas_diagpos", None)
-            if gpos is None:
-                gpos = self._gas_diagpos = self._j_diagpos[self.gas_idx]
-                self._gas_diag_unique = len(np.unique(gpos)) == len(gpos)
-            if self._gas_diag_unique:
-                data[gpos] += -m * R * Vd / V  # one term per position (each gas its own volume): np.add.at's sums
-            else:
-                np.add.at(data, gpos, -m * R * Vd / V)
+            data[self._j_diagpos[self.gas_idx]] += -m * R * Vd / V  # each gas its own volume: one term per position
         return data
 
     def _jacobian_scatter_matrix(self) -> sps.csr_matrix:

@@ -11,7 +11,6 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from types import MemberDescriptorType
 from typing import Callable, Union
 
 import numpy as np
@@ -387,16 +386,9 @@ def _instances(cls, fields, rows) -> list:
     make = _MAKERS.get((cls, fields))
     if make is None:
         args = ", ".join(f"v{i}" for i in range(len(fields)))
-        if all(isinstance(getattr(cls, f, None), MemberDescriptorType) for f in fields):
-            # slots (Signal): each stored by its own descriptor, faster than object.__setattr__
-            sets = "".join(f"    s{i} = cls.{f}.__set__\n" for i, f in enumerate(fields))
-            body = "".join(f"        s{i}(o, v{i})\n" for i in range(len(fields)))
-            src = (f"def make(new, cls, rows):\n    out = []\n    ap = out.append\n{sets}    for {args}, in rows:\n"
-                   f"        o = new(cls)\n{body}        ap(o)\n    return out\n")
-        else:
-            body = "".join(f"        d[{f!r}] = v{i}\n" for i, f in enumerate(fields))
-            src = (f"def make(new, cls, rows):\n    out = []\n    ap = out.append\n    for {args}, in rows:\n"
-                   f"        o = new(cls)\n        d = o.__dict__\n{body}        ap(o)\n    return out\n")
+        body = "".join(f"        d[{f!r}] = v{i}\n" for i, f in enumerate(fields))
+        src = (f"def make(new, cls, rows):\n    out = []\n    ap = out.append\n    for {args}, in rows:\n"
+               f"        o = new(cls)\n        d = o.__dict__\n{body}        ap(o)\n    return out\n")
         ns: dict = {}
         exec(src, ns)  # noqa: S102 - a fixed template over the dataclass's own field names
         make = _MAKERS[(cls, fields)] = ns["make"]

@@ -67,8 +67,7 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     m2 = np.empty((2, na))  # [mdot+, -mdot-]
     m2p, m2n = m2
     m2f, a_C1, a_C0, a_Tr, sgn = m2.reshape(-1), P.a_C1, P.a_C0, P.a_Tr, np.array([[1.0], [-1.0]])
-    D2 = np.ones((2, 2 * na))  # [T - T_r, 1] at the stream ends
-    d0 = D2[0]
+    d0 = np.empty(2 * na)  # T - T_r at the stream ends
     X0 = X[0]
     Ta, Tb, Tra, Trb, Tadv, Tgas = (Tg[s_] for s_ in (P.t_a, P.t_b, P.t_ra, P.t_rb, P.t_adv, P.t_gas))
     dTcc, absm, gm = np.empty(ncc), np.empty(2 * na), np.empty(na)
@@ -87,11 +86,8 @@ def _explicit_kernel_loop(system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J
     t_out, k_out, n_out = rec.t_eval, rec.k, len(rec.t_eval)
     names, t, first = system.names, t0, True
     gidx = P.gidx
-    big = np.finfo(float).max  # the bounds every coefficient must keep: [0 | 5e-324 (gas volumes) | -max, max]
-    lo = np.full(P.n_coef, -big)
-    lo[:P.n_pos] = 0.0
-    lo[P.V] = np.nextafter(0.0, 1.0)
-    hi, ok, n_ok = np.full(P.n_coef, big), np.empty((2, P.n_coef), bool), 2 * P.n_coef
+    lo, hi = P.bounds()
+    ok, n_ok = np.empty((2, P.n_coef), bool), 2 * P.n_coef
     ok_lo, ok_hi = ok  # both bounds counted in one call
     gather.fill(zc)
     t_out = t_out.tolist()
@@ -340,6 +336,18 @@ class _Plan:
     source powers enter only through the rates after them, so W skips their
     columns.
     """
+
+    def bounds(self):
+        """``(lo, hi)``: the bounds every coefficient must keep, [0 | 5e-324 (gas volumes) | -max, max] (both loops
+        only read them)."""
+        got = self.__dict__.get("_bounds")
+        if got is None:
+            big = np.finfo(float).max
+            lo = np.full(self.n_coef, -big)
+            lo[:self.n_pos] = 0.0
+            lo[self.V] = np.nextafter(0.0, 1.0)
+            got = self._bounds = (lo, np.full(self.n_coef, big))
+        return got
 
     def __init__(self, s, dt):
         n, nb, nE = s.n, s.nb, s.n_exchange

@@ -260,11 +260,7 @@ def compiled_loop(P, system, t0, t1, dt, nsteps, T, M, E, rec, src_J, bnd_J, sta
                    o["g1"], o["g2"], P.t_a.start, P.t_b.start, P.t_ra.start, P.t_rb.start, P.t_adv.start,
                    P.t_gas.start, P.n_acc, P.r_diag.start, int(P.g_dynamic), int(P.gas_dynamic), int(P.quad),
                    int(P.has_liq), int(has_tr), int(vary_bT), 0], dtype=np.int64)
-    big = np.finfo(float).max
-    lo = np.full(P.n_coef, -big)
-    lo[:P.n_pos] = 0.0
-    lo[P.V] = np.nextafter(0.0, 1.0)
-    hi = np.full(P.n_coef, big)
+    lo, hi = P.bounds()
     z = np.zeros(P.nz)
     P.gather.fill(z[:P.n_coef])
     Tx, Tg = np.empty(n + nb), np.empty(len(P.gidx))

@@ -195,16 +195,25 @@ class LinearSolver:
         self.factorizations += 1
         self._border = None
         if A.shape[0] <= 64:
-            import scipy.linalg as sla
-
-            self._dense = sla.lu_factor(A.toarray(), check_finite=False)
-            self.lu = None
+            self._factor_dense(A.toarray())
         else:
             self._dense = None
             try:
                 self.lu = spla.splu(A.tocsc(), permc_spec="COLAMD")
             except RuntimeError as exc:
                 raise SolverError(f"sparse LU failed ({exc}): the system matrix is singular") from None
+
+    def _factor_dense(self, A: np.ndarray):
+        """Dense LU by LAPACK's getrf directly (what ``lu_factor`` calls, without its wrapper's ~10 us); a singular
+        matrix takes ``lu_factor``'s own path (its warning)."""
+        lu, piv, info = lapack.dgetrf(A)
+        if info == 0:
+            self._dense = (lu, piv)
+        else:
+            import scipy.linalg as sla
+
+            self._dense = sla.lu_factor(A, check_finite=False)
+        self.lu = None
 
     def factor_pattern(self, system: CompiledNetwork, data: np.ndarray):
         """Factorise the matrix given by its values in the system's fixed Jacobian pattern.
@@ -247,27 +256,17 @@ class LinearSolver:
             self.lu = None
             return
         self._band = None
-        min_n = getattr(self, "bordered_min_n", None)
-        plan = bordered_plan(system) if n >= (BORDERED_MIN_N if min_n is None else min_n) else None
+        min_n = BORDERED_MIN_N if self.bordered_min_n is None else self.bordered_min_n
+        plan = bordered_plan(system) if n >= min_n else None
         if plan is not None:
             self._factor_bordered(plan, data)
             return
         self._border = None
         if n <= 64:  # dense LU: the values go straight into the dense matrix (no sparse matrix built per step)
-            import scipy.linalg as sla
-
-            flat = getattr(system, "_dense_flat", None)  # each pattern entry's place in the dense matrix, found once
-            if flat is None:
-                flat = system._dense_flat = system._pat_indices * n + np.repeat(np.arange(n), np.diff(system._pat_indptr))
             A = np.zeros(n * n)
-            A[flat] = data
-            A = A.reshape(n, n)
+            A[system._dense_flat] = data
             self.factorizations += 1
-            # LAPACK's getrf directly (what lu_factor calls, without its wrapper's ~10 us); a singular matrix takes
-            # lu_factor's own path (its warning)
-            lu, piv, info = lapack.dgetrf(A)
-            self._dense = (lu, piv) if info == 0 else sla.lu_factor(A, check_finite=False)
-            self.lu = None
+            self._factor_dense(A.reshape(n, n))
             return
         self.factor(sps.csc_matrix((data, system._pat_indices, system._pat_indptr), shape=(n, n)))
 

@@ -174,8 +174,7 @@ def _blend(cs, ws, moving=None):
             z = z + w * f[key]
         return np.maximum(z, 0.0) if keep_sign else z
 
-    ex = {k: tuple(lin((k, j), keep_sign=(k == "advection" and j < 2) or k in ("conduction", "convection"))
-                   for j in range(len(v))) for k, v in last.exchange.items()}
+    ex = {k: tuple(lin((k, j), keep_sign=_nonnegative((k, j))) for j in range(len(v))) for k, v in last.exchange.items()}
     gas = tuple(lin(("gas", j)) for j in range(len(last.gas)))
     out = Coefs(ex, lin(("source", 0)), gas, lin(("mdot", 0)), averaged=last.averaged)
     if all(c.dQ is not None for c in cs):
@@ -441,6 +440,10 @@ class _Averager:
 
     def _average(self, T, t=0.0):
         coefs = self.system.coefficients_mean(self.ts, T) if self.ts_coarse is None else self._estimate(t, T)
+        return self._with_ripple(T, coefs)
+
+    def _with_ripple(self, T, coefs):
+        """``coefs`` with the ripple correction at ``T`` when it is on (:func:`ripple_correction`)."""
         if self.ripple and self.period is not None:
             M = self.system.M0 if self.masses is None else self.masses
             dQ, dgas, self.info = ripple_correction(self.system, self.period, self.ts, T, M, coefs)
@@ -590,10 +593,7 @@ class _Averager:
     def seed(self, T, coefs, coarse=None):
         """Start from averages already computed at ``T`` (as if this averager had computed them), and the coarse
         rule's there (computed here if not given)."""
-        if self.ripple and self.period is not None:
-            M = self.system.M0 if self.masses is None else self.masses
-            dQ, dgas, self.info = ripple_correction(self.system, self.period, self.ts, T, M, coefs)
-            coefs.dQ, coefs.dgas = dQ, dgas
+        self._with_ripple(T, coefs)
         coefs.samples = None
         if self.ts_coarse is not None:
             if coarse is None:

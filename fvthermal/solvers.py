@@ -354,13 +354,12 @@ def solve_implicit(
         converged = False
         last_norm = None
         need_refactor = False
-        taylor = None  # (state, correction) of a first correction by this step's exact Jacobian (a period-mean source)
+        taylor = None  # the correction of a first step by this step's exact Jacobian (a period-mean source)
         for it in range(max_newton):
             if taylor is not None:
                 # that correction leaves as residual only the Taylor remainder past first order (the quadratic u(T) of
                 # the oil, the nonlinear paths), evaluated on those few paths instead of the whole rate set
-                T_0, d_0 = taylor
-                taylor = None
+                d_0, taylor = taylor, None
                 F = bh * system.rate_remainder(coefs, Tx, d_0)
                 if len(curved):
                     F[curved] -= (0.5 * Mn[curved] * system.c1[curved]) * d_0[curved] ** 2
@@ -413,7 +412,7 @@ def solve_implicit(
                 exact_here = True
             delta = -lin.solve(F)
             if exact_here and _coef_fn is not None and coefficients == "lagged":
-                taylor = (Tk, delta)
+                taylor = delta
             norm = float(np.abs(delta).max()) if len(delta) else 0.0
             need_refactor = last_norm is not None and norm > (0.3 if borrowed else 0.1) * last_norm
             if need_refactor:
@@ -462,23 +461,11 @@ def solve_implicit(
         if error_tol_K is not None:
             pts = hist_T[-3:] if method == "bdf2" else hist_T[-2:]
             need = 3 if method == "bdf2" else 2
-            if len(pts) >= need and T_pred is not None:
-                err_ratio = (2.0 / 11.0) * float(np.abs(Tk - T_pred).max()) / error_tol_K  # the same predictor
-                if err_ratio > 1.0 and h > dt_min * 1.0001:
-                    stats.rejected += 1
-                    h = max(h * max(0.2, 0.9 * err_ratio ** (-1.0 / need)), dt_min)
-                    continue
-            elif len(pts) >= need:
-                # Lagrange extrapolation of the previous states to tn
-                Tp = np.zeros_like(Tk)
-                for i, (ti, Ti) in enumerate(pts):
-                    li = 1.0
-                    for j, (tj, _) in enumerate(pts):
-                        if j != i:
-                            li *= (tn - tj) / (ti - tj)
-                    Tp = Tp + li * Ti
+            if len(pts) >= need:
+                # Lagrange extrapolation of the previous states to tn (Newton's start when it was one: the same)
+                Tp = T_pred if T_pred is not None else _extrapolate(pts, tn)
                 const = 2.0 / 11.0 if method == "bdf2" else 0.5
-                err_ratio = const * float(np.max(np.abs(Tk - Tp))) / error_tol_K
+                err_ratio = const * float(np.abs(Tk - Tp).max()) / error_tol_K
                 if err_ratio > 1.0 and h > dt_min * 1.0001:
                     stats.rejected += 1
                     h = max(h * max(0.2, 0.9 * err_ratio ** (-1.0 / need)), dt_min)

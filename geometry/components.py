@@ -352,10 +352,10 @@ class ResolvedLayout:
                 ra = np.stack([a.r_in, a.r_out], axis=1)[:, None, :]
                 rb = np.stack([b.r_in, b.r_out], axis=1)[None, :, :]
                 radial = np.minimum(ra[..., 1], rb[..., 1]) - np.maximum(ra[..., 0], rb[..., 0])
-                if not np.any(radial > 1e-9):
-                    continue
                 # the axial overlap only of the pairs that overlap radially (elementwise: the same values), row-major
                 I, J = np.nonzero(radial > 1e-9)
+                if not len(I):
+                    continue
                 s_lo, s_hi = a.edges[:-1][I] + a.frame[0], a.edges[1:][I] + a.frame[0]
                 z_lo, z_hi = b.edges[:-1][J] + b.frame[0], b.edges[1:][J] + b.frame[0]
                 _, omax = overlap_extrema(s_lo, s_hi, a.frame[1], z_lo, b.frame[1], z_hi, b.frame[1], x0, x1)

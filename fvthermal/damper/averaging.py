@@ -122,6 +122,7 @@ class OverlapAverager:
         self.U = col
         self._grids = {}
         self._requests = {}  # the requests sorted (:meth:`_request`), per pair of request arrays
+        self._n_requests = 0
         self.answered = 0
 
     def _grid(self, ts):
@@ -168,14 +169,17 @@ class OverlapAverager:
         rest = ~(hA | area | hal | tl)
         cols_tail = columns >= off_t
         req = dict(
-            n=len(i), i_hA=i[hA], n_area=int(area.sum()),
+            n=len(i), i_hA=i[hA],
             rows=np.concatenate([i[hA] - sig.off_h, i[area] - off_A]),
             ucol=np.concatenate([self.u[i[hA]], np.zeros(int(area.sum()), np.int64)]),
             dest=np.concatenate([np.flatnonzero(hA), np.flatnonzero(area)]),
             hal=hal, i_hal=i[hal], u_hal=self.u[i[hal]], tl=tl, t_tl=i[tl] - off_t,
             rest=rest, any_rest=bool(rest.any()), i_rest=i[rest], j_rest=j[rest],
             cols_tail=cols_tail, all_tail=bool(cols_tail.all()), c_tail=columns[cols_tail] - off_t,
-            c_full=columns[~cols_tail], key=len(self._requests))
+            c_full=columns[~cols_tail], key=self._n_requests)
+        self._n_requests += 1  # a key no other request has had (the grids' plans are kept under it)
+        if not len(pairs):  # a flows-only request (GroupMeans.samples) builds new arrays each time: not worth keeping
+            return req
         if len(self._requests) >= 8:
             self._requests.pop(next(iter(self._requests)))
         self._requests[key] = (pairs, columns, req)
@@ -218,7 +222,7 @@ class OverlapAverager:
         nh = len(req["i_hA"])
         dest = req["dest"]
         means[dest[:nh]] = scale[req["i_hA"]] * vals[:nh]
-        means[dest[nh:]] = 1.0 * vals[nh:]
+        means[dest[nh:]] = vals[nh:]
         means[req["hal"]] = scale[req["i_hal"]] * np.asarray(P0[-1, req["u_hal"]], dtype=float)
         means[req["tl"]] = w @ tail[:, req["t_tl"]]
         full = None

@@ -332,15 +332,17 @@ class LayoutCompiler:
         j = int(min(max(np.searchsorted(edges, z, side="right") - 1, 0), part.segments.n - 1))
         T = self.RETURN_T_REF
         G = float(self.oil.density(T, check=False) * self.oil.specific_heat(T, check=False) * q)
-        self.net.add(Conduction(f"{fl.name}-{part.names[j]}.return", fl.name, part.names[j], G))
-        self.info["guide_return_W_K"] = G
+        name = f"{fl.name}-{part.names[j]}.return"
+        self.net.add(Conduction(name, fl.name, part.names[j], G))
+        self.info["guide_return_W_K"], self.info["guide_return_path"] = G, name
 
     def _add_convs(self, fluid, walls, method, prm, cols, eps):
         """Convection paths from ``fluid`` to each of ``walls`` (one rule), the overlap rows ``cols`` (columns: numbers
         or arrays over the walls), and with ``eps`` > 0 towards the ambient a radiation path beside each."""
         n = len(walls)
         rows = self.rows.add_block(*cols)
-        if get_method(method).reads_wall:
+        shared = not get_method(method).reads_wall  # one parameter set for the rule's paths
+        if not shared:
             idx = self._vol_index
             prms = [dict(prm, wall=idx[w]) for w in walls]
         else:
@@ -351,7 +353,7 @@ class LayoutCompiler:
             self.conv.extend(zip([f"{w}-{fn}" for w in walls], walls, repeat(fn), repeat(method), prms, rows))
         else:
             self.conv.extend(zip([f"{fn}-{w}" for w in walls], repeat(fn), walls, repeat(method), prms, rows))
-        self._conv_blocks.append((method, prms, n, not get_method(method).reads_wall))
+        self._conv_blocks.append((method, prms, n, shared))
         if self.radiation and eps > 0 and fluid.kind == "ambient":
             rad_rows = self.rows.add_block(*cols)
             self.rad.extend(zip([f"rad:{w}-{fn}" for w in walls], walls, repeat(fn), repeat(eps), rad_rows))

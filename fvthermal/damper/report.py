@@ -95,10 +95,8 @@ def path_rules(model) -> list:
         rows[name] = {"kind": kind, "method": e[3] if kind == "convection" else None, "rule": rule, "moving": moving}
     G_ret = guide_return_G(model)
     if G_ret:  # the compiler's guide return path (fvthermal/damper/compiler.py _guide_return)
-        for name in model.network.paths:
-            if name.endswith(".return"):
-                rows[name] = {"kind": "conduction", "method": None, "moving": False,
-                              "rule": f"guide_return: G = rho c_p Q = {_num(G_ret)} W/K (constant)"}
+        rows[c.info["guide_return_path"]] = {"kind": "conduction", "method": None, "moving": False,
+                                             "rule": f"guide_return: G = rho c_p Q = {_num(G_ret)} W/K (constant)"}
     out = []
     for name, p in model.network.paths.items():
         ends = model.network.ends(p)
